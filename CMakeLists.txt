@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.22)
+project(apprentice VERSION 0.1.0 LANGUAGES C CXX)
+
+# Simbody 3.7 headers do not compile as C++20 with g++ 12, so the whole project is C++17.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(APPRENTICE_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(APPRENTICE_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Protobuf 3.21 REQUIRED)
+find_package(nanopb REQUIRED)
+find_package(Simbody 3.7 REQUIRED)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d ml videoio)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+if(APPRENTICE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  include(GoogleTest)
+endif()
+if(APPRENTICE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+include(cmake/Warnings.cmake)
+
+# Every target includes from the repository root: #include "hal/arm.h", "host/task/planner.h".
+set(APPRENTICE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(proto)     # schema: nanopb (firmware) and libprotobuf (host) code
+add_subdirectory(hal)       # interfaces + fake backend, depends on nothing
+add_subdirectory(firmware)  # no-allocation core: hal + nanopb + fixed-size Eigen
+add_subdirectory(sim)       # Simbody HAL backend, emulated human, apprentice-firmware
+add_subdirectory(host)      # host libraries and the apprentice CLI
+if(APPRENTICE_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

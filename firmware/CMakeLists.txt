@@ -1,0 +1,1 @@
+# placeholder until the firmware core lands in this session

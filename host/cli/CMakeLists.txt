@@ -1,0 +1,7 @@
+# The apprentice executable: main.cc plus every <area>_commands.cc (compiled in directly so
+# their static registrars are kept).
+file(GLOB CLI_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_executable(apprentice ${CLI_SRCS})
+get_property(cli_libs GLOBAL PROPERTY APPRENTICE_CLI_LIBS)
+target_link_libraries(apprentice PRIVATE apprentice_host_common CLI11::CLI11 ${cli_libs})
+apprentice_warnings(apprentice)

@@ -1,0 +1,42 @@
+// apprentice: the host command line. Subcommands come from host/cli/*_commands.cc.
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "host/cli/registry.h"
+#include "host/common/error.h"
+
+namespace apprentice::cli {
+
+std::vector<AddCommands>& registry() {
+  static std::vector<AddCommands> r;
+  return r;
+}
+
+void emit(bool json, const std::string& json_text, const std::string& text) {
+  std::cout << (json ? json_text : text);
+  if (!(json ? json_text : text).empty() && (json ? json_text : text).back() != '\n')
+    std::cout << '\n';
+  std::cout.flush();
+}
+
+}  // namespace apprentice::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"apprentice: teach a robot a task by showing it (Ekvall 2007)", "apprentice"};
+  app.require_subcommand(1);
+  for (auto& add : apprentice::cli::registry()) add(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const apprentice::Error& e) {
+    std::fprintf(stderr, "apprentice: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "apprentice: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

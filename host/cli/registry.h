@@ -1,0 +1,25 @@
+// How CLI areas add their subcommands: each host/cli/<area>_commands.cc defines one static
+// CommandRegistrar; main() calls every registered function on the root CLI::App.
+#pragma once
+#include <functional>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace apprentice::cli {
+
+using AddCommands = std::function<void(CLI::App& root)>;
+
+/// All registered areas, in registration order.
+std::vector<AddCommands>& registry();
+
+/// Adds an area's commands at static-initialization time.
+struct CommandRegistrar {
+  explicit CommandRegistrar(AddCommands add) { registry().push_back(std::move(add)); }
+};
+
+/// Prints a result: pretty JSON when json is true, else the text. Every command's output
+/// goes through here so --json output is always one JSON document on stdout.
+void emit(bool json, const std::string& json_text, const std::string& text);
+
+}  // namespace apprentice::cli

@@ -1,0 +1,48 @@
+# The one schema language (DESIGN.md): every .proto here is compiled with libprotobuf for the
+# host; link.proto is also compiled with nanopb for the firmware, from the same file.
+file(GLOB APPRENTICE_PROTOS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.proto)
+set(GEN ${CMAKE_CURRENT_BINARY_DIR}/gen)
+file(MAKE_DIRECTORY ${GEN}/host/proto ${GEN}/nanopb/proto)
+
+# ---- host: libprotobuf C++ for every schema --------------------------------------------
+set(HOST_SRCS)
+foreach(p ${APPRENTICE_PROTOS})
+  get_filename_component(name ${p} NAME_WE)
+  list(APPEND HOST_SRCS ${GEN}/host/proto/${name}.pb.cc)
+  add_custom_command(
+    OUTPUT ${GEN}/host/proto/${name}.pb.cc ${GEN}/host/proto/${name}.pb.h
+    COMMAND protobuf::protoc --proto_path=${APPRENTICE_ROOT} --cpp_out=${GEN}/host ${p}
+    DEPENDS ${p} protobuf::protoc
+    COMMENT "protoc (host) ${name}.proto")
+endforeach()
+add_library(apprentice_proto_host STATIC ${HOST_SRCS})
+target_include_directories(apprentice_proto_host PUBLIC ${GEN}/host)
+target_link_libraries(apprentice_proto_host PUBLIC protobuf::libprotobuf)
+set_target_properties(apprentice_proto_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ---- schema hash: both sides compile in the same 32-bit hash of link.proto + link.options --
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/link.proto LINK_PROTO_TEXT)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/link.options LINK_OPTIONS_TEXT)
+string(SHA256 LINK_SCHEMA_SHA "${LINK_PROTO_TEXT}${LINK_OPTIONS_TEXT}")
+string(SUBSTRING ${LINK_SCHEMA_SHA} 0 8 LINK_SCHEMA_HASH)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS link.proto link.options)
+configure_file(schema_hash.h.in ${GEN}/common/proto/schema_hash.h @ONLY)
+add_library(apprentice_schema INTERFACE)
+target_include_directories(apprentice_schema INTERFACE ${GEN}/common)
+
+# ---- firmware: nanopb C for link.proto (files end in .npb.h so they never shadow host code)
+add_custom_command(
+  OUTPUT ${GEN}/nanopb/proto/link.npb.c ${GEN}/nanopb/proto/link.npb.h
+  COMMAND protobuf::protoc --proto_path=${APPRENTICE_ROOT}
+          --plugin=protoc-gen-nanopb=/usr/bin/protoc-gen-nanopb
+          "--nanopb_opt=-e.npb" --nanopb_out=${GEN}/nanopb
+          ${CMAKE_CURRENT_SOURCE_DIR}/link.proto
+  # A pb_callback_t would mean a field without a bound: fail the build.
+  COMMAND ${CMAKE_COMMAND} -DHEADER=${GEN}/nanopb/proto/link.npb.h
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_callbacks.cmake
+  DEPENDS link.proto link.options check_no_callbacks.cmake
+  WORKING_DIRECTORY ${APPRENTICE_ROOT}  # nanopb finds proto/link.options from here
+  COMMENT "nanopb (firmware) link.proto")
+add_library(apprentice_proto_nanopb STATIC ${GEN}/nanopb/proto/link.npb.c)
+target_include_directories(apprentice_proto_nanopb PUBLIC ${GEN}/nanopb)
+target_link_libraries(apprentice_proto_nanopb PUBLIC nanopb::protobuf-nanopb-static apprentice_schema)

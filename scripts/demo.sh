@@ -1,0 +1,6 @@
+#!/bin/sh
+# Installs what is needed, builds, and runs the demo on the simulated robot.
+set -eu
+cd "$(dirname "$0")/.."
+./scripts/build.sh
+exec ./build/host/cli/apprentice demo "$@"

@@ -1,0 +1,18 @@
+# GoogleTest suites, one folder per area, run by ctest.
+# apprentice_test(NAME SOURCES a.cc b.cc LIBS lib1 lib2 [LABELS l]) builds one test
+# executable and registers its tests with ctest (each TEST becomes a ctest test).
+function(apprentice_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${APPRENTICE_ROOT})
+  apprentice_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "APPRENTICE_BUILD_DIR=${CMAKE_BINARY_DIR}")
+endfunction()
+
+foreach(area common link firmware sim task vision grasp fixture robot hil)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
