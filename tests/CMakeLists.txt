@@ -11,7 +11,7 @@ function(apprentice_test name)
     PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "APPRENTICE_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endfunction()
 
-foreach(area common link firmware sim task vision grasp fixture robot hil)
+foreach(area common learning link firmware sim task vision grasp fixture robot hil)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
