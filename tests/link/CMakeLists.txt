@@ -1,0 +1,5 @@
+# Link tests: firmware framing and endpoint (link_fw_tests), sim transports and the host
+# client (link_host_tests).
+apprentice_test(link_fw_tests
+  SOURCES cobs_test.cc crc32_test.cc frame_test.cc endpoint_test.cc
+  LIBS apprentice_fw_link apprentice_hal_fake)
