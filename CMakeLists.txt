@@ -12,6 +12,9 @@ endif()
 
 option(APPRENTICE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(APPRENTICE_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+# Development aid: area folders (e.g. "vision;grasp") that configure skips, so work in
+# progress elsewhere in a shared tree does not stop a build. Empty for real builds.
+set(APPRENTICE_SKIP_AREAS "" CACHE STRING "Area folders to leave out of the build")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Protobuf 3.21 REQUIRED)

@@ -10,7 +10,7 @@ apprentice_warnings(apprentice_host_common)
 
 # Areas, each in its own folder with its own CMakeLists.txt.
 foreach(area learning link task vision grasp fixture robot)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt AND NOT area IN_LIST APPRENTICE_SKIP_AREAS)
     add_subdirectory(${area})
   endif()
 endforeach()

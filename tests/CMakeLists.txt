@@ -12,7 +12,7 @@ function(apprentice_test name)
 endfunction()
 
 foreach(area common learning link firmware sim task vision grasp fixture robot hil)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt AND NOT area IN_LIST APPRENTICE_SKIP_AREAS)
     add_subdirectory(${area})
   endif()
 endforeach()

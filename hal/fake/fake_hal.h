@@ -135,7 +135,7 @@ using FakeByteLink = FakeByteLinkT<>;
 
 /// RAM-backed flash with sector erase. cut_after_bytes >= 0 simulates a power cut: writes
 /// stop taking effect once that many more bytes have been programmed.
-template <size_t kBytes = 64 * 1024, size_t kSector = 4096>
+template <size_t kBytes = 256 * 1024, size_t kSector = 4096>
 class FakeNvStoreT final : public NvStore {
  public:
   FakeNvStoreT() { memset(mem, 0xFF, sizeof(mem)); }

@@ -1,0 +1,349 @@
+// The firmware core on the fake board, driven through real frames.
+#include "firmware/core/firmware.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "firmware/link/crc32.h"
+#include "tests/firmware/fw_harness.h"
+
+namespace apprentice::fw {
+namespace {
+
+using testing::Harness;
+
+Vector6d home() {
+  Vector6d q;
+  q << 0, -1.571, 1.571, -1.571, -1.571, 0;
+  return q;
+}
+
+TEST(Firmware, HoldsStillAgainstGravityWithoutCommands) {
+  Harness h;
+  h.init();
+  h.run(2000);
+  EXPECT_LT((h.jointPositions() - home()).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+TEST(Firmware, AnswersHelloAndRefusesMismatchedSchema) {
+  Harness h;
+  h.init();
+  h.hello(proto::kProtocolVersion, proto::kSchemaHash ^ 0xdeadbeef);
+  const auto* r = h.last(apprentice_link_Envelope_hello_tag);
+  ASSERT_NE(r, nullptr);
+  EXPECT_FALSE(r->body.hello.accepted);
+  EXPECT_NE(std::string(r->body.hello.reason).find("schema hash"), std::string::npos);
+  EXPECT_EQ(r->body.hello.schema_hash, proto::kSchemaHash);
+  EXPECT_FALSE(h.fw->handshaken());
+  // A command from the refused peer is not served.
+  const uint32_t seq = h.jointMove(home());
+  h.tick();
+  ASSERT_NE(h.ackFor(seq), nullptr);
+  EXPECT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_NOT_HANDSHAKEN);
+  EXPECT_EQ(h.fw->linkCounters().not_handshaken, 1u);
+
+  h.hello(proto::kProtocolVersion + 1, proto::kSchemaHash);
+  EXPECT_NE(std::string(h.last(apprentice_link_Envelope_hello_tag)->body.hello.reason).find("protocol version"),
+            std::string::npos);
+  h.hello();
+  EXPECT_TRUE(h.last(apprentice_link_Envelope_hello_tag)->body.hello.accepted);
+  EXPECT_TRUE(h.fw->handshaken());
+  EXPECT_STREQ(h.last(apprentice_link_Envelope_hello_tag)->body.hello.board, "fake");
+}
+
+TEST(Firmware, JointMoveReachesTargetAndReportsCompletion) {
+  Harness h;
+  h.init();
+  h.hello();
+  Vector6d target = home();
+  target[0] += 0.8;
+  target[1] += 0.3;
+  target[4] -= 0.5;
+  const uint32_t seq = h.jointMove(target);
+  h.tick();
+  ASSERT_NE(h.ackFor(seq), nullptr);
+  ASSERT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_OK) << h.ackFor(seq)->detail;
+  EXPECT_EQ(h.fw->motion(), apprentice_link_MotionState_MOTION_JOINT_MOVE);
+  // The host keeps the link alive with heartbeats while the arm moves.
+  ASSERT_TRUE(h.runUntil([&] {
+    if (h.fw->ticks() % 50 == 0) h.simple(apprentice_link_Envelope_heartbeat_tag);
+    return h.idle();
+  }, 10000));
+  h.run(500);
+  EXPECT_LT((h.jointPositions() - target).cwiseAbs().maxCoeff(), 2e-3);
+  const auto* t = h.last(apprentice_link_Envelope_telemetry_tag);
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->body.telemetry.motion_seq, seq);
+  EXPECT_EQ(t->body.telemetry.motion_result, apprentice_link_Result_RESULT_OK);
+  EXPECT_EQ(t->body.telemetry.motion, apprentice_link_MotionState_MOTION_IDLE);
+  EXPECT_EQ(h.fw->faults(), 0u);
+}
+
+TEST(Firmware, CartesianMoveFollowsAStraightLine) {
+  Harness h;
+  h.init();
+  h.hello();
+  const Eigen::Isometry3d start = h.fw->toolPose();
+  Eigen::Isometry3d goal = start;
+  goal.translation() += Eigen::Vector3d(0.10, 0.15, -0.12);
+  const uint32_t seq = h.cartesianMove(goal, 0.2f);
+  h.tick();
+  ASSERT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_OK) << h.ackFor(seq)->detail;
+  const Eigen::Vector3d dir = (goal.translation() - start.translation()).normalized();
+  double worst = 0.0;
+  ASSERT_TRUE(h.runUntil([&] {
+    if (h.fw->ticks() % 50 == 0) h.simple(apprentice_link_Envelope_heartbeat_tag);
+    const Eigen::Vector3d d = h.fw->toolPose().translation() - start.translation();
+    worst = std::max(worst, (d - dir * d.dot(dir)).norm());
+    return h.idle();
+  }, 10000));
+  h.run(300);
+  EXPECT_LT((h.fw->toolPose().translation() - goal.translation()).norm(), 2e-3);
+  EXPECT_LT(worst, 3e-3);  // measured tool path stays within 3 mm of the line
+}
+
+TEST(Firmware, RejectsTargetsOutsideLimitsAndWorkspace) {
+  Harness h;
+  h.init();
+  h.hello();
+  Vector6d bad = home();
+  bad[2] = 3.5;  // elbow limit is pi
+  uint32_t s1 = h.jointMove(bad);
+  Eigen::Isometry3d below = h.fw->toolPose();
+  below.translation().z() = -0.2;  // under the table
+  uint32_t s2 = h.cartesianMove(below);
+  Eigen::Isometry3d far = h.fw->toolPose();
+  far.translation() << -0.9, 0.6, 0.2;  // inside the box but out of reach
+  uint32_t s3 = h.cartesianMove(far);
+  Vector6d nan = home();
+  nan[0] = NAN;
+  uint32_t s4 = h.jointMove(nan);
+  h.tick();
+  EXPECT_EQ(h.ackFor(s1)->result, apprentice_link_Result_RESULT_INVALID);
+  EXPECT_EQ(h.ackFor(s2)->result, apprentice_link_Result_RESULT_UNREACHABLE);
+  EXPECT_EQ(h.ackFor(s3)->result, apprentice_link_Result_RESULT_UNREACHABLE);
+  EXPECT_EQ(h.ackFor(s4)->result, apprentice_link_Result_RESULT_INVALID);
+  EXPECT_TRUE(h.idle());
+}
+
+TEST(Firmware, WatchdogStopsAMoveWhenTheLinkGoesSilent) {
+  Harness h;
+  h.init();
+  h.hello();
+  Vector6d target = home();
+  target[0] += 2.5;  // a long move: ~3 s at half speed
+  const uint32_t seq = h.jointMove(target);
+  h.tick();
+  ASSERT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_OK);
+  // Silence from now on. The watchdog must trip 250 ms after the last frame.
+  int ticks_to_trip = 0;
+  while (!(h.fw->faults() & (1u << apprentice_link_FaultCode_FAULT_WATCHDOG)) && ticks_to_trip < 2000) {
+    h.tick();
+    ++ticks_to_trip;
+  }
+  EXPECT_GE(ticks_to_trip, 249);
+  EXPECT_LE(ticks_to_trip, 252);
+  const auto* f = h.last(apprentice_link_Envelope_fault_tag);
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->body.fault.code, apprentice_link_FaultCode_FAULT_WATCHDOG);
+  const double q_at_trip = h.jointPositions()[0];
+  ASSERT_TRUE(h.runUntil([&] { return h.fw->motion() != apprentice_link_MotionState_MOTION_STOPPING; }, 3000));
+  h.run(500);
+  // A controlled stop: decelerated to rest well before the target, within the braking
+  // distance v^2 / 2a (1.575^2 / 3 = 0.83 rad) plus servo lag.
+  EXPECT_LT(h.jointPositions()[0], target[0] - 0.5);
+  EXPECT_LT(h.jointPositions()[0] - q_at_trip, 0.9);
+  EXPECT_LT(fabs(h.board.arm.state.velocity_rad_s[0]), 1e-2);
+  EXPECT_EQ(h.fw->motion(), apprentice_link_MotionState_MOTION_FAULT);
+  // New motions are refused until Reset.
+  const uint32_t s2 = h.jointMove(home());
+  h.tick();
+  EXPECT_EQ(h.ackFor(s2)->result, apprentice_link_Result_RESULT_REJECTED);
+  const uint32_t s3 = h.simple(apprentice_link_Envelope_reset_tag);
+  h.tick();
+  EXPECT_EQ(h.ackFor(s3)->result, apprentice_link_Result_RESULT_OK);
+  EXPECT_EQ(h.fw->faults(), 0u);
+}
+
+TEST(Firmware, EStopHoldsAndLatches) {
+  Harness h;
+  h.init();
+  h.hello();
+  Vector6d target = home();
+  target[0] += 1.0;
+  h.jointMove(target);
+  h.run(300);
+  const uint32_t s = h.simple(apprentice_link_Envelope_estop_tag);
+  h.tick();
+  EXPECT_EQ(h.ackFor(s)->result, apprentice_link_Result_RESULT_OK);
+  EXPECT_EQ(h.fw->motion(), apprentice_link_MotionState_MOTION_ESTOP);
+  const double q0 = h.jointPositions()[0];
+  h.run(1000);
+  EXPECT_LT(fabs(h.jointPositions()[0] - q0), 0.15);  // caught while moving, then held
+  const double q1 = h.jointPositions()[0];
+  h.run(1000);
+  EXPECT_LT(fabs(h.jointPositions()[0] - q1), 1e-3);
+  const uint32_t s2 = h.jointMove(home());
+  h.tick();
+  EXPECT_EQ(h.ackFor(s2)->result, apprentice_link_Result_RESULT_REJECTED);
+}
+
+TEST(Firmware, TorqueIsClampedAndPersistentSaturationIsAFault) {
+  Harness h;
+  h.init();
+  h.hello();
+  h.board.arm.disturbance_nm[1] = 0;
+  h.emulate_gravity = false;
+  for (int i = 0; i < 6; ++i) h.board.arm.disturbance_nm[i] = 0.0;
+  h.board.arm.disturbance_nm[3] = 200.0;  // pushes joint 4 far beyond what 28 N m can hold
+  h.run(400);
+  for (int i = 0; i < 6; ++i) EXPECT_LE(fabs(h.fw->commandedTorque()[i]), h.board.arm.lim[i].torque_max_nm + 1e-9);
+  EXPECT_TRUE(h.fw->faults() & (1u << apprentice_link_FaultCode_FAULT_TORQUE_LIMIT));
+}
+
+TEST(Firmware, GripperClosesToForceOnAnObjectAndOpens) {
+  Harness h;
+  h.init();
+  h.hello();
+  h.board.gripper.object_width_m = 0.05;
+  apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+  e.which_body = apprentice_link_Envelope_gripper_tag;
+  e.body.gripper.mode = apprentice_link_GripperCommand_Mode_MODE_CLOSE;
+  e.body.gripper.force_n = 30.0f;
+  const uint32_t seq = h.send(e);
+  h.tick();
+  ASSERT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_OK);
+  ASSERT_TRUE(h.runUntil([&] { return !h.fw->gripper().moving(); }, 5000));
+  EXPECT_TRUE(h.fw->gripper().contact());
+  EXPECT_NEAR(h.board.gripper.reading.force_n, 30.0, 1.0);
+  EXPECT_NEAR(h.board.gripper.reading.width_m, 0.05, 0.003);
+  e.body.gripper.mode = apprentice_link_GripperCommand_Mode_MODE_OPEN;
+  h.send(e);
+  h.tick();
+  ASSERT_TRUE(h.runUntil([&] { return !h.fw->gripper().moving(); }, 5000));
+  EXPECT_GT(h.board.gripper.reading.width_m, 0.084);
+  // Closing on nothing ends without contact at the closed stop.
+  h.board.gripper.object_width_m = 0.0;
+  e.body.gripper.mode = apprentice_link_GripperCommand_Mode_MODE_CLOSE;
+  h.send(e);
+  h.tick();
+  ASSERT_TRUE(h.runUntil([&] { return !h.fw->gripper().moving(); }, 5000));
+  EXPECT_FALSE(h.fw->gripper().contact());
+  EXPECT_LT(h.board.gripper.reading.width_m, 0.001);
+  // Position mode.
+  e.body.gripper.mode = apprentice_link_GripperCommand_Mode_MODE_POSITION;
+  e.body.gripper.width_m = 0.03f;
+  h.send(e);
+  h.tick();
+  ASSERT_TRUE(h.runUntil([&] { return !h.fw->gripper().moving(); }, 5000));
+  EXPECT_NEAR(h.board.gripper.reading.width_m, 0.03, 0.0015);
+}
+
+TEST(Firmware, ParametersSetGetPersist) {
+  Harness h;
+  h.init();
+  h.hello();
+  apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+  e.which_body = apprentice_link_Envelope_set_param_tag;
+  strcpy(e.body.set_param.name, "watchdog_ms");
+  e.body.set_param.value = 500.0f;
+  e.body.set_param.persist = true;
+  const uint32_t s1 = h.send(e);
+  strcpy(e.body.set_param.name, "bogus");
+  const uint32_t s2 = h.send(e);
+  strcpy(e.body.set_param.name, "watchdog_ms");
+  e.body.set_param.value = -3.0f;
+  const uint32_t s3 = h.send(e);
+  h.tick();
+  EXPECT_EQ(h.ackFor(s1)->result, apprentice_link_Result_RESULT_OK);
+  EXPECT_EQ(h.ackFor(s2)->result, apprentice_link_Result_RESULT_INVALID);
+  EXPECT_EQ(h.ackFor(s3)->result, apprentice_link_Result_RESULT_INVALID);
+  EXPECT_FLOAT_EQ(h.fw->params().get(Param::kWatchdog_ms), 500.0f);
+  // A firmware restarted on the same store comes up with the persisted value.
+  Firmware again(h.board.hal(), defaultFirmwareConfig());
+  ASSERT_EQ(again.init(), hal::Status::kOk);
+  EXPECT_FLOAT_EQ(again.params().get(Param::kWatchdog_ms), 500.0f);
+}
+
+// Uploads image in chunks; returns the ack of the final chunk.
+apprentice_link_CommandAck upload(Harness& h, const std::vector<uint8_t>& image, uint32_t crc,
+                                  uint32_t kind = 1, size_t chunk = 200) {
+  apprentice_link_CommandAck last{};
+  for (size_t off = 0; off < image.size(); off += chunk) {
+    apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+    e.which_body = apprentice_link_Envelope_model_chunk_tag;
+    auto& c = e.body.model_chunk;
+    c.kind = kind;
+    c.total_size = static_cast<uint32_t>(image.size());
+    c.total_crc32 = crc;
+    c.offset = static_cast<uint32_t>(off);
+    c.data.size = static_cast<pb_size_t>(std::min(chunk, image.size() - off));
+    memcpy(c.data.bytes, image.data() + off, c.data.size);
+    const uint32_t seq = h.send(e);
+    h.tick();
+    if (!h.ackFor(seq)) ADD_FAILURE() << "no ack for chunk at " << off;
+    else last = *h.ackFor(seq);
+    if (last.result != apprentice_link_Result_RESULT_OK) break;
+  }
+  return last;
+}
+
+TEST(Firmware, ModelUploadIsCheckedBeforeItIsStored) {
+  Harness h;
+  h.init();
+  h.hello();
+  std::vector<uint8_t> image(5000);
+  std::mt19937 rng(1);
+  for (auto& b : image) b = static_cast<uint8_t>(rng());
+  const uint32_t crc = crc32(image.data(), image.size());
+  auto a = upload(h, image, crc);
+  EXPECT_EQ(a.result, apprentice_link_Result_RESULT_OK) << a.detail;
+  EXPECT_EQ(h.fw->modelGeneration(), 1u);
+  // Corrupt image: refused, the stored model stays.
+  auto bad = image;
+  bad[1234] ^= 0x40;
+  a = upload(h, bad, crc);
+  EXPECT_EQ(a.result, apprentice_link_Result_RESULT_INVALID);
+  EXPECT_NE(std::string(a.detail).find("CRC"), std::string::npos);
+  EXPECT_EQ(h.fw->modelGeneration(), 1u);
+  // Too large for the store.
+  std::vector<uint8_t> huge(200 * 1024, 1);
+  a = upload(h, huge, crc32(huge.data(), huge.size()));
+  EXPECT_EQ(a.result, apprentice_link_Result_RESULT_INVALID);
+  EXPECT_EQ(h.fw->modelGeneration(), 1u);
+  // Second good upload supersedes.
+  a = upload(h, bad, crc32(bad.data(), bad.size()));
+  EXPECT_EQ(a.result, apprentice_link_Result_RESULT_OK);
+  EXPECT_EQ(h.fw->modelGeneration(), 2u);
+}
+
+TEST(Firmware, SurvivesRandomAndCorruptedFramesAndCountsThem) {
+  Harness h;
+  h.init();
+  h.hello();
+  std::mt19937 rng(42);
+  for (int i = 0; i < 10000; ++i) {
+    std::vector<uint8_t> junk(1 + rng() % 400);
+    for (auto& b : junk) b = static_cast<uint8_t>(rng());
+    junk.push_back(0x00);
+    h.injectRaw(junk);
+    if (i % 8 == 0) h.tick();
+  }
+  h.run(2000);
+  const auto& c = h.fw->linkCounters();
+  const uint32_t dropped = c.bad_crc + c.bad_cobs + c.oversize + c.truncated + c.decode_error + c.unknown_body;
+  EXPECT_GE(dropped, 9000u);
+  // The link still works afterwards.
+  const uint32_t seq = h.simple(apprentice_link_Envelope_status_request_tag);
+  h.run(2);
+  const auto* st = h.last(apprentice_link_Envelope_status_tag);
+  ASSERT_NE(st, nullptr);
+  EXPECT_TRUE(st->body.status.handshaken);
+  EXPECT_EQ(st->body.status.link.bad_crc, c.bad_crc);
+  (void)seq;
+  EXPECT_LT((h.jointPositions() - home()).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+}  // namespace
+}  // namespace apprentice::fw
