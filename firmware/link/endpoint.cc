@@ -24,16 +24,17 @@ bool LinkEndpoint::decodeFrame(apprentice_link_Envelope& out) {
   return true;
 }
 
-bool LinkEndpoint::poll(apprentice_link_Envelope& out) {
-  const bool now_connected = link_.connected();
+void LinkEndpoint::noteConnection(bool now_connected) {
+  // A new peer: forget the old one's partial frame and seq before any of its bytes are used.
   if (now_connected && !was_connected_) {
     ++connections_;
     decoder_.reset();
-    rx_len_ = rx_pos_ = 0;
     last_peer_seq_ = 0;
   }
   was_connected_ = now_connected;
+}
 
+bool LinkEndpoint::poll(apprentice_link_Envelope& out) {
   int reads = 0;
   for (;;) {
     while (rx_pos_ < rx_len_) {
@@ -50,9 +51,12 @@ bool LinkEndpoint::poll(apprentice_link_Envelope& out) {
     }
     if (reads >= kMaxReadsPerPoll) return false;
     ++reads;
+    // rx_ is empty here, so a peer change seen around this read never mixes two peers' bytes.
+    noteConnection(link_.connected());
     rx_pos_ = 0;
     rx_len_ = link_.read(rx_, sizeof(rx_));
     if (rx_len_ > sizeof(rx_)) rx_len_ = 0;  // a misbehaving backend must not overrun rx_
+    noteConnection(link_.connected());
     if (rx_len_ == 0) return false;
   }
 }

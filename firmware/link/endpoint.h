@@ -28,8 +28,9 @@ class LinkEndpoint {
   /// until it returns false. Garbage, bad frames and undecodable or bodiless envelopes are
   /// dropped and counted. Bounded work per call: at most kMaxReadsPerPoll reads of kRxChunk
   /// bytes, so false means "nothing more now" (the link is empty or this call's budget is
-  /// spent; the rest is handled by the next call). When the link reconnects (connected()
-  /// goes false then true) a partial frame and the peer's seq are forgotten.
+  /// spent; the rest is handled by the next call). When the link gets a new peer
+  /// (connected() goes false then true, checked around every read) a partial frame and the
+  /// old peer's seq are forgotten.
   bool poll(apprentice_link_Envelope& out);
 
   /// Sets env.seq to the next number of this endpoint's own counter (1, 2, ...; every call
@@ -48,12 +49,14 @@ class LinkEndpoint {
   void countNotHandshaken() { ++counters_.not_handshaken; }
   /// seq of the last valid Envelope from the peer (0 before the first); sent back as ack.
   uint32_t lastPeerSeq() const { return last_peer_seq_; }
-  /// How many times poll() saw the link go from no peer to a peer (a new host connected);
-  /// the core compares it to notice a new session that must send Hello again.
+  /// How many times poll() saw the link go from no peer to a peer (a new host connected;
+  /// 1 after the first poll on an always-connected UART). The core compares it with the
+  /// value it last saw to notice a new session that must send Hello again.
   uint32_t connections() const { return connections_; }
 
  private:
   bool decodeFrame(apprentice_link_Envelope& out);
+  void noteConnection(bool now_connected);
 
   hal::ByteLink& link_;
   FrameDecoder decoder_;
