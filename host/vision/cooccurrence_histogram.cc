@@ -1,0 +1,138 @@
+#include "host/vision/cooccurrence_histogram.h"
+
+#include <algorithm>
+
+#include "host/common/error.h"
+#include "host/vision/cluster_scheme.h"
+
+namespace apprentice::vision {
+namespace {
+
+// Labels shifted into [0, N] (N = background) and padded by d_max with background, so the
+// pair loop needs neither bounds checks nor branches.
+cv::Mat padLabels(const cv::Mat& labels, int n, int pad) {
+  if (labels.type() != CV_16S) throw Error("cooccurrence: labels must be CV_16S");
+  cv::Mat out(labels.rows + 2 * pad, labels.cols + 2 * pad, CV_16S, cv::Scalar(n));
+  for (int y = 0; y < labels.rows; ++y) {
+    const int16_t* s = labels.ptr<int16_t>(y);
+    int16_t* d = out.ptr<int16_t>(y + pad) + pad;
+    for (int x = 0; x < labels.cols; ++x) {
+      if (s[x] >= n) throw Error("cooccurrence: label " + std::to_string(s[x]) + " >= N = " + std::to_string(n));
+      d[x] = s[x] < 0 ? static_cast<int16_t>(n) : s[x];
+    }
+  }
+  return out;
+}
+
+// Adds the pairs anchored in rect (image coordinates) to acc (bins + 1 entries, last = dump).
+void accumulate(const cv::Mat& padded, int pad, const CooccurrenceLayout& layout, cv::Rect rect,
+                const std::vector<ptrdiff_t>& rel, int32_t* acc) {
+  const int n1 = layout.clusters() + 1;
+  const int32_t* fold = layout.foldTable().data();
+  const int bg = layout.clusters();
+  const size_t no = rel.size();
+  for (int y = rect.y; y < rect.y + rect.height; ++y) {
+    const int16_t* row = padded.ptr<int16_t>(y + pad) + pad;
+    for (int x = rect.x; x < rect.x + rect.width; ++x) {
+      const int a = row[x];
+      if (a == bg) continue;
+      const int32_t* f = fold + a * n1;
+      const int16_t* p = row + x;
+      for (size_t k = 0; k < no; ++k) ++acc[f[p[rel[k]]]];
+    }
+  }
+}
+
+std::vector<ptrdiff_t> relativeOffsets(const cv::Mat& padded, const CooccurrenceLayout& layout) {
+  std::vector<ptrdiff_t> rel;
+  const ptrdiff_t stride = static_cast<ptrdiff_t>(padded.step1());
+  for (const auto& o : layout.offsets()) rel.push_back(o.y * stride + o.x);
+  return rel;
+}
+
+}  // namespace
+
+CooccurrenceLayout::CooccurrenceLayout(int clusters, int d_max_px) : n_(clusters), d_max_(d_max_px) {
+  if (clusters < 1 || clusters > 1000) throw Error("cooccurrence: N = " + std::to_string(clusters) + " must be in [1, 1000]");
+  if (d_max_px < 0 || d_max_px > 64) throw Error("cooccurrence: d_max = " + std::to_string(d_max_px) + " must be in [0, 64]");
+  bins_ = n_ * (n_ + 1) / 2;
+  fold_.assign((n_ + 1) * (n_ + 1), bins_);
+  for (int a = 0; a < n_; ++a)
+    for (int b = 0; b < n_; ++b) {
+      const int lo = std::min(a, b), hi = std::max(a, b);
+      // Row-major upper triangle: rows before lo hold N + (N-1) + ... bins.
+      fold_[a * (n_ + 1) + b] = lo * n_ - lo * (lo - 1) / 2 + (hi - lo);
+    }
+  const int r2 = d_max_ * d_max_;
+  for (int dy = 0; dy <= d_max_; ++dy)
+    for (int dx = -d_max_; dx <= d_max_; ++dx) {
+      if (dx * dx + dy * dy > r2) continue;
+      if (dy == 0 && dx < 0) continue;
+      offsets_.emplace_back(dx, dy);
+    }
+}
+
+std::vector<float> cooccurrenceCounts(const cv::Mat& labels, const CooccurrenceLayout& layout,
+                                      cv::Rect anchors) {
+  const int pad = layout.dMaxPx();
+  cv::Mat padded = padLabels(labels, layout.clusters(), pad);
+  const cv::Rect full(0, 0, labels.cols, labels.rows);
+  anchors = anchors.area() == 0 ? full : (anchors & full);
+  std::vector<int32_t> acc(layout.bins() + 1, 0);
+  accumulate(padded, pad, layout, anchors, relativeOffsets(padded, layout), acc.data());
+  return std::vector<float>(acc.begin(), acc.end() - 1);
+}
+
+double normalizeHistogram(std::vector<float>& h) {
+  double s = 0;
+  for (float v : h) s += v;
+  if (s > 0) {
+    const float inv = static_cast<float>(1.0 / s);
+    for (float& v : h) v *= inv;
+  }
+  return s;
+}
+
+double histogramIntersection(const std::vector<float>& h1, const std::vector<float>& h2) {
+  if (h1.size() != h2.size()) throw Error("histogram intersection: sizes differ");
+  double s = 0;
+  for (size_t i = 0; i < h1.size(); ++i) s += std::min(h1[i], h2[i]);  // eq. 3.1
+  return s;
+}
+
+double chiSquare(const std::vector<float>& h1, const std::vector<float>& h2) {
+  if (h1.size() != h2.size()) throw Error("chi-square: sizes differ");
+  double s = 0;
+  for (size_t i = 0; i < h1.size(); ++i) {
+    const double den = static_cast<double>(h1[i]) + h2[i];
+    if (den > 0) s += (h1[i] - h2[i]) * static_cast<double>(h1[i] - h2[i]) / den;  // eq. 3.2
+  }
+  return s;
+}
+
+CellHistograms computeCellHistograms(const cv::Mat& labels, const CooccurrenceLayout& layout,
+                                     int cell_px) {
+  if (cell_px < 1) throw Error("cell histograms: cell size must be >= 1 px");
+  const int pad = layout.dMaxPx();
+  cv::Mat padded = padLabels(labels, layout.clusters(), pad);
+  const auto rel = relativeOffsets(padded, layout);
+  CellHistograms c;
+  c.cell_px = cell_px;
+  c.rows = (labels.rows + cell_px - 1) / cell_px;
+  c.cols = (labels.cols + cell_px - 1) / cell_px;
+  c.bins = layout.bins();
+  c.counts.assign(static_cast<size_t>(c.rows) * c.cols * c.bins, 0.0f);
+  std::vector<int32_t> acc(c.bins + 1);
+  for (int r = 0; r < c.rows; ++r)
+    for (int q = 0; q < c.cols; ++q) {
+      std::fill(acc.begin(), acc.end(), 0);
+      cv::Rect rect(q * cell_px, r * cell_px, cell_px, cell_px);
+      rect &= cv::Rect(0, 0, labels.cols, labels.rows);
+      accumulate(padded, pad, layout, rect, rel, acc.data());
+      float* out = c.counts.data() + (static_cast<size_t>(r) * c.cols + q) * c.bins;
+      for (int b = 0; b < c.bins; ++b) out[b] = static_cast<float>(acc[b]);
+    }
+  return c;
+}
+
+}  // namespace apprentice::vision

@@ -1,0 +1,69 @@
+// Colour and receptive field cooccurrence histograms (thesis 3.3, 3.4): counts of pairs of
+// quantized pixels closer than d_max, with the two similarity measures of eqs. 3.1 and 3.2.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace apprentice::vision {
+
+/// Where the pair counts go. Pairs are unordered, so the N x N histogram is symmetric and is
+/// stored folded: one bin per label pair a <= b, N (N + 1) / 2 bins. The pair offsets are the
+/// half disk dx^2 + dy^2 <= d_max^2 with (dy > 0) or (dy == 0 and dx >= 0): every unordered
+/// pair once, and the distance-0 pair (p, p) once (with d_max = 0 a plain histogram).
+class CooccurrenceLayout {
+ public:
+  /// Throws Error unless 1 <= clusters <= 1000 and 0 <= d_max_px <= 64.
+  CooccurrenceLayout(int clusters, int d_max_px);
+  int clusters() const { return n_; }
+  int dMaxPx() const { return d_max_; }
+  /// Number of folded bins, N (N + 1) / 2.
+  int bins() const { return bins_; }
+  /// Folded bin of the pair (a, b), labels in [0, N).
+  int bin(int a, int b) const { return fold_[a * (n_ + 1) + b]; }
+  /// Pair offsets (dx, dy) of the half disk.
+  const std::vector<cv::Point>& offsets() const { return offsets_; }
+  /// (N + 1) x (N + 1) table; label N stands for background and maps to bin bins() (a dump).
+  const std::vector<int32_t>& foldTable() const { return fold_; }
+
+ private:
+  int n_, d_max_, bins_;
+  std::vector<cv::Point> offsets_;
+  std::vector<int32_t> fold_;
+};
+
+/// Raw pair counts of a CV_16S label image (kBackgroundLabel = -1 is skipped) for the pairs
+/// whose first pixel (the anchor) lies in `anchors` (default: whole image) and whose second
+/// pixel lies anywhere in the image. bins() values.
+std::vector<float> cooccurrenceCounts(const cv::Mat& labels, const CooccurrenceLayout& layout,
+                                      cv::Rect anchors = cv::Rect());
+
+/// h / sum(h) (the normalization "with the total number of pixel pairs", 3.3.3). Returns the
+/// sum; a zero histogram stays zero.
+double normalizeHistogram(std::vector<float>& h);
+
+/// Histogram intersection, eq. 3.1: sum_n min(h1[n], h2[n]); higher is better, 1 = equal
+/// normalized histograms. Throws Error when the sizes differ.
+double histogramIntersection(const std::vector<float>& h1, const std::vector<float>& h2);
+
+/// Chi-square, eq. 3.2: sum_n (h1[n] - h2[n])^2 / (h1[n] + h2[n]) over bins where the
+/// denominator is non-zero; lower is better, in [0, 2] for normalized histograms.
+double chiSquare(const std::vector<float>& h1, const std::vector<float>& h2);
+
+/// Pair counts of a grid of square cells of cell_px pixels (anchors in the cell, partners
+/// anywhere): the building block of the window search (3.3.4) and of the integral image
+/// (3.4.3.1), computed once per image in one pass over the pixels.
+struct CellHistograms {
+  int rows = 0, cols = 0;   ///< cells; the last row/column may be partial
+  int cell_px = 0;
+  int bins = 0;
+  std::vector<float> counts;  ///< rows * cols * bins, cell-major
+  const float* cell(int r, int c) const { return counts.data() + (static_cast<size_t>(r) * cols + c) * bins; }
+};
+
+/// Throws Error when cell_px < 1 or the labels are not CV_16S.
+CellHistograms computeCellHistograms(const cv::Mat& labels, const CooccurrenceLayout& layout,
+                                     int cell_px);
+
+}  // namespace apprentice::vision

@@ -1,0 +1,194 @@
+#include "host/vision/detector.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "host/common/error.h"
+
+namespace apprentice::vision {
+namespace {
+
+double vote(const std::vector<float>& obj, const float* win, double total, Similarity s) {
+  if (total <= 0) return 0.0;
+  const float inv = static_cast<float>(1.0 / total);
+  const size_t n = obj.size();
+  double acc = 0;
+  if (s == Similarity::kIntersection) {
+    for (size_t i = 0; i < n; ++i) acc += std::min(obj[i], win[i] * inv);  // eq. 3.1
+    return acc;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const double w = win[i] * inv, den = obj[i] + w;
+    if (den > 0) acc += (obj[i] - w) * (obj[i] - w) / den;  // eq. 3.2
+  }
+  return 1.0 - acc / 2.0;
+}
+
+}  // namespace
+
+VoteMatrix computeVoteMatrix(const CellHistograms& cells, const std::vector<float>& obj,
+                             const DetectionParams& p, cv::Size image_size) {
+  if (p.window_px < 1 || p.stride_px < 1) throw Error("detection: window and stride must be >= 1 px");
+  if (cells.cell_px != p.stride_px || p.window_px % p.stride_px != 0)
+    throw Error("detection: the window (" + std::to_string(p.window_px) + " px) must be a multiple of the stride (" +
+                std::to_string(p.stride_px) + " px)");
+  if (static_cast<int>(obj.size()) != cells.bins) throw Error("detection: object histogram has the wrong number of bins");
+  const int k = p.window_px / p.stride_px;
+  VoteMatrix vm;
+  vm.stride_px = p.stride_px;
+  vm.window_px = p.window_px;
+  // Windows that fit the image; an image smaller than one window gets a single window.
+  const int rows = std::max(1, cells.rows - k + 1), cols = std::max(1, cells.cols - k + 1);
+  vm.votes = cv::Mat(rows, cols, CV_32F, cv::Scalar(0));
+  std::vector<float> win(cells.bins);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      std::fill(win.begin(), win.end(), 0.0f);
+      for (int dr = 0; dr < k && r + dr < cells.rows; ++dr)
+        for (int dc = 0; dc < k && c + dc < cells.cols; ++dc) {
+          const float* h = cells.cell(r + dr, c + dc);
+          for (int b = 0; b < cells.bins; ++b) win[b] += h[b];
+        }
+      double total = 0;
+      for (float v : win) total += v;
+      vm.votes.at<float>(r, c) = static_cast<float>(vote(obj, win.data(), total, p.similarity));
+    }
+  (void)image_size;
+  return vm;
+}
+
+std::vector<cv::Point> localMaxima(const cv::Mat& votes, int max_count) {
+  std::vector<std::pair<float, cv::Point>> found;
+  for (int r = 0; r < votes.rows; ++r)
+    for (int c = 0; c < votes.cols; ++c) {
+      const float v = votes.at<float>(r, c);
+      bool is_max = true;
+      for (int dr = -1; dr <= 1 && is_max; ++dr)
+        for (int dc = -1; dc <= 1; ++dc) {
+          if (!dr && !dc) continue;
+          const int rr = r + dr, cc = c + dc;
+          if (rr < 0 || cc < 0 || rr >= votes.rows || cc >= votes.cols) continue;
+          const float w = votes.at<float>(rr, cc);
+          // Plateaus: the first cell in scan order wins.
+          if (w > v || (w == v && (rr < r || (rr == r && cc < c)))) { is_max = false; break; }
+        }
+      if (is_max) found.push_back({v, {c, r}});
+    }
+  std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<cv::Point> out;
+  for (size_t i = 0; i < found.size() && static_cast<int>(i) < max_count; ++i) out.push_back(found[i].second);
+  return out;
+}
+
+cv::Rect growSegment(const VoteMatrix& vm, cv::Point peak, double phi, cv::Size image_size) {
+  const cv::Mat& v = vm.votes;
+  const double top = v.at<float>(peak);
+  int r0 = peak.y, r1 = peak.y, c0 = peak.x, c1 = peak.x;  // inclusive cell range
+  if (top > 0) {
+    for (;;) {
+      // Candidate expansions: the mean of the new border cells over the peak vote.
+      double best = -1;
+      int which = -1;
+      auto consider = [&](int side, double mean) { if (mean / top >= phi && mean > best) { best = mean; which = side; } };
+      auto rowMean = [&](int r) { double s = 0; for (int c = c0; c <= c1; ++c) s += v.at<float>(r, c); return s / (c1 - c0 + 1); };
+      auto colMean = [&](int c) { double s = 0; for (int r = r0; r <= r1; ++r) s += v.at<float>(r, c); return s / (r1 - r0 + 1); };
+      if (r0 > 0) consider(0, rowMean(r0 - 1));
+      if (r1 + 1 < v.rows) consider(1, rowMean(r1 + 1));
+      if (c0 > 0) consider(2, colMean(c0 - 1));
+      if (c1 + 1 < v.cols) consider(3, colMean(c1 + 1));
+      if (which < 0) break;
+      if (which == 0) --r0; else if (which == 1) ++r1; else if (which == 2) --c0; else ++c1;
+    }
+  }
+  cv::Rect a = vm.window(r0, c0), b = vm.window(r1, c1);
+  return (a | b) & cv::Rect(cv::Point(), image_size);
+}
+
+std::vector<Hypothesis> rankedHypotheses(const VoteMatrix& vm, const DetectionParams& p, cv::Size image_size) {
+  std::vector<Hypothesis> out;
+  for (const auto& pk : localMaxima(vm.votes, std::max(1, p.max_hypotheses))) {
+    Hypothesis h;
+    h.window = vm.window(pk.y, pk.x) & cv::Rect(cv::Point(), image_size);
+    h.score = vm.votes.at<float>(pk);
+    h.segment = growSegment(vm, pk, p.phi, image_size);
+    out.push_back(h);
+  }
+  return out;
+}
+
+Detection detectObject(const cv::Mat& image, const LearnedObject& object, const DetectionParams& p) {
+  Detection d;
+  d.labels = object.quantize(image);
+  CellHistograms cells = computeCellHistograms(d.labels, object.layout(), p.stride_px);
+  d.vote_matrix = computeVoteMatrix(cells, object.histogram, p, image.size());
+  d.hypotheses = rankedHypotheses(d.vote_matrix, p, image.size());
+  return d;
+}
+
+HistogramIntegralImage::HistogramIntegralImage(const CellHistograms& c)
+    : rows_(c.rows), cols_(c.cols), bins_(c.bins), cell_px_(c.cell_px) {
+  data_.assign(static_cast<size_t>(rows_ + 1) * (cols_ + 1) * bins_, 0.0f);
+  // Dynamic programming: I(r+1, c+1) = cell(r, c) + I(r, c+1) + I(r+1, c) - I(r, c).
+  for (int r = 0; r < rows_; ++r)
+    for (int q = 0; q < cols_; ++q) {
+      float* o = data_.data() + (static_cast<size_t>(r + 1) * (cols_ + 1) + q + 1) * bins_;
+      const float* up = at(r, q + 1);
+      const float* left = at(r + 1, q);
+      const float* diag = at(r, q);
+      const float* cell = c.cell(r, q);
+      for (int b = 0; b < bins_; ++b) o[b] = cell[b] + up[b] + left[b] - diag[b];
+    }
+}
+
+void HistogramIntegralImage::block(int r0, int c0, int r1, int c1, float* out) const {
+  const float* A = at(r0, c0);
+  const float* B = at(r0, c1);
+  const float* C = at(r1, c0);
+  const float* D = at(r1, c1);
+  for (int b = 0; b < bins_; ++b) out[b] = std::max(0.0f, A[b] + D[b] - B[b] - C[b]);  // Fig. 3.4
+}
+
+Hypothesis integralImageSearch(const cv::Mat& labels, const LearnedObject& object, const IntegralSearchParams& p) {
+  if (p.cell_px < 1 || p.min_side_px < 1) throw Error("integral search: cell_px and min_side_px must be >= 1");
+  const auto layout = object.layout();
+  CellHistograms cells = computeCellHistograms(labels, layout, p.cell_px);
+  HistogramIntegralImage ii(cells);
+  const double aspect = static_cast<double>(object.box.width) / std::max(1, object.box.height);
+  const int split = p.nine_subwindows ? 3 : 1;
+  const int max_side = p.max_side_px > 0 ? p.max_side_px : labels.rows;
+  std::vector<float> h(ii.bins());
+  Hypothesis best;
+  best.score = -1;
+  for (int hc = split; hc <= ii.rows(); hc += split) {
+    if (hc * p.cell_px < p.min_side_px) continue;
+    if (hc * p.cell_px > max_side) break;
+    int wc = static_cast<int>(std::lround(hc * aspect / split)) * split;
+    wc = std::max(wc, split);
+    if (wc > ii.cols()) continue;
+    for (int r = 0; r + hc <= ii.rows(); ++r)
+      for (int c = 0; c + wc <= ii.cols(); ++c) {
+        double score = 0;
+        for (int sr = 0; sr < split; ++sr)
+          for (int sc = 0; sc < split; ++sc) {
+            const int r0 = r + hc * sr / split, r1 = r + hc * (sr + 1) / split;
+            const int c0 = c + wc * sc / split, c1 = c + wc * (sc + 1) / split;
+            ii.block(r0, c0, r1, c1, h.data());
+            double total = 0;
+            for (float v : h) total += v;
+            const auto& ref = split == 3 ? object.sub_histograms[sr * 3 + sc] : object.histogram;
+            score += vote(ref, h.data(), total, Similarity::kIntersection);
+          }
+        score /= split * split;
+        if (score > best.score + 1e-6) {  // ties: the smallest, first rectangle
+          best.score = score;
+          best.window = cv::Rect(c * p.cell_px, r * p.cell_px, wc * p.cell_px, hc * p.cell_px) &
+                        cv::Rect(0, 0, labels.cols, labels.rows);
+          best.segment = best.window;
+        }
+      }
+  }
+  if (best.score < 0) throw Error("integral search: image too small for the smallest rectangle");
+  return best;
+}
+
+}  // namespace apprentice::vision

@@ -1,0 +1,3 @@
+apprentice_test(vision_histogram_tests
+  SOURCES descriptors_test.cc cluster_scheme_test.cc cooccurrence_histogram_test.cc detector_test.cc
+  LIBS apprentice_vision)
