@@ -1,0 +1,109 @@
+#include "host/task/bench.h"
+
+#include <random>
+
+#include "host/common/error.h"
+#include "host/task/planner.h"
+
+namespace apprentice::task {
+
+namespace {
+constexpr double kPitchX_m = 0.06, kRowY_m = 0.05, kCube_m = 0.04;
+
+std::vector<int> permutation(int n, uint32_t seed) {
+  std::mt19937 rng(seed);  // mt19937's output sequence is fixed by the standard
+  std::vector<int> p(n);
+  for (int i = 0; i < n; ++i) p[i] = i;
+  for (int i = n - 1; i > 0; --i) std::swap(p[i], p[rng() % static_cast<uint32_t>(i + 1)]);
+  return p;
+}
+
+Pose2 slot(int k) { return Pose2{(k / 2) * kPitchX_m, (k % 2 == 0) ? -kRowY_m : kRowY_m, 0}; }
+
+Grasp cubeGrasp(const std::string& name, double yaw_rad) {
+  Grasp g;
+  g.name = name;
+  g.yaw_rad = yaw_rad;
+  const Eigen::Vector2d axis(std::cos(yaw_rad), std::sin(yaw_rad));  // closing direction
+  for (double side : {-1.0, 1.0}) {
+    const Eigen::Vector2d f = side * 0.032 * axis;
+    g.spheres.push_back({Eigen::Vector3d(f.x(), f.y(), 0.025), 0.012});  // fingers
+  }
+  g.spheres.push_back({Eigen::Vector3d(0, 0, 0.11), 0.04});  // hand, above the cube
+  return g;
+}
+}  // namespace
+
+Scene narrowWorkspaceScene(int objects, uint32_t seed) {
+  if (objects < 1 || objects > 40) throw Error("bench: objects must be in [1, 40]");
+  Scene s;
+  s.name = "narrow" + std::to_string(objects);
+  ObjectType cube;
+  cube.name = "cube";
+  cube.size_m = Eigen::Vector2d(kCube_m, kCube_m);
+  cube.height_m = 0.05;
+  cube.grasps = {cubeGrasp("cube_x", 0), cubeGrasp("cube_y", M_PI / 2)};
+  s.types.push_back(cube);
+  const std::vector<int> perm = permutation(objects, seed);
+  for (int i = 0; i < objects; ++i) {
+    SceneObject o;
+    o.name = "c" + std::to_string(i);
+    o.type = 0;
+    o.pose = slot(i);
+    o.target = slot(perm[i]);
+    s.objects.push_back(o);
+  }
+  const int columns = (objects + 1) / 2;
+  s.workspace.x_min_m = -0.03;
+  s.workspace.x_max_m = (columns - 1) * kPitchX_m + 0.03 + 0.08;
+  s.workspace.y_min_m = -0.09;
+  s.workspace.y_max_m = 0.09;
+  s.workspace.base_m = Eigen::Vector2d(s.workspace.x_max_m / 2, -0.6);
+  s.workspace.reach_min_m = 0.2;
+  s.workspace.reach_max_m = 3.0;
+  s.workspace.wrist_yaw_limit_rad = M_PI;
+  s.free_space.grid_m = 0.02;
+  s.free_space.max_locations = 2;
+  return s;
+}
+
+int narrowWorkspaceOptimalLength(int objects, uint32_t seed) {
+  const std::vector<int> perm = permutation(objects, seed);
+  std::vector<bool> seen(objects, false);
+  int length = 0;
+  for (int i = 0; i < objects; ++i) {
+    if (seen[i]) continue;
+    int len = 0;
+    for (int j = i; !seen[j]; j = perm[j]) {
+      seen[j] = true;
+      ++len;
+    }
+    if (len > 1) length += 2 * len + 2;
+  }
+  return length;
+}
+
+PlannerBenchRow benchPlanner(int objects, uint32_t seed, int64_t baseline_max_states) {
+  PlannerBenchRow row;
+  row.objects = objects;
+  const PlanningProblem problem(narrowWorkspaceScene(objects, seed), {});
+  row.optimal_length = narrowWorkspaceOptimalLength(objects, seed);
+  const PlanResult r = plan(problem, SearchOptions{});
+  if (!r.found) throw Error("bench: no plan for " + std::to_string(objects) + " objects: " + r.reason);
+  row.time_ms = r.search_time_ms;
+  row.plan_length = static_cast<int>(r.steps.size());
+  row.expanded_states = r.expanded_states;
+  row.method = searchMethodName(r.method);
+  SearchOptions bfs;
+  bfs.method = SearchMethod::kBreadthFirst;
+  bfs.max_states = baseline_max_states;
+  const PlanResult b = plan(problem, bfs);
+  row.baseline_expanded_states = b.expanded_states;
+  if (b.found) {
+    row.baseline_time_ms = b.search_time_ms;
+    row.baseline_plan_length = static_cast<int>(b.steps.size());
+  }
+  return row;
+}
+
+}  // namespace apprentice::task

@@ -1,0 +1,179 @@
+#include "host/task/task_model.h"
+
+#include <cmath>
+#include <set>
+
+#include "host/common/error.h"
+#include "host/common/json_out.h"
+
+namespace apprentice::task {
+
+using google::protobuf::Struct;
+using google::protobuf::Value;
+
+const GeneratedState& TaskModel::state(const std::string& id, const std::string& what) const {
+  for (const GeneratedState& s : states)
+    if (s.id == id) return s;
+  throw Error(what + ": unknown state '" + id + "'");
+}
+
+TaskModel learnTask(const std::vector<DemonstrationRecord>& demos,
+                    const StateGenerationOptions& options) {
+  TaskModel t;
+  StateGeneration sg = generateStates(demos, options);
+  std::vector<std::vector<LabelledStep>> labelled;
+  for (size_t d = 0; d < sg.sequences.size(); ++d) {
+    labelled.emplace_back();
+    for (size_t k = 0; k < sg.sequences[d].size(); ++k)
+      labelled.back().push_back({sg.sequences[d][k], demos[d].moves[k].object});
+  }
+  Generalization g = generalizeTask(labelled, /*pick_and_place=*/true);
+  t.states = std::move(sg.states);
+  t.sequences = std::move(sg.sequences);
+  t.constraints = std::move(g.constraints);
+  t.goal = std::move(g.goal);
+  t.contradictions = std::move(g.contradictions);
+  return t;
+}
+
+Struct taskToJson(const TaskModel& t) {
+  Struct doc;
+  std::vector<json::Value> states, seqs, cons, goal;
+  for (const GeneratedState& s : t.states) {
+    json::Object o;
+    json::set(o, "id", json::string(s.id));
+    json::set(o, "object", json::string(s.object));
+    json::set(o, "position_relative_to",
+              s.position_relative_to ? json::string(*s.position_relative_to) : json::null());
+    json::set(o, "orientation_relative_to",
+              s.orientation_relative_to ? json::string(*s.orientation_relative_to) : json::null());
+    json::set(o, "x", json::number(s.x_m));
+    json::set(o, "y", json::number(s.y_m));
+    json::set(o, "theta_deg", json::number(s.theta_deg));
+    json::set(o, "samples", json::number(s.samples));
+    states.push_back(json::object(o));
+  }
+  for (const auto& q : t.sequences) {
+    std::vector<json::Value> ids;
+    for (const auto& id : q) ids.push_back(json::string(id));
+    seqs.push_back(json::array(ids));
+  }
+  for (const auto& c : t.constraints)
+    cons.push_back(json::array({json::string(c.first), json::string(c.second)}));
+  for (const auto& id : t.goal) goal.push_back(json::string(id));
+  json::set(doc, "states", json::array(states));
+  json::set(doc, "sequences", json::array(seqs));
+  json::set(doc, "constraints", json::array(cons));
+  json::set(doc, "goal", json::array(goal));
+  return doc;
+}
+
+namespace {
+
+const Value& field(const Struct& s, const std::string& key, const std::string& where) {
+  auto it = s.fields().find(key);
+  if (it == s.fields().end()) throw Error(where + ": missing \"" + key + "\"");
+  return it->second;
+}
+const google::protobuf::ListValue& listField(const Struct& s, const std::string& key,
+                                             const std::string& where) {
+  const Value& v = field(s, key, where);
+  if (!v.has_list_value()) throw Error(where + ": \"" + key + "\" must be an array");
+  return v.list_value();
+}
+std::string stringOf(const Value& v, const std::string& where) {
+  if (v.kind_case() != Value::kStringValue || v.string_value().empty())
+    throw Error(where + " must be a non-empty string");
+  return v.string_value();
+}
+double numberOf(const Value& v, const std::string& where) {
+  if (v.kind_case() != Value::kNumberValue) throw Error(where + " must be a number");
+  if (!std::isfinite(v.number_value())) throw Error(where + " is not a finite number");
+  return v.number_value();
+}
+std::optional<std::string> refOf(const Struct& s, const std::string& key, const std::string& where) {
+  auto it = s.fields().find(key);
+  if (it == s.fields().end() || it->second.kind_case() == Value::kNullValue) return std::nullopt;
+  return stringOf(it->second, where + "." + key);
+}
+
+}  // namespace
+
+TaskModel taskFromJson(const Struct& doc, const std::string& where) {
+  TaskModel t;
+  const auto& states = listField(doc, "states", where);
+  if (states.values_size() == 0) throw Error(where + ": \"states\" is empty");
+  std::set<std::string> ids;
+  for (int i = 0; i < states.values_size(); ++i) {
+    const std::string f = where + ": states[" + std::to_string(i) + "]";
+    if (!states.values(i).has_struct_value()) throw Error(f + " must be an object");
+    const Struct& s = states.values(i).struct_value();
+    GeneratedState st;
+    st.id = stringOf(field(s, "id", f), f + ".id");
+    if (!ids.insert(st.id).second) throw Error(f + ": duplicate state id '" + st.id + "'");
+    st.object = stringOf(field(s, "object", f), f + ".object");
+    st.position_relative_to = refOf(s, "position_relative_to", f);
+    st.orientation_relative_to = refOf(s, "orientation_relative_to", f);
+    for (const auto& r : {st.position_relative_to, st.orientation_relative_to})
+      if (r && *r == st.object) throw Error(f + ": state is relative to its own object '" + *r + "'");
+    st.x_m = numberOf(field(s, "x", f), f + ".x");
+    st.y_m = numberOf(field(s, "y", f), f + ".y");
+    st.theta_deg = numberOf(field(s, "theta_deg", f), f + ".theta_deg");
+    t.states.push_back(std::move(st));
+  }
+  auto knownId = [&](const Value& v, const std::string& f) {
+    const std::string id = stringOf(v, f);
+    if (!ids.count(id)) throw Error(f + ": unknown state '" + id + "'");
+    return id;
+  };
+  if (doc.fields().count("sequences")) {
+    const auto& seqs = listField(doc, "sequences", where);
+    for (int q = 0; q < seqs.values_size(); ++q) {
+      const std::string f = where + ": sequences[" + std::to_string(q) + "]";
+      if (!seqs.values(q).has_list_value()) throw Error(f + " must be an array of state ids");
+      t.sequences.emplace_back();
+      for (int k = 0; k < seqs.values(q).list_value().values_size(); ++k)
+        t.sequences.back().push_back(knownId(seqs.values(q).list_value().values(k),
+                                             f + "[" + std::to_string(k) + "]"));
+    }
+  }
+  const auto& cons = listField(doc, "constraints", where);
+  for (int c = 0; c < cons.values_size(); ++c) {
+    const std::string f = where + ": constraints[" + std::to_string(c) + "]";
+    if (!cons.values(c).has_list_value() || cons.values(c).list_value().values_size() != 2)
+      throw Error(f + " must be [before_id, after_id]");
+    const auto& pair = cons.values(c).list_value();
+    t.constraints.push_back({knownId(pair.values(0), f + "[0]"), knownId(pair.values(1), f + "[1]")});
+    if (t.constraints.back().first == t.constraints.back().second)
+      throw Error(f + ": a state cannot come before itself");
+  }
+  const auto& goal = listField(doc, "goal", where);
+  if (goal.values_size() == 0) throw Error(where + ": \"goal\" is empty");
+  for (int g = 0; g < goal.values_size(); ++g)
+    t.goal.push_back(knownId(goal.values(g), where + ": goal[" + std::to_string(g) + "]"));
+  return t;
+}
+
+std::vector<std::vector<LabelledStep>> labelledSequencesFromJson(const Struct& doc,
+                                                                 const std::string& where) {
+  const auto& seqs = listField(doc, "sequences", where);
+  if (seqs.values_size() == 0) throw Error(where + ": \"sequences\" is empty");
+  std::vector<std::vector<LabelledStep>> out;
+  for (int q = 0; q < seqs.values_size(); ++q) {
+    const std::string f = where + ": sequences[" + std::to_string(q) + "]";
+    if (!seqs.values(q).has_list_value()) throw Error(f + " must be an array of steps");
+    const auto& steps = seqs.values(q).list_value();
+    if (steps.values_size() == 0) throw Error(f + " is empty");
+    out.emplace_back();
+    for (int k = 0; k < steps.values_size(); ++k) {
+      const std::string sf = f + "[" + std::to_string(k) + "]";
+      if (!steps.values(k).has_struct_value()) throw Error(sf + " must be {\"state\", \"object\"}");
+      const Struct& s = steps.values(k).struct_value();
+      out.back().push_back({stringOf(field(s, "state", sf), sf + ".state"),
+                            stringOf(field(s, "object", sf), sf + ".object")});
+    }
+  }
+  return out;
+}
+
+}  // namespace apprentice::task
