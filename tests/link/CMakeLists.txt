@@ -3,3 +3,6 @@
 apprentice_test(link_fw_tests
   SOURCES cobs_test.cc crc32_test.cc frame_test.cc endpoint_test.cc
   LIBS apprentice_fw_link apprentice_hal_fake)
+apprentice_test(link_host_tests
+  SOURCES url_test.cc transport_test.cc link_client_test.cc sim_endpoint_test.cc
+  LIBS apprentice_link_host apprentice_sim_link apprentice_fw_link)
