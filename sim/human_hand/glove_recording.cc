@@ -1,0 +1,55 @@
+#include "sim/human_hand/glove_recording.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace apprentice::sim {
+
+grasp::GloveRecording toRecording(const GraspTrial& trial, const std::string& user) {
+  grasp::GloveRecording rec;
+  rec.set_grasp(trial.grasp);
+  rec.set_user(user);
+  rec.set_rate_hz(hal::kGloveRateHz);
+  rec.set_object(trial.object);
+  rec.set_object_size_m(trial.object_size_m);
+  for (const auto& r : trial.frames) {
+    grasp::GloveFrame* f = rec.add_frames();
+    f->set_time_us(r.time_us);
+    for (int s = 0; s < hal::kGloveSensors; ++s) {
+      grasp::SensorPose* p = f->add_sensors();
+      p->set_x_m(r.sensor[s].position_m[0]);
+      p->set_y_m(r.sensor[s].position_m[1]);
+      p->set_z_m(r.sensor[s].position_m[2]);
+      p->set_qw(r.sensor[s].quaternion[0]);
+      p->set_qx(r.sensor[s].quaternion[1]);
+      p->set_qy(r.sensor[s].quaternion[2]);
+      p->set_qz(r.sensor[s].quaternion[3]);
+    }
+  }
+  return rec;
+}
+
+uint64_t trialSeed(int grasp_index, int n) {
+  return 0x51ED270B27A5Full * static_cast<uint64_t>(grasp_index + 1) +
+         0x2545F4914F6CDD1Dull * static_cast<uint64_t>(n + 1);
+}
+
+std::vector<grasp::GloveRecording> synthesizeRecordings(uint64_t user_seed,
+                                                        const std::vector<std::string>& grasps,
+                                                        int first, int count,
+                                                        const GloveNoise& noise) {
+  if (first < 0 || count < 0) throw std::invalid_argument("negative trial range");
+  const HumanGraspEmulator person(HumanUser::fromSeed(user_seed), noise);
+  const auto& names = emulatedGraspNames();
+  std::vector<grasp::GloveRecording> out;
+  for (const auto& g : grasps) {
+    const auto it = std::find(names.begin(), names.end(), g);
+    if (it == names.end()) throw std::invalid_argument("unknown grasp type '" + g + "'");
+    const int gi = static_cast<int>(it - names.begin());
+    for (int n = first; n < first + count; ++n)
+      out.push_back(toRecording(person.perform(g, trialSeed(gi, n)), person.user().name()));
+  }
+  return out;
+}
+
+}  // namespace apprentice::sim
