@@ -73,6 +73,12 @@ TEST(LinkCobs, WikipediaExamplesDecode) {
   for (const auto& v : wikipediaVectors()) EXPECT_EQ(decode(v.encoded), v.raw) << "example " << ++i;
 }
 
+TEST(LinkCobs, AcceptsTheTrailingCodeVariantOfOtherEncoders) {
+  // Some encoders end input that finishes with a full block with an extra 0x01.
+  Bytes variant = cat(cat({0xFF}, range(0x01, 0xFE)), {0x01});
+  EXPECT_EQ(decode(variant), range(0x01, 0xFE));
+}
+
 TEST(LinkCobs, EmptyInputEncodesToOneCodeByte) {
   uint8_t out[4];
   ASSERT_EQ(cobsEncode(nullptr, 0, out, sizeof(out)), 1u);
