@@ -1,0 +1,8 @@
+apprentice_test(sim_world_test SOURCES sim_world_test.cc LIBS apprentice_sim_robot)
+apprentice_test(sim_grasp_test SOURCES sim_grasp_test.cc LIBS apprentice_sim_robot)
+apprentice_test(sim_hal_test SOURCES sim_hal_test.cc LIBS apprentice_sim_robot)
+if(APPRENTICE_BUILD_BENCHMARKS)
+  add_executable(sim_benchmark sim_benchmark.cc)
+  target_link_libraries(sim_benchmark PRIVATE apprentice_sim_robot benchmark::benchmark)
+  apprentice_warnings(sim_benchmark)
+endif()

@@ -1,0 +1,254 @@
+// SimWorld built up piece by piece: the arm alone (kinematics, gravity, free motion), the
+// gripper, the table and objects, scene validation.
+#include "sim/robot/sim_world.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "host/common/error.h"
+
+namespace apprentice::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Independent standard-DH forward kinematics (row-major 4x4), for checking Simbody's model.
+void dhForward(const double q[6], double T[4][4]) {
+  double A[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+  for (int i = 0; i < 6; ++i) {
+    const double ct = std::cos(q[i]), st = std::sin(q[i]);
+    const double ca = std::cos(ur5::kDhAlpha_rad[i]), sa = std::sin(ur5::kDhAlpha_rad[i]);
+    const double a = ur5::kDhA_m[i], d = ur5::kDhD_m[i];
+    const double Ti[4][4] = {{ct, -st * ca, st * sa, a * ct},
+                             {st, ct * ca, -ct * sa, a * st},
+                             {0, sa, ca, d},
+                             {0, 0, 0, 1}};
+    double R[4][4];
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) {
+        R[r][c] = 0;
+        for (int k = 0; k < 4; ++k) R[r][c] += A[r][k] * Ti[k][c];
+      }
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) A[r][c] = R[r][c];
+  }
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) T[r][c] = A[r][c];
+}
+
+SceneObject box(const std::string& name, double x, double y, double sx, double sy, double sz,
+                double mass) {
+  SceneObject o;
+  o.set_name(name);
+  o.set_shape(SceneObject::SHAPE_BOX);
+  o.mutable_size_m()->set_x(sx);
+  o.mutable_size_m()->set_y(sy);
+  o.mutable_size_m()->set_z(sz);
+  o.set_mass_kg(mass);
+  o.mutable_pose()->mutable_position_m()->set_x(x);
+  o.mutable_pose()->mutable_position_m()->set_y(y);
+  o.mutable_pose()->mutable_position_m()->set_z(sz / 2);
+  o.mutable_pose()->set_qw(1);
+  return o;
+}
+
+TEST(SimWorldArm, HomeToolPoseMatchesTheIssue) {
+  SimWorld w;
+  const RigidPose p = w.toolPose();
+  EXPECT_NEAR(p.position_m[0], -0.487, 1e-3);
+  EXPECT_NEAR(p.position_m[1], -0.109, 1e-3);
+  EXPECT_NEAR(p.position_m[2], 0.282, 1e-3);
+  // Tool z (third column) straight down.
+  EXPECT_NEAR(p.rotation[2][2], -1.0, 1e-5);
+}
+
+TEST(SimWorldArm, ToolPoseAgreesWithDenavitHartenberg) {
+  SimWorld w;
+  const double qs[3][6] = {{0.3, -1.0, 1.2, -0.4, 0.9, 2.0},
+                           {-2.0, -0.5, -2.5, 1.5, -1.0, -3.0},
+                           {1.0, -2.0, 0.5, 0.0, 0.2, 0.7}};
+  for (const auto& q : qs) {
+    double T[4][4];
+    dhForward(q, T);
+    const RigidPose p = w.toolPoseAt(q);
+    for (int r = 0; r < 3; ++r) {
+      // TCP = flange + 0.15 m along flange z.
+      EXPECT_NEAR(p.position_m[r], T[r][3] + ur5::kTcpOffsetZ_m * T[r][2], 1e-9);
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(p.rotation[r][c], T[r][c], 1e-9);
+    }
+  }
+}
+
+TEST(SimWorldArm, GravityTorquesHoldTheArmStill) {
+  SimWorld w;
+  double q0[6], tau[6];
+  w.jointPositions(q0);
+  for (int k = 0; k < 500; ++k) {
+    double q[6];
+    w.jointPositions(q);
+    w.gravityTorques(q, tau);
+    w.setJointTorques(tau);
+    w.step();
+  }
+  EXPECT_EQ(w.time_us(), 500000u);
+  double q[6];
+  w.jointPositions(q);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(q[i], q0[i], 1e-3) << "joint " << i;
+  // The shoulder carries the arm stretched out horizontally: tens of N m, not zero.
+  w.gravityTorques(q0, tau);
+  EXPECT_GT(std::abs(tau[1]), 10.0);
+}
+
+TEST(SimWorldArm, ArmFallsUnderGravityWithoutTorque) {
+  SimWorld w;
+  double q0[6];
+  w.jointPositions(q0);
+  for (int k = 0; k < 300; ++k) w.step();
+  EXPECT_EQ(w.time_us(), 300000u);
+  EXPECT_EQ(w.integratorSteps(), 300u * 4u);  // 1 ms period, 0.25 ms fixed step
+  double q[6];
+  w.jointPositions(q);
+  EXPECT_GT(std::abs(q[1] - q0[1]), 0.05);  // the shoulder drops
+  for (int i = 0; i < 6; ++i) EXPECT_TRUE(std::isfinite(q[i]));
+}
+
+TEST(SimWorldArm, TorquesAreSaturatedAtTheLimits) {
+  SimWorld w;
+  // 1000 N m on the wrist would spin it far faster than 28 N m can within 10 ms.
+  double tau[6] = {0, 0, 0, 0, 0, 1000};
+  double q[6];
+  w.jointPositions(q);
+  double g[6];
+  w.gravityTorques(q, g);
+  for (int i = 0; i < 5; ++i) tau[i] = g[i];
+  SimWorld ref;
+  double tau_ref[6];
+  for (int i = 0; i < 6; ++i) tau_ref[i] = tau[i];
+  tau_ref[5] = ur5::kTorqueMax_nm[5];
+  w.setJointTorques(tau);
+  ref.setJointTorques(tau_ref);
+  for (int k = 0; k < 10; ++k) {
+    w.step();
+    ref.step();
+  }
+  double u[6], u_ref[6];
+  w.jointVelocities(u);
+  ref.jointVelocities(u_ref);
+  EXPECT_GT(u[5], 0.5);
+  EXPECT_NEAR(u[5], u_ref[5], 1e-9);
+}
+
+TEST(SimWorldGripper, OpensAndClosesWithinItsRange) {
+  SimWorld w;
+  EXPECT_NEAR(w.gripperWidth_m(), ur5::kWidthMax_m, 1e-6);
+  w.setGripperForce(-30);
+  for (int k = 0; k < 400; ++k) {
+    double q[6], g[6];
+    w.jointPositions(q);
+    w.gravityTorques(q, g);
+    w.setJointTorques(g);
+    w.step();
+  }
+  EXPECT_NEAR(w.gripperWidth_m(), 0.0, 1e-3);  // closed on nothing: on the end stop
+  EXPECT_NEAR(w.gripperSqueezeForce_n(), 0.0, 1e-9);
+  w.setGripperForce(500);  // saturates at +100 N
+  for (int k = 0; k < 400; ++k) w.step();
+  EXPECT_NEAR(w.gripperWidth_m(), ur5::kWidthMax_m, 2e-3);
+}
+
+TEST(SimWorldObjects, BoxesAndCylinderRestOnTheTable) {
+  SimWorld w;
+  Scene s = defaultScene();
+  *s.add_objects() = box("a", -0.5, -0.2, 0.05, 0.05, 0.08, 0.2);
+  *s.add_objects() = box("b", -0.4, 0.1, 0.06, 0.04, 0.04, 0.1);
+  SceneObject c = box("c", -0.6, 0.05, 0.05, 0, 0.1, 0.3);
+  c.set_shape(SceneObject::SHAPE_CYLINDER);
+  *s.add_objects() = c;
+  w.loadScene(s);
+  for (int k = 0; k < 1000; ++k) {
+    double q[6], g[6];
+    w.jointPositions(q);
+    w.gravityTorques(q, g);
+    w.setJointTorques(g);
+    w.step();
+  }
+  EXPECT_EQ(w.time_us(), 1000000u);
+  const auto poses = w.objectPoses();
+  ASSERT_EQ(poses.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    const auto& p = poses[i].pose();
+    const auto& o = s.objects(i);
+    EXPECT_EQ(poses[i].name(), o.name());
+    EXPECT_NEAR(p.position_m().x(), o.pose().position_m().x(), 1e-4) << o.name();
+    EXPECT_NEAR(p.position_m().y(), o.pose().position_m().y(), 1e-4) << o.name();
+    EXPECT_NEAR(p.position_m().z(), o.size_m().z() / 2, 3e-4) << o.name();
+    EXPECT_NEAR(std::abs(p.qw()), 1.0, 1e-5) << o.name();
+  }
+}
+
+TEST(SimWorldObjects, DroppedBoxLandsAndStacks) {
+  SimWorld w;
+  Scene s = defaultScene();
+  *s.add_objects() = box("base", -0.5, 0.0, 0.1, 0.1, 0.05, 0.5);
+  SceneObject top = box("top", -0.5, 0.0, 0.04, 0.04, 0.04, 0.1);
+  top.mutable_pose()->mutable_position_m()->set_z(0.05 + 0.02 + 0.03);  // 3 cm above
+  *s.add_objects() = top;
+  w.loadScene(s);
+  for (int k = 0; k < 1000; ++k) w.step();
+  const RigidPose p = w.objectPose("top");
+  EXPECT_NEAR(p.position_m[2], 0.07, 5e-4);
+  EXPECT_NEAR(p.position_m[0], -0.5, 2e-3);
+}
+
+TEST(SimWorldScene, RejectsBadScenes) {
+  SimWorld w;
+  auto expectError = [&](const Scene& s, const std::string& fragment) {
+    try {
+      w.loadScene(s);
+      FAIL() << "accepted a scene that should fail with " << fragment;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  Scene base = defaultScene();
+  *base.add_objects() = box("a", -0.5, 0, 0.05, 0.05, 0.05, 0.1);
+  w.loadScene(base);
+  Scene s = base;
+  *s.add_objects() = box("a", -0.3, 0, 0.05, 0.05, 0.05, 0.1);
+  expectError(s, "not unique");
+  s = base;
+  s.mutable_objects(0)->mutable_size_m()->set_y(0);
+  expectError(s, "positive");
+  s = base;
+  s.mutable_objects(0)->set_mass_kg(-1);
+  expectError(s, "mass_kg");
+  s = base;
+  s.mutable_objects(0)->mutable_pose()->set_qx(0.5);
+  expectError(s, "unit quaternion");
+  s = base;
+  s.mutable_objects(0)->mutable_pose()->mutable_position_m()->set_z(0.01);
+  expectError(s, "inside the table");
+  s = base;
+  *s.add_objects() = box("b", -0.47, 0.01, 0.05, 0.05, 0.05, 0.1);
+  expectError(s, "interpenetrate");
+  s = base;
+  s.add_initial_joints_rad(0.0);
+  expectError(s, "initial_joints_rad");
+  s = base;
+  for (int i = 0; i < 6; ++i) s.add_initial_joints_rad(i == 2 ? 4.0 : 0.0);
+  expectError(s, "joint limit");
+  s = base;
+  s.mutable_objects(0)->set_name("");
+  expectError(s, "name is empty");
+  // The failed loads kept the previous world.
+  EXPECT_EQ(w.objectPoses().size(), 1u);
+  EXPECT_THROW(w.objectPose("nope"), Error);
+  // Touching is fine: two boxes side by side, exactly in contact.
+  s = base;
+  *s.add_objects() = box("b", -0.45, 0, 0.05, 0.05, 0.05, 0.1);
+  EXPECT_NO_THROW(w.loadScene(s));
+}
+
+}  // namespace
+}  // namespace apprentice::sim
