@@ -42,10 +42,15 @@ LinkClient::LinkClient(LinkClientOptions options) : opt_(std::move(options)) {}
 LinkClient::~LinkClient() { close(); }
 
 void LinkClient::connect(const std::string& url) {
-  if (transport_) throw Error("LinkClient::connect(" + url + "): already connected to " + url_);
+  if (transport_ || !url_.empty())
+    throw Error("LinkClient::connect(" + url + "): this client already used " + url_ +
+                "; make a new LinkClient");
   LinkUrl parsed = parseLinkUrl(url);
   transport_ = openTransport(parsed, opt_.connect_timeout_s);
-  url_ = transport_->url();
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    url_ = transport_->url();
+  }
   // A lone delimiter ends whatever partial frame the firmware's decoder may hold.
   const uint8_t zero = 0;
   {
@@ -63,18 +68,19 @@ Hello LinkClient::open(const std::string& url) {
 void LinkClient::close() {
   {
     std::lock_guard<std::mutex> lock(mu_);
-    if (stopping_ && !reader_.joinable() && !heartbeat_.joinable()) return;
     stopping_ = true;
   }
   cv_.notify_all();
   if (transport_) transport_->interrupt();
   if (heartbeat_.joinable()) heartbeat_.join();
   if (reader_.joinable()) reader_.join();
+  std::lock_guard<std::mutex> tx(tx_mu_);
+  transport_.reset();  // closes the socket or tty
 }
 
 bool LinkClient::connected() const {
   std::lock_guard<std::mutex> lock(mu_);
-  return transport_ && !failed_ && !stopping_;
+  return !url_.empty() && !failed_ && !stopping_;
 }
 
 bool LinkClient::handshaken() const {
@@ -101,7 +107,11 @@ void LinkClient::throwIfFailed(std::unique_lock<std::mutex>&) const {
 }
 
 uint32_t LinkClient::sendLocked(Envelope& env) {
-  if (!transport_) throw Error("LinkClient: send before connect()");
+  if (!transport_) {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (stopping_) throw Error(url_ + ": the link client was closed");
+    throw Error("LinkClient: send before connect()");
+  }
   env.set_seq(++tx_seq_);
   {
     std::lock_guard<std::mutex> lock(mu_);
