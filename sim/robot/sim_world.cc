@@ -530,8 +530,10 @@ void SimWorld::loadScene(const Scene& scene_in) {
     pad_probes.push_back(addProbes(pad));
     ProbeSet tip{m->jaws[j].getMobilizedBodyIndex(), {}, ur5::kJawMass_kg, ur5::kPadFriction,
                  4, -1};
+    // The finger's end face, behind the pad surface so that a grasped object loads the pad.
     for (int a = -1; a <= 1; a += 2)
-      for (double x : {0.0, 2 * pad_half[0]}) tip.points_B.emplace_back(x, a * pad_half[1], pad_half[2]);
+      for (double x : {0.5 * pad_half[0], 2 * pad_half[0]})
+        tip.points_B.emplace_back(x, a * pad_half[1], pad_half[2]);
     tip_probes.push_back(addProbes(tip));
   }
   for (int i = 0; i < scene.objects_size(); ++i) {

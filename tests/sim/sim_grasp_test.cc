@@ -1,1 +1,167 @@
+// The whole grasp: a box placed between the open jaws (at the world's own TCP pose) is
+// squeezed with 40 N, lifted 10 cm, carried sideways, put down and released. A test-local
+// joint PD with Simbody's gravity compensation drives the arm.
+#include <cmath>
+#include <cstdio>
+#include <vector>
 
+#include <gtest/gtest.h>
+
+#include "sim/robot/sim_world.h"
+
+namespace apprentice::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Tool pointing down with q1 = 0: q4 keeps the tool vertical, q5 = -pi/2, q6 = 0.
+void verticalToolPosture(double q2, double q3, double q1, double q[6]) {
+  q[0] = q1;
+  q[1] = q2;
+  q[2] = q3;
+  q[3] = -kPi / 2 - q2 - q3;
+  q[4] = -kPi / 2;
+  q[5] = 0;
+}
+
+// Planar inverse kinematics by Newton's method on the world's own FK: TCP at (x, z).
+void solveXZ(const SimWorld& w, double x, double z, double q[6]) {
+  double q2 = ur5::kHome_rad[1], q3 = ur5::kHome_rad[2];
+  for (int it = 0; it < 30; ++it) {
+    double qq[6];
+    verticalToolPosture(q2, q3, 0, qq);
+    const RigidPose p = w.toolPoseAt(qq);
+    const double ex = x - p.position_m[0], ez = z - p.position_m[2];
+    if (std::hypot(ex, ez) < 1e-9) break;
+    double J[2][2];
+    const double h = 1e-6;
+    for (int c = 0; c < 2; ++c) {
+      double d2 = c == 0 ? h : 0, d3 = c == 1 ? h : 0;
+      verticalToolPosture(q2 + d2, q3 + d3, 0, qq);
+      const RigidPose ph = w.toolPoseAt(qq);
+      J[0][c] = (ph.position_m[0] - p.position_m[0]) / h;
+      J[1][c] = (ph.position_m[2] - p.position_m[2]) / h;
+    }
+    const double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+    q2 += (J[1][1] * ex - J[0][1] * ez) / det;
+    q3 += (-J[1][0] * ex + J[0][0] * ez) / det;
+  }
+  verticalToolPosture(q2, q3, 0, q);
+}
+
+// Box position in the tool frame.
+void inToolFrame(const RigidPose& tool, const RigidPose& obj, double out[3]) {
+  for (int c = 0; c < 3; ++c) {
+    out[c] = 0;
+    for (int r = 0; r < 3; ++r)
+      out[c] += tool.rotation[r][c] * (obj.position_m[r] - tool.position_m[r]);
+  }
+}
+
+struct Phase {
+  double t_end_s;
+  const double* q_to;  // joint target reached at t_end (min-jerk from the previous one)
+  double grip_n;
+};
+
+TEST(SimGrasp, BoxIsPickedCarriedAndPutDownStanding) {
+  SimWorld w;
+  const double x = -0.45, box_h = 0.07, z_grasp = box_h / 2;
+  double q_grasp[6], q_lift[6], q_carry[6], q_down[6];
+  solveXZ(w, x, z_grasp, q_grasp);
+  solveXZ(w, x, z_grasp + 0.10, q_lift);
+  const double swing_rad = 0.4;  // carry sideways about the base axis
+  for (int i = 0; i < 6; ++i) {
+    q_carry[i] = q_lift[i];
+    q_down[i] = q_grasp[i];
+  }
+  q_carry[0] += swing_rad;
+  q_down[0] += swing_rad;
+
+  const RigidPose tcp = w.toolPoseAt(q_grasp);
+  ASSERT_NEAR(tcp.position_m[2], z_grasp, 1e-6);
+  ASSERT_NEAR(tcp.rotation[2][2], -1.0, 1e-6);  // tool z straight down
+  Scene scene = defaultScene();
+  for (double q : q_grasp) scene.add_initial_joints_rad(q);
+  SceneObject& box = *scene.add_objects();
+  box.set_name("box");
+  box.set_shape(SceneObject::SHAPE_BOX);
+  box.mutable_size_m()->set_x(0.05);
+  box.mutable_size_m()->set_y(0.05);
+  box.mutable_size_m()->set_z(box_h);
+  box.set_mass_kg(0.2);
+  // Box centre at the TCP, faces square to the jaws (flange y = tool y).
+  const double yaw = std::atan2(tcp.rotation[1][1], tcp.rotation[0][1]);
+  box.mutable_pose()->mutable_position_m()->set_x(tcp.position_m[0]);
+  box.mutable_pose()->mutable_position_m()->set_y(tcp.position_m[1]);
+  box.mutable_pose()->mutable_position_m()->set_z(z_grasp);
+  box.mutable_pose()->set_qw(std::cos(yaw / 2));
+  box.mutable_pose()->set_qz(std::sin(yaw / 2));
+  w.loadScene(scene);
+
+  const Phase phases[] = {{0.3, q_grasp, 20},  {1.0, q_grasp, -40}, {2.5, q_lift, -40},
+                          {4.0, q_carry, -40}, {5.5, q_down, -40},  {6.0, q_down, 40},
+                          {6.8, q_carry, 40}};
+  const double kp[6] = {600, 600, 400, 60, 60, 20}, kd[6] = {40, 40, 25, 3, 3, 1};
+  double q_from[6];
+  for (int i = 0; i < 6; ++i) q_from[i] = q_grasp[i];
+  double t_start = 0, held_ref[3] = {0, 0, 0}, max_dev_m = 0, max_lift_z = 0;
+  double squeeze_n = 0, width_m = 0;
+  for (const Phase& ph : phases) {
+    while (w.time_us() * 1e-6 < ph.t_end_s - 1e-9) {
+      const double t = w.time_us() * 1e-6;
+      double s = (t - t_start) / (ph.t_end_s - t_start);
+      s = s * s * s * (10 - 15 * s + 6 * s * s);  // minimum jerk
+      double q[6], u[6], g[6], tau[6];
+      w.jointPositions(q);
+      w.jointVelocities(u);
+      w.gravityTorques(q, g);
+      for (int i = 0; i < 6; ++i) {
+        const double q_ref = q_from[i] + s * (ph.q_to[i] - q_from[i]);
+        tau[i] = kp[i] * (q_ref - q[i]) - kd[i] * u[i] + g[i];
+      }
+      w.setJointTorques(tau);
+      w.setGripperForce(ph.grip_n);
+      w.step();
+      const double now = w.time_us() * 1e-6;
+      double rel[3];
+      inToolFrame(w.toolPose(), w.objectPose("box"), rel);
+      if (std::abs(now - 1.0) < 1e-9) {  // squeezed: the reference grip
+        for (int k = 0; k < 3; ++k) held_ref[k] = rel[k];
+        squeeze_n = w.gripperSqueezeForce_n();
+        width_m = w.gripperWidth_m();
+      }
+      if (now > 1.0 && now <= 5.5) {
+        const double dev = std::sqrt(std::pow(rel[0] - held_ref[0], 2) +
+                                     std::pow(rel[1] - held_ref[1], 2) +
+                                     std::pow(rel[2] - held_ref[2], 2));
+        max_dev_m = std::max(max_dev_m, dev);
+        max_lift_z = std::max(max_lift_z, w.objectPose("box").position_m[2]);
+      }
+    }
+    for (int i = 0; i < 6; ++i) q_from[i] = ph.q_to[i];
+    t_start = ph.t_end_s;
+  }
+  const RigidPose end_pose = w.objectPose("box");
+  std::printf("squeeze %.2f N, width %.4f m, max slip %.3f mm, max lift z %.4f m, end z %.5f m, "
+              "upright cos %.6f\n", squeeze_n, width_m, max_dev_m * 1000, max_lift_z,
+              end_pose.position_m[2], end_pose.rotation[2][2]);
+  EXPECT_NEAR(squeeze_n, 40.0, 4.0);
+  EXPECT_NEAR(width_m, 0.05, 1e-3);
+  EXPECT_LT(max_dev_m, 0.005) << "the box slipped in the fingers";
+  EXPECT_GT(max_lift_z, z_grasp + 0.095) << "the box was not lifted";
+  // Put down where the TCP went, standing upright on the table, the gripper gone.
+  const RigidPose end = w.objectPose("box");
+  const RigidPose down = w.toolPoseAt(q_down);
+  EXPECT_NEAR(end.position_m[0], down.position_m[0], 0.005);
+  EXPECT_NEAR(end.position_m[1], down.position_m[1], 0.005);
+  EXPECT_NEAR(end.position_m[2], box_h / 2, 0.002);
+  EXPECT_GT(end.rotation[2][2], std::cos(3.0 * kPi / 180));  // upright within 3 degrees
+  EXPECT_GT(w.toolPose().position_m[2], 0.12);               // the gripper retreated
+  // The carry really moved it sideways.
+  EXPECT_GT(std::hypot(end.position_m[0] - tcp.position_m[0],
+                       end.position_m[1] - tcp.position_m[1]), 0.15);
+}
+
+}  // namespace
+}  // namespace apprentice::sim

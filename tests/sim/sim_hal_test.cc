@@ -1,1 +1,297 @@
+// The simulated board's HAL devices: clock, arm, gripper, glove playback, flash-like store,
+// the board itself, and the pacer's arithmetic (never its sleeping: no timing assertions).
+#include "sim/robot/sim_hal.h"
 
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "host/common/error.h"
+#include "sim/robot/pacer.h"
+
+namespace apprentice::sim {
+namespace {
+
+class ManualClock : public hal::Clock {
+ public:
+  uint64_t micros() const override { return now_us; }
+  uint64_t now_us = 0;
+};
+
+class NullLink : public hal::ByteLink {
+ public:
+  size_t read(uint8_t*, size_t) override { return 0; }
+  size_t writable() const override { return 1024; }
+  size_t write(const uint8_t*, size_t n) override { return n; }
+};
+
+std::string tempPath(const std::string& name) {
+  const char* dir = std::getenv("TMPDIR");
+  return std::string(dir ? dir : "/tmp") + "/apprentice_sim_test_" + std::to_string(::getpid()) +
+         "_" + name;
+}
+
+TEST(SimHalArm, ReadsTheWorldAndRejectsBadTorques) {
+  SimWorld w;
+  SimClock clock(w);
+  SimArm arm(w);
+  hal::JointState js;
+  ASSERT_EQ(arm.read(js), hal::Status::kOk);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(js.position_rad[i], ur5::kHome_rad[i], 1e-12);
+  double tau[6] = {0, 0, 0, 0, 0, NAN};
+  EXPECT_EQ(arm.writeTorques(tau), hal::Status::kInvalid);
+  tau[5] = 0;
+  EXPECT_EQ(arm.writeTorques(tau), hal::Status::kOk);
+  w.step();
+  w.step();
+  EXPECT_EQ(clock.micros(), 2000u);
+  ASSERT_EQ(arm.read(js), hal::Status::kOk);
+  double q[6];
+  w.jointPositions(q);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(js.position_rad[i], q[i]);
+  hal::JointLimits lim;
+  ASSERT_EQ(arm.limits(2, lim), hal::Status::kOk);
+  EXPECT_DOUBLE_EQ(lim.position_max_rad, ur5::kPi);
+  EXPECT_DOUBLE_EQ(lim.position_min_rad, -ur5::kPi);
+  EXPECT_DOUBLE_EQ(lim.velocity_max_rad_s, 3.15);
+  EXPECT_DOUBLE_EQ(lim.torque_max_nm, 150);
+  ASSERT_EQ(arm.limits(5, lim), hal::Status::kOk);
+  EXPECT_DOUBLE_EQ(lim.torque_max_nm, 28);
+  EXPECT_DOUBLE_EQ(lim.position_max_rad, 2 * ur5::kPi);
+  EXPECT_EQ(arm.limits(6, lim), hal::Status::kInvalid);
+  EXPECT_EQ(arm.limits(-1, lim), hal::Status::kInvalid);
+}
+
+TEST(SimHalGripper, LimitsAndCommands) {
+  SimWorld w;
+  SimGripper g(w);
+  hal::GripperLimits lim;
+  ASSERT_EQ(g.limits(lim), hal::Status::kOk);
+  EXPECT_DOUBLE_EQ(lim.width_max_m, 0.085);
+  EXPECT_DOUBLE_EQ(lim.force_max_n, 100);
+  EXPECT_EQ(g.writeForce(NAN), hal::Status::kInvalid);
+  EXPECT_EQ(g.writeForce(-50), hal::Status::kOk);
+  for (int k = 0; k < 20; ++k) w.step();
+  hal::GripperReading r;
+  ASSERT_EQ(g.read(r), hal::Status::kOk);
+  EXPECT_LT(r.width_m, 0.085);
+  EXPECT_LT(r.velocity_m_s, 0.0);  // closing
+  EXPECT_EQ(r.force_n, 0.0);       // nothing between the jaws
+}
+
+hal::SensorPose at(double x, double y, double z) {
+  hal::SensorPose p{{x, y, z}, {1, 0, 0, 0}};
+  return p;
+}
+
+TEST(SimHalGlove, SamplesAtThirtyHertzOfSimTime) {
+  ManualClock clock;
+  SimGlove glove(clock, 7);
+  int samples = 0;
+  uint64_t last_t = 0;
+  for (clock.now_us = 0; clock.now_us < 1000000; clock.now_us += 1000) {
+    hal::GloveReading r;
+    const hal::Status st = glove.read(r);
+    if (st == hal::Status::kNoData) continue;
+    ASSERT_EQ(st, hal::Status::kOk);
+    if (samples > 0) {
+      EXPECT_GE(r.time_us - last_t, 33333u);
+      EXPECT_LE(r.time_us - last_t, 33334u);
+    }
+    EXPECT_LE(r.time_us, clock.now_us);
+    last_t = r.time_us;
+    ++samples;
+  }
+  EXPECT_EQ(samples, 30);
+  hal::GloveReading r;
+  clock.now_us = 999999;
+  EXPECT_EQ(glove.read(r), hal::Status::kNoData);  // sample 30 is due at 1 s, not before
+  clock.now_us = 1000000;
+  ASSERT_EQ(glove.read(r), hal::Status::kOk);
+  EXPECT_EQ(r.time_us, 1000000u);
+}
+
+TEST(SimHalGlove, BuiltInMotionMovesSlowlyOverTheTable) {
+  ManualClock clock;
+  SimGlove glove(clock, 1, 0.0);
+  double min_x = 1, max_x = -1, max_step = 0, prev[3] = {0, 0, 0};
+  bool first = true;
+  for (clock.now_us = 0; clock.now_us <= 8000000; clock.now_us += 1000) {
+    hal::GloveReading r;
+    if (glove.read(r) != hal::Status::kOk) continue;
+    const double* p = r.sensor[0].position_m;
+    min_x = std::min(min_x, p[0]);
+    max_x = std::max(max_x, p[0]);
+    EXPECT_GT(p[2], 0.1);  // above the table
+    if (!first) max_step = std::max(max_step, std::hypot(p[0] - prev[0], p[1] - prev[1]));
+    for (int k = 0; k < 3; ++k) prev[k] = p[k];
+    first = false;
+    // Fingertips stay within a hand's reach of the back of the hand.
+    for (int s = 1; s < 4; ++s) {
+      const double* f = r.sensor[s].position_m;
+      EXPECT_LT(std::hypot(f[0] - p[0], f[1] - p[1], f[2] - p[2]), 0.25);
+    }
+  }
+  EXPECT_GT(max_x - min_x, 0.15);  // it really moves
+  EXPECT_LT(max_step, 0.02);      // slowly: under 2 cm per 1/30 s
+}
+
+TEST(SimHalGlove, NoiseIsSeededGaussianOfTheRequestedSize) {
+  std::vector<HandKeyframe> still(1);
+  still[0].time_s = 0;
+  for (int s = 0; s < 4; ++s) still[0].sensor[s] = at(-0.4, 0.1 * s, 0.3);
+  auto run = [&](uint64_t seed, std::vector<double>& xs) {
+    ManualClock clock;
+    SimGlove glove(clock, seed, 0.015);
+    glove.load(std::make_unique<KeyframeHandMotion>(still));
+    for (clock.now_us = 0; clock.now_us < 60000000; clock.now_us += 33334) {
+      hal::GloveReading r;
+      if (glove.read(r) == hal::Status::kOk) xs.push_back(r.sensor[2].position_m[1]);
+    }
+  };
+  std::vector<double> a, b, c;
+  run(3, a);
+  run(3, b);
+  run(4, c);
+  ASSERT_GT(a.size(), 1500u);
+  EXPECT_EQ(a, b);  // same seed, same noise
+  EXPECT_NE(a, c);
+  double mean = 0, var = 0;
+  for (double v : a) mean += v;
+  mean /= a.size();
+  for (double v : a) var += (v - mean) * (v - mean);
+  const double sd = std::sqrt(var / (a.size() - 1));
+  EXPECT_NEAR(mean, 0.2, 0.002);
+  EXPECT_NEAR(sd, 0.015, 0.0015);
+}
+
+TEST(SimHalGlove, KeyframesAreInterpolatedAndValidated) {
+  std::vector<HandKeyframe> f(2);
+  f[0].time_s = 0;
+  f[1].time_s = 2;
+  for (int s = 0; s < 4; ++s) {
+    f[0].sensor[s] = at(0, 0, 0);
+    f[1].sensor[s] = at(0.2, 0, 0);
+    // 90 degrees about z at the end.
+    f[1].sensor[s].quaternion[0] = std::cos(ur5::kPi / 4);
+    f[1].sensor[s].quaternion[3] = std::sin(ur5::kPi / 4);
+  }
+  KeyframeHandMotion m(f);
+  hal::SensorPose out[4];
+  ASSERT_TRUE(m.poseAt(1.0, out));
+  EXPECT_NEAR(out[1].position_m[0], 0.1, 1e-12);
+  EXPECT_NEAR(out[1].quaternion[0], std::cos(ur5::kPi / 8), 1e-9);  // halfway: 45 degrees
+  EXPECT_NEAR(out[1].quaternion[3], std::sin(ur5::kPi / 8), 1e-9);
+  EXPECT_FALSE(m.poseAt(2.5, out));  // over: holds the last pose
+  EXPECT_NEAR(out[0].position_m[0], 0.2, 1e-12);
+
+  auto bad = f;
+  bad[1].time_s = 0;
+  EXPECT_THROW(KeyframeHandMotion{bad}, Error);
+  bad = f;
+  bad[0].sensor[2].quaternion[0] = 2;
+  EXPECT_THROW(KeyframeHandMotion{bad}, Error);
+  bad = f;
+  bad[1].sensor[0].position_m[1] = NAN;
+  EXPECT_THROW(KeyframeHandMotion{bad}, Error);
+  EXPECT_THROW(KeyframeHandMotion{std::vector<HandKeyframe>{}}, Error);
+  ManualClock clock;
+  EXPECT_THROW(SimGlove(clock, 1, -0.01), Error);
+}
+
+TEST(SimHalNvStore, BehavesLikeNorFlashAndPersists) {
+  const std::string path = tempPath("nv.bin");
+  std::remove(path.c_str());
+  {
+    SimNvStore nv(path, 8192, 4096);
+    EXPECT_EQ(nv.size(), 8192u);
+    EXPECT_EQ(nv.sectorSize(), 4096u);
+    uint8_t buf[4];
+    ASSERT_EQ(nv.read(4094, buf, 4), hal::Status::kOk);
+    for (uint8_t b : buf) EXPECT_EQ(b, 0xFF);  // a new store is erased
+    const uint8_t a[2] = {0xF0, 0x3C};
+    ASSERT_EQ(nv.write(100, a, 2), hal::Status::kOk);
+    const uint8_t b2[2] = {0x0F, 0xFF};
+    ASSERT_EQ(nv.write(100, b2, 2), hal::Status::kOk);  // programming only clears bits
+    ASSERT_EQ(nv.read(100, buf, 2), hal::Status::kOk);
+    EXPECT_EQ(buf[0], 0x00);
+    EXPECT_EQ(buf[1], 0x3C);
+    const uint8_t c[3] = {1, 2, 3};
+    ASSERT_EQ(nv.write(5000, c, 3), hal::Status::kOk);
+    EXPECT_EQ(nv.write(8190, c, 3), hal::Status::kInvalid);
+    EXPECT_EQ(nv.read(8192, buf, 1), hal::Status::kInvalid);
+    EXPECT_EQ(nv.eraseSector(8192), hal::Status::kInvalid);
+    // A power cut after 2 of 3 bytes.
+    nv.cutPowerAfter(2);
+    const uint8_t d[3] = {0x11, 0x22, 0x33};
+    EXPECT_EQ(nv.write(200, d, 3), hal::Status::kError);
+    ASSERT_EQ(nv.read(200, buf, 3), hal::Status::kOk);
+    EXPECT_EQ(buf[0], 0x11);
+    EXPECT_EQ(buf[1], 0x22);
+    EXPECT_EQ(buf[2], 0xFF);
+  }
+  {
+    SimNvStore nv(path, 8192, 4096);  // written through: all of it is on disk
+    uint8_t buf[3];
+    ASSERT_EQ(nv.read(100, buf, 2), hal::Status::kOk);
+    EXPECT_EQ(buf[0], 0x00);
+    EXPECT_EQ(buf[1], 0x3C);
+    ASSERT_EQ(nv.read(200, buf, 3), hal::Status::kOk);
+    EXPECT_EQ(buf[1], 0x22);
+    ASSERT_EQ(nv.eraseSector(150), hal::Status::kOk);  // first sector only
+    ASSERT_EQ(nv.read(100, buf, 1), hal::Status::kOk);
+    EXPECT_EQ(buf[0], 0xFF);
+    ASSERT_EQ(nv.read(5000, buf, 3), hal::Status::kOk);
+    EXPECT_EQ(buf[2], 3);
+  }
+  EXPECT_THROW(SimNvStore(path, 4096, 4096), Error);  // the file has another size
+  EXPECT_THROW(SimNvStore(path, 8000, 4096), Error);  // not whole sectors
+  EXPECT_THROW(SimNvStore("/nonexistent-dir/x/nv.bin"), Error);
+  std::remove(path.c_str());
+}
+
+TEST(SimHalBoard, HandsOutTheHal) {
+  const std::string path = tempPath("board.bin");
+  std::remove(path.c_str());
+  SimWorld w;
+  SimBoardOptions o;
+  o.nv_store_path = path;
+  SimBoard board(w, o);
+  NullLink link;
+  hal::Hal h = board.hal(link);
+  EXPECT_STREQ(h.board, "sim-ur5");
+  EXPECT_EQ(&h.link, &link);
+  EXPECT_EQ(&h.arm, &board.arm());
+  EXPECT_EQ(h.store.size(), o.nv_store_size);
+  w.step();
+  EXPECT_EQ(h.clock.micros(), 1000u);
+  hal::GloveReading r;
+  EXPECT_EQ(h.glove.read(r), hal::Status::kOk);  // sample 0 at t = 0 is due
+  std::remove(path.c_str());
+}
+
+TEST(SimPacer, DeadlinesScaleWithTheSpeedup) {
+  Pacer unpaced(0.0);
+  EXPECT_FALSE(unpaced.paced());
+  EXPECT_FALSE(Pacer(-1).paced());
+  EXPECT_FALSE(Pacer(NAN).paced());
+  unpaced.wait(123456789);  // returns at once whatever the sim time
+  Pacer fast(1000.0);
+  ASSERT_TRUE(fast.paced());
+  fast.wait(5000);  // sets the reference
+  const auto d0 = fast.deadline(5000), d1 = fast.deadline(5000 + 2000000);
+  EXPECT_EQ(std::chrono::duration_cast<std::chrono::microseconds>(d1 - d0).count(), 2000);
+  Pacer two(2.0);
+  two.wait(0);
+  EXPECT_EQ(std::chrono::duration_cast<std::chrono::milliseconds>(two.deadline(1000000) -
+                                                                  two.deadline(0))
+                .count(),
+            500);
+}
+
+}  // namespace
+}  // namespace apprentice::sim
