@@ -217,17 +217,30 @@ StateGeneration generateStates(const std::vector<DemonstrationRecord>& demos,
       std::vector<std::vector<const Sample*>> groups(c);
       for (int k = 0; k < n; ++k) groups[assign[k]].push_back(&ss[k]);
       if (std::any_of(groups.begin(), groups.end(), [](const auto& g) { return g.empty(); })) continue;
-      // Clusters may not lie closer than the threshold (centroids, absolute positions).
-      std::vector<Eigen::Vector2d> centroid;
-      for (const auto& g : groups) {
+      // Clusters may not lie closer than the threshold: compared in the absolute frame and
+      // in every reference frame both clusters could use (else a relative placement whose
+      // reference moved around would split into one cluster per demonstration).
+      auto centroidIn = [](const std::vector<const Sample*>& g, const std::string& frame) {
         Eigen::Vector2d m = Eigen::Vector2d::Zero();
-        for (const Sample* s : g) m += s->p;
-        centroid.push_back(m / static_cast<double>(g.size()));
-      }
+        for (const Sample* s : g) {
+          m += s->p;
+          if (!frame.empty()) m -= Eigen::Vector2d(s->placed.at(frame).x_m, s->placed.at(frame).y_m);
+        }
+        return Eigen::Vector2d(m / static_cast<double>(g.size()));
+      };
+      std::vector<std::vector<std::string>> frames;
+      for (const auto& g : groups) frames.push_back(commonReferences(g, object_order));
       bool apart = true;
-      for (int a = 0; a < c; ++a)
-        for (int b = a + 1; b < c; ++b)
-          if ((centroid[a] - centroid[b]).norm() < options.min_cluster_distance_m) apart = false;
+      for (int a = 0; a < c && apart; ++a)
+        for (int b = a + 1; b < c && apart; ++b) {
+          std::vector<std::string> shared = {""};
+          for (const std::string& f : frames[a])
+            if (std::find(frames[b].begin(), frames[b].end(), f) != frames[b].end()) shared.push_back(f);
+          for (const std::string& f : shared)
+            if ((centroidIn(groups[a], f) - centroidIn(groups[b], f)).norm() <
+                options.min_cluster_distance_m)
+              apart = false;
+        }
       if (!apart) continue;
       std::vector<ClusterChoice> choices;
       double cost = 0;  // max over clusters of the best |cov| (eq. 5.2)
