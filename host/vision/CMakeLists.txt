@@ -2,11 +2,13 @@
 # detection, SIFT verification and pose, rotation estimation, tracking, object learning.
 add_library(apprentice_vision STATIC
   descriptors.cc cluster_scheme.cc cooccurrence_histogram.cc object_model.cc detector.cc
-  sift_verifier.cc image_io.cc)
+  sift_verifier.cc image_io.cc detection_benchmark.cc object_learning.cc)
 target_include_directories(apprentice_vision PUBLIC ${APPRENTICE_ROOT})
 target_link_libraries(apprentice_vision PUBLIC apprentice_host_common apprentice_proto_host
   opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d opencv_videoio
   Eigen3::Eigen)
 target_compile_options(apprentice_vision PRIVATE -O3)
 apprentice_warnings(apprentice_vision)
-set_property(GLOBAL APPEND PROPERTY APPRENTICE_CLI_LIBS apprentice_vision)
+# The CLI also links the simulated camera for `vision bench` (benchmark generation only; the
+# vision library itself never depends on the simulator).
+set_property(GLOBAL APPEND PROPERTY APPRENTICE_CLI_LIBS apprentice_vision apprentice_sim_camera)

@@ -4,42 +4,72 @@
 #include <limits>
 #include <random>
 
-#include <Eigen/Core>
+#include <opencv2/core/hal/intrin.hpp>
 
 #include "host/common/error.h"
 
 namespace apprentice::vision {
 namespace {
 
-using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-// Nearest centre and squared distance of each row of X (M x D), via |x|^2 - 2 x.c + |c|^2 so
-// the bulk is one matrix product (Eigen's GEMM).
-void nearest(const float* x, int m, const cv::Mat& centers, std::vector<int>& label,
-             std::vector<float>& dist2) {
-  const int d = centers.cols, n = centers.rows;
-  Eigen::Map<const RowMat> X(x, m, d);
-  Eigen::Map<const RowMat> C(centers.ptr<float>(), n, d);
-  Eigen::VectorXf c2 = C.rowwise().squaredNorm();
+// Nearest centre and squared distance of each row of X (M x D). Centres are laid out
+// structure-of-arrays and padded to the SIMD width, so the loop runs over four centres at a
+// time with OpenCV's universal intrinsics (SSE2/NEON) and keeps the running best per lane.
+template <int kD>
+void nearestT(const float* x, int m, const cv::Mat& centers, std::vector<int>& label,
+              std::vector<float>& dist2) {
+  const int d = kD > 0 ? kD : centers.cols, n = centers.rows;
+  const int n4 = (n + 3) / 4 * 4;
+  // |x - c|^2 = |x|^2 + (|c|^2 - 2 x.c): per centre one fused multiply-add per dimension on
+  // -2c, starting from |c|^2. Padding centres get a huge |c|^2 so they never win.
+  std::vector<float> soa(static_cast<size_t>(d) * n4, 0.0f), c2(n4, 1e30f);
+  for (int k = 0; k < n; ++k) {
+    c2[k] = 0;
+    for (int j = 0; j < d; ++j) {
+      const float c = centers.at<float>(k, j);
+      soa[static_cast<size_t>(j) * n4 + k] = -2.0f * c;
+      c2[k] += c * c;
+    }
+  }
   label.assign(m, 0);
   dist2.assign(m, 0);
-  constexpr int kBlock = 4096;
-  RowMat dots;
-  for (int r0 = 0; r0 < m; r0 += kBlock) {
-    const int rows = std::min(kBlock, m - r0);
-    dots.noalias() = X.middleRows(r0, rows) * C.transpose();
-    for (int i = 0; i < rows; ++i) {
-      const float* di = dots.row(i).data();
-      float best = std::numeric_limits<float>::max();
-      int bi = 0;
-      for (int k = 0; k < n; ++k) {
-        const float v = c2[k] - 2.0f * di[k];
-        if (v < best) { best = v; bi = k; }
-      }
-      const float x2 = X.row(r0 + i).squaredNorm();
-      label[r0 + i] = bi;
-      dist2[r0 + i] = std::max(0.0f, best + x2);
+  cv::v_float32x4 xs[16];
+  float lane_best[4], lane_idx[4];
+  for (int i = 0; i < m; ++i) {
+    const float* xi = x + static_cast<size_t>(i) * d;
+    float x2 = 0;
+    for (int j = 0; j < d; ++j) { xs[j] = cv::v_setall_f32(xi[j]); x2 += xi[j] * xi[j]; }
+    cv::v_float32x4 best = cv::v_setall_f32(std::numeric_limits<float>::max());
+    cv::v_float32x4 bidx = cv::v_setall_f32(0.0f);
+    cv::v_float32x4 idx(0.0f, 1.0f, 2.0f, 3.0f);
+    const cv::v_float32x4 four = cv::v_setall_f32(4.0f);
+    for (int k = 0; k < n4; k += 4) {
+      cv::v_float32x4 acc = cv::v_load(&c2[k]);
+      for (int j = 0; j < d; ++j) acc = cv::v_fma(xs[j], cv::v_load(&soa[static_cast<size_t>(j) * n4 + k]), acc);
+      const cv::v_float32x4 better = acc < best;
+      best = cv::v_select(better, acc, best);
+      bidx = cv::v_select(better, idx, bidx);
+      idx = idx + four;
     }
+    cv::v_store(lane_best, best);
+    cv::v_store(lane_idx, bidx);
+    int bl = 0;
+    for (int l = 1; l < 4; ++l)
+      if (lane_best[l] < lane_best[bl] || (lane_best[l] == lane_best[bl] && lane_idx[l] < lane_idx[bl])) bl = l;
+    label[i] = static_cast<int>(lane_idx[bl]);
+    dist2[i] = std::max(0.0f, lane_best[bl] + x2);
+  }
+}
+
+void nearest(const float* x, int m, const cv::Mat& centers, std::vector<int>& label,
+             std::vector<float>& dist2) {
+  // Compile-time dimensions for the descriptor combinations of Table 3.1.
+  switch (centers.cols) {
+    case 2: return nearestT<2>(x, m, centers, label, dist2);
+    case 4: return nearestT<4>(x, m, centers, label, dist2);
+    case 5: return nearestT<5>(x, m, centers, label, dist2);
+    case 6: return nearestT<6>(x, m, centers, label, dist2);
+    case 10: return nearestT<10>(x, m, centers, label, dist2);
+    default: return nearestT<0>(x, m, centers, label, dist2);
   }
 }
 

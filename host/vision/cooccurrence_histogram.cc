@@ -25,12 +25,22 @@ cv::Mat padLabels(const cv::Mat& labels, int n, int pad) {
 }
 
 // Adds the pairs anchored in rect (image coordinates) to acc (bins + 1 entries, last = dump).
-void accumulate(const cv::Mat& padded, int pad, const CooccurrenceLayout& layout, cv::Rect rect,
-                const std::vector<ptrdiff_t>& rel, int32_t* acc) {
+// Four interleaved sub-histograms (offset k goes to copy k % 4) break the store-to-load chains
+// of repeated increments of one bin (neighbours mostly share labels, background partners all
+// hit the dump bin); T is uint16_t when the counts cannot overflow it.
+template <typename T>
+void accumulateT(const cv::Mat& padded, int pad, const CooccurrenceLayout& layout, cv::Rect rect,
+                 const std::vector<ptrdiff_t>& rel, int32_t* acc) {
   const int n1 = layout.clusters() + 1;
   const int32_t* fold = layout.foldTable().data();
   const int bg = layout.clusters();
   const size_t no = rel.size();
+  const size_t stride = static_cast<size_t>(layout.bins()) + 1;
+  std::vector<T> sub(4 * stride, 0);
+  T* s0 = sub.data();
+  T* s1 = s0 + stride;
+  T* s2 = s1 + stride;
+  T* s3 = s2 + stride;
   for (int y = rect.y; y < rect.y + rect.height; ++y) {
     const int16_t* row = padded.ptr<int16_t>(y + pad) + pad;
     for (int x = rect.x; x < rect.x + rect.width; ++x) {
@@ -38,9 +48,24 @@ void accumulate(const cv::Mat& padded, int pad, const CooccurrenceLayout& layout
       if (a == bg) continue;
       const int32_t* f = fold + a * n1;
       const int16_t* p = row + x;
-      for (size_t k = 0; k < no; ++k) ++acc[f[p[rel[k]]]];
+      size_t k = 0;
+      for (; k + 4 <= no; k += 4) {
+        ++s0[f[p[rel[k]]]];
+        ++s1[f[p[rel[k + 1]]]];
+        ++s2[f[p[rel[k + 2]]]];
+        ++s3[f[p[rel[k + 3]]]];
+      }
+      for (; k < no; ++k) ++s0[f[p[rel[k]]]];
     }
   }
+  for (size_t b = 0; b < stride; ++b) acc[b] += int32_t(s0[b]) + s1[b] + s2[b] + s3[b];
+}
+
+void accumulate(const cv::Mat& padded, int pad, const CooccurrenceLayout& layout, cv::Rect rect,
+                const std::vector<ptrdiff_t>& rel, int32_t* acc) {
+  const long long worst = static_cast<long long>(rect.area()) * ((rel.size() + 3) / 4 + 1);
+  if (worst < 65535) accumulateT<uint16_t>(padded, pad, layout, rect, rel, acc);
+  else accumulateT<int32_t>(padded, pad, layout, rect, rel, acc);
 }
 
 std::vector<ptrdiff_t> relativeOffsets(const cv::Mat& padded, const CooccurrenceLayout& layout) {

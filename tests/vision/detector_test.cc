@@ -124,7 +124,9 @@ TEST(Detector, IntegralSearchFindsAScaledObject) {
     const double overlap = (h.window & truth).area() / static_cast<double>((h.window | truth).area());
     // One histogram cannot tell a part with the same colour mix from the whole; the nine
     // subwindows fix the geometry (3.5.4), so only they must find the extent.
-    if (nine) EXPECT_GT(overlap, 0.6) << "window " << h.window;
+    if (nine) {
+      EXPECT_GT(overlap, 0.6) << "window " << h.window;
+    }
     EXPECT_TRUE(truth.contains(cv::Point(h.center())));
   }
 }

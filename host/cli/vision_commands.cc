@@ -1,0 +1,409 @@
+// `apprentice vision ...`: train, detect, learn-object, bench, make-benchmark (issue 5).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "host/cli/registry.h"
+#include "host/common/error.h"
+#include "host/common/files.h"
+#include "host/common/json_out.h"
+#include "host/vision/detection_benchmark.h"
+#include "host/vision/detector.h"
+#include "host/vision/image_io.h"
+#include "host/vision/object_learning.h"
+#include "host/vision/object_model.h"
+#include "host/vision/sift_verifier.h"
+#include "sim/camera/codid_benchmark.h"
+
+namespace apprentice::cli {
+namespace {
+
+namespace v = apprentice::vision;
+namespace sc = apprentice::sim::camera;
+using Clock = std::chrono::steady_clock;
+
+json::Value rectJson(const cv::Rect& r, double score) {
+  json::Object o;
+  json::set(o, "x", json::number(r.x));
+  json::set(o, "y", json::number(r.y));
+  json::set(o, "w", json::number(r.width));
+  json::set(o, "h", json::number(r.height));
+  json::set(o, "score", json::number(score));
+  return json::object(o);
+}
+
+std::string fmt(const char* f, double a) { char b[64]; std::snprintf(b, sizeof b, f, a); return b; }
+
+v::CameraIntrinsics parseIntrinsics(const std::string& s) {
+  std::vector<double> x;
+  std::stringstream ss(s);
+  std::string tok;
+  while (std::getline(ss, tok, ',')) {
+    try { x.push_back(std::stod(tok)); } catch (...) { throw Error("--intrinsics: '" + tok + "' is not a number"); }
+  }
+  if (x.size() != 4 || !(x[0] > 0) || !(x[1] > 0)) throw Error("--intrinsics must be fx,fy,cx,cy with fx, fy > 0");
+  return {x[0], x[1], x[2], x[3]};
+}
+
+// The vote matrix as a heat map at image scale (hot = likely), blended over the image.
+cv::Mat voteHeatMap(const v::VoteMatrix& vm, cv::Size size) {
+  cv::Mat norm, up, heat;
+  double mx = 0;
+  cv::minMaxLoc(vm.votes, nullptr, &mx);
+  vm.votes.convertTo(norm, CV_8U, mx > 0 ? 255.0 / mx : 0);
+  cv::Mat big(size, CV_8U, cv::Scalar(0));
+  for (int r = 0; r < vm.votes.rows; ++r)
+    for (int c = 0; c < vm.votes.cols; ++c) {
+      // Each vote cell covers the centre stride x stride of its window.
+      cv::Rect cell(c * vm.stride_px + (vm.window_px - vm.stride_px) / 2, r * vm.stride_px + (vm.window_px - vm.stride_px) / 2,
+                    vm.stride_px, vm.stride_px);
+      big(cell & cv::Rect(cv::Point(), size)).setTo(norm.at<uint8_t>(r, c));
+    }
+  cv::applyColorMap(big, heat, cv::COLORMAP_JET);
+  return heat;
+}
+
+void addTrain(CLI::App& vision) {
+  auto* c = vision.add_subcommand("train", "learn an object's RFCH model from one image (3.5.2)");
+  struct Opts { std::string image, mask, background, name, out, spec = "6d"; int clusters = 0, dmax = -1; double mpp = 0; bool json = false; uint64_t seed = 1; };
+  auto o = std::make_shared<Opts>();
+  c->add_option("--image", o->image, "training image")->required();
+  auto* m = c->add_option("--mask", o->mask, "object mask (non-zero = object)");
+  c->add_option("--background", o->background, "the same view without the object (6.3.1)")->excludes(m);
+  c->add_option("--name", o->name, "object name")->required();
+  c->add_option("--out", o->out, "model file (.pb)")->required();
+  c->add_option("--descriptors", o->spec, "method name (color-histogram, cch, 4d, 5d-gradient, 5d-laplacian, 6d, 10d, gray) or channel list")->capture_default_str();
+  c->add_option("--clusters", o->clusters, "N cluster centres (default from the descriptors: 80, 130 for 10d)");
+  c->add_option("--dmax", o->dmax, "max pixel-pair distance (default 10; 0 for color-histogram)");
+  c->add_option("--metres-per-pixel", o->mpp, "object face size per training pixel, for metric pose");
+  c->add_option("--seed", o->seed, "K-means seed")->capture_default_str();
+  c->add_flag("--json", o->json, "JSON output");
+  c->callback([o] {
+    if (o->name.empty()) throw Error("--name must not be empty");
+    if (o->clusters < 0 || o->clusters > 1000) throw Error("--clusters must be in [1, 1000]");
+    if (o->dmax > 64) throw Error("--dmax must be <= 64");
+    if (o->mpp < 0) throw Error("--metres-per-pixel must be >= 0");
+    cv::Mat img = v::readImage(o->image), mask;
+    if (!o->mask.empty()) {
+      mask = v::readImage(o->mask);
+      if (mask.size() != img.size()) throw Error(o->mask + ": mask size differs from " + o->image);
+    } else if (!o->background.empty()) {
+      cv::Mat bg = v::readImage(o->background);
+      if (bg.size() != img.size() || bg.type() != img.type()) throw Error(o->background + ": differs in size or type from " + o->image);
+      mask = v::learnObjectFromDifference(bg, img).mask;
+    }
+    v::TrainOptions opt;
+    opt.clusters = o->clusters;
+    opt.d_max_px = o->dmax;
+    opt.seed = o->seed;
+    opt.metres_per_pixel = o->mpp;
+    auto obj = v::trainObject(img, mask, o->name, v::parseDescriptorSpec(o->spec), opt);
+    v::saveObject(o->out, obj);
+    json::Object j;
+    json::set(j, "name", json::string(obj.name));
+    json::set(j, "descriptors", json::string(obj.spec.name));
+    json::set(j, "dims", json::number(obj.scheme.dims()));
+    json::set(j, "clusters", json::number(obj.scheme.clusters()));
+    json::set(j, "d_max_px", json::number(obj.d_max_px));
+    json::set(j, "sift_features", json::number(double(obj.sift_keypoints.size())));
+    json::set(j, "box", rectJson(obj.box, 0));
+    json::set(j, "out", json::string(o->out));
+    emit(o->json, json::print(j), "trained '" + obj.name + "' (" + obj.spec.name + ", N=" + std::to_string(obj.scheme.clusters()) +
+                                      ", d_max=" + std::to_string(obj.d_max_px) + ", " + std::to_string(obj.sift_keypoints.size()) +
+                                      " SIFT features) -> " + o->out);
+  });
+}
+
+void addDetect(CLI::App& vision) {
+  auto* c = vision.add_subcommand("detect", "search an image for a learned object (3.3.4)");
+  struct Opts { std::string model, image, votes, overlay, intrinsics; bool json = false, verify = false, integral = false; int window = 40, hyps = 5; double phi = 0.45; };
+  auto o = std::make_shared<Opts>();
+  c->add_option("--model", o->model, "model file from `vision train`")->required();
+  c->add_option("--image", o->image, "image to search")->required();
+  c->add_option("--votes", o->votes, "write the vote matrix as a heat map (.png)");
+  c->add_option("--overlay", o->overlay, "write the image with the detections drawn (.png)");
+  c->add_flag("--verify", o->verify, "SIFT verification, homography and corners (6.3.3)");
+  c->add_option("--intrinsics", o->intrinsics, "fx,fy,cx,cy: with --verify and a model with metres-per-pixel, the face pose");
+  c->add_flag("--integral", o->integral, "also run the integral-image search with nine subwindows (3.4.3)");
+  c->add_option("--window", o->window, "search window side, px (stride = half)")->capture_default_str();
+  c->add_option("--hypotheses", o->hyps, "ranked hypotheses to report")->capture_default_str();
+  c->add_option("--phi", o->phi, "segmentation threshold Phi")->capture_default_str();
+  c->add_flag("--json", o->json, "JSON output");
+  c->callback([o] {
+    if (o->window < 2 || o->window % 2 || o->window > 1000) throw Error("--window must be an even number of pixels in [2, 1000]");
+    if (o->hyps < 1 || o->hyps > 100) throw Error("--hypotheses must be in [1, 100]");
+    if (!(o->phi > 0 && o->phi < 1)) throw Error("--phi must be in (0, 1)");
+    auto obj = v::loadObject(o->model);
+    cv::Mat img = v::readImage(o->image);
+    v::DetectionParams p;
+    p.window_px = o->window;
+    p.stride_px = o->window / 2;
+    p.phi = o->phi;
+    p.max_hypotheses = o->hyps;
+    auto t0 = Clock::now();
+    auto d = v::detectObject(img, obj, p);
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    json::Object j;
+    const auto& best = d.hypotheses.front();
+    json::set(j, "object", json::string(obj.name));
+    json::set(j, "best", rectJson(best.window, best.score));
+    std::vector<json::Value> hs;
+    std::string text = obj.name + ": best window " + std::to_string(best.window.x) + "," + std::to_string(best.window.y) + " " +
+                       std::to_string(best.window.width) + "x" + std::to_string(best.window.height) + " vote " + fmt("%.3f", best.score) + "\n";
+    for (const auto& h : d.hypotheses) {
+      json::Object hj;
+      json::set(hj, "window", rectJson(h.window, h.score));
+      json::set(hj, "segment", rectJson(h.segment, h.score));
+      hs.push_back(json::object(hj));
+      text += "  hypothesis " + std::to_string(h.window.x) + "," + std::to_string(h.window.y) + " vote " + fmt("%.3f", h.score) +
+              " segment " + std::to_string(h.segment.x) + "," + std::to_string(h.segment.y) + " " + std::to_string(h.segment.width) +
+              "x" + std::to_string(h.segment.height) + "\n";
+    }
+    json::set(j, "hypotheses", json::array(hs));
+    json::set(j, "vote_matrix_rows", json::number(d.vote_matrix.votes.rows));
+    json::set(j, "vote_matrix_cols", json::number(d.vote_matrix.votes.cols));
+    json::set(j, "time_ms", json::number(ms));
+    text += "  search " + fmt("%.2f", ms) + " ms\n";
+    if (o->integral) {
+      auto h = v::integralImageSearch(d.labels, obj);
+      json::set(j, "integral", rectJson(h.window, h.score));
+      text += "  integral-image search: " + std::to_string(h.window.x) + "," + std::to_string(h.window.y) + " " +
+              std::to_string(h.window.width) + "x" + std::to_string(h.window.height) + " score " + fmt("%.3f", h.score) + "\n";
+    }
+    v::Verification ver;
+    if (o->verify) {
+      // Verify around the best segmentation enlarged three times (a zoom-in, 6.3.3).
+      cv::Rect roi = best.segment;
+      roi = cv::Rect(roi.x - roi.width, roi.y - roi.height, 3 * roi.width, 3 * roi.height) & cv::Rect(cv::Point(), img.size());
+      ver = v::verifySift(obj, img, roi);
+      json::Object vj;
+      json::set(vj, "recognized", json::boolean(ver.recognized));
+      json::set(vj, "matches", json::number(ver.matches));
+      json::set(vj, "required", json::number(ver.required));
+      json::set(vj, "training_features", json::number(ver.training_features));
+      json::set(vj, "inliers", json::number(ver.inliers));
+      json::set(j, "verification", json::object(vj));
+      text += std::string("  SIFT: ") + (ver.recognized ? "recognized" : "not recognized") + ", " + std::to_string(ver.matches) +
+              " matches (need " + std::to_string(ver.required) + "), " + std::to_string(ver.inliers) + " inliers\n";
+      if (ver.has_homography) {
+        std::vector<json::Value> cs;
+        text += "  corners";
+        for (const auto& p : ver.corners) {
+          cs.push_back(json::numbers({p.x, p.y}));
+          text += " (" + fmt("%.1f", p.x) + ", " + fmt("%.1f", p.y) + ")";
+        }
+        text += "\n";
+        json::set(j, "corners", json::array(cs));
+      } else {
+        json::set(j, "corners", json::null());
+      }
+      if (!o->intrinsics.empty()) {
+        if (obj.metres_per_pixel <= 0) throw Error(o->model + ": model has no metres_per_pixel (train with --metres-per-pixel) for a pose");
+        if (ver.has_homography && ver.recognized) {
+          auto pose = v::poseFromHomography(ver.homography, parseIntrinsics(o->intrinsics), obj.metres_per_pixel,
+                                            {obj.box.x + obj.box.width / 2.0, obj.box.y + obj.box.height / 2.0});
+          json::Object pj;
+          const auto& t = pose.t_camera_face_m;
+          json::set(pj, "t_camera_face_m", json::numbers({t.x(), t.y(), t.z()}));
+          std::vector<double> r;
+          for (int a = 0; a < 3; ++a) for (int b = 0; b < 3; ++b) r.push_back(pose.R_camera_face(a, b));
+          json::set(pj, "R_camera_face", json::numbers(r));
+          json::set(j, "pose", json::object(pj));
+          text += "  pose: t = (" + fmt("%.3f", t.x()) + ", " + fmt("%.3f", t.y()) + ", " + fmt("%.3f", t.z()) + ") m\n";
+        } else {
+          json::set(j, "pose", json::null());
+        }
+      } else if (!o->intrinsics.empty()) {
+        parseIntrinsics(o->intrinsics);
+      }
+    } else if (!o->intrinsics.empty()) {
+      throw Error("--intrinsics needs --verify");
+    }
+    if (!o->votes.empty()) v::writeImage(o->votes, voteHeatMap(d.vote_matrix, img.size()));
+    if (!o->overlay.empty()) {
+      cv::Mat ov;
+      if (img.channels() == 1) cv::cvtColor(img, ov, cv::COLOR_GRAY2BGR); else ov = img.clone();
+      for (size_t i = d.hypotheses.size(); i-- > 0;)
+        cv::rectangle(ov, d.hypotheses[i].segment, i == 0 ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 160, 255), i == 0 ? 2 : 1);
+      cv::drawMarker(ov, cv::Point(best.center()), cv::Scalar(0, 0, 255), cv::MARKER_CROSS, 10, 2);
+      if (ver.has_homography)
+        for (int i = 0; i < 4; ++i) cv::line(ov, ver.corners[i], ver.corners[(i + 1) % 4], cv::Scalar(255, 0, 255), 2);
+      v::writeImage(o->overlay, ov);
+    }
+    emit(o->json, json::print(j), text);
+  });
+}
+
+void addLearn(CLI::App& vision) {
+  auto* c = vision.add_subcommand("learn-object", "segment a demonstrated object by image differencing (6.3.1)");
+  struct Opts { std::string bg, scene, out, mask_out; bool json = false; };
+  auto o = std::make_shared<Opts>();
+  c->add_option("--background", o->bg, "view without the object")->required();
+  c->add_option("--scene", o->scene, "the same view with the object")->required();
+  c->add_option("--out", o->out, "object image (.png): scene pixels on the mask, black elsewhere")->required();
+  c->add_option("--mask-out", o->mask_out, "also write the mask (.png)");
+  c->add_flag("--json", o->json, "JSON output");
+  c->callback([o] {
+    cv::Mat bg = v::readImage(o->bg), sc = v::readImage(o->scene);
+    if (bg.size() != sc.size()) throw Error(o->scene + ": size differs from " + o->bg);
+    if (bg.type() != sc.type()) throw Error(o->scene + ": pixel type (colour/gray) differs from " + o->bg);
+    auto r = v::learnObjectFromDifference(bg, sc);
+    v::writeImage(o->out, r.object);
+    if (!o->mask_out.empty()) v::writeImage(o->mask_out, r.mask);
+    json::Object j;
+    json::set(j, "theta", json::number(r.theta));
+    json::set(j, "score", json::number(r.score));
+    json::set(j, "pixels", json::number(cv::countNonZero(r.mask)));
+    json::set(j, "box", rectJson(r.box, r.score));
+    json::set(j, "out", json::string(o->out));
+    emit(o->json, json::print(j), "object: threshold " + std::to_string(r.theta) + ", " + std::to_string(cv::countNonZero(r.mask)) +
+                                      " px in " + std::to_string(r.box.width) + "x" + std::to_string(r.box.height) + " at " +
+                                      std::to_string(r.box.x) + "," + std::to_string(r.box.y) + " -> " + o->out);
+  });
+}
+
+void toBench(const sc::CodidBenchmark& b, std::vector<v::BenchObject>& objs, std::vector<v::BenchScene>& scenes) {
+  for (const auto& t : b.training) objs.push_back({t.name, t.bgr, t.mask});
+  for (const auto& t : b.tests) {
+    v::BenchScene s;
+    s.lighting = t.lighting;
+    s.bgr = t.bgr;
+    for (const auto& lb : t.targets) s.boxes.push_back(lb.box);
+    scenes.push_back(s);
+  }
+}
+
+void addBench(CLI::App& vision) {
+  auto* c = vision.add_subcommand("bench", "Table 3.1 on a generated CODID-like benchmark");
+  struct Opts { uint64_t seed = 1; int arrangements = 20, reps = 21; bool json = false; std::vector<std::string> methods; std::string textures = "/usr/share/doc/opencv-doc/examples/data"; };
+  auto o = std::make_shared<Opts>();
+  c->add_option("--seed", o->seed, "benchmark seed (arrangements, poses, noise)")->capture_default_str();
+  c->add_option("--arrangements", o->arrangements, "arrangements (two images each)")->capture_default_str();
+  c->add_option("--methods", o->methods, "subset of methods")->delimiter(',');
+  c->add_option("--textures", o->textures, "folder of OpenCV sample photographs")->capture_default_str();
+  c->add_option("--speed-reps", o->reps, "repetitions of the speed measurement")->capture_default_str();
+  c->add_flag("--json", o->json, "JSON output");
+  c->callback([o] {
+    if (o->arrangements < 1 || o->arrangements > 500) throw Error("--arrangements must be in [1, 500]");
+    if (o->reps < 1 || o->reps > 10000) throw Error("--speed-reps must be in [1, 10000]");
+    std::vector<std::string> methods = o->methods.empty() ? v::benchMethodNames() : o->methods;
+    for (const auto& m : methods) {
+      const auto& all = v::benchMethodNames();
+      if (std::find(all.begin(), all.end(), m) == all.end()) throw Error("--methods: unknown method '" + m + "'");
+    }
+    sc::CodidOptions co;
+    co.seed = o->seed;
+    co.arrangements = o->arrangements;
+    co.texture_dir = o->textures;
+    sc::CodidBenchmark b;
+    try {
+      b = sc::generateCodid(co);
+    } catch (const std::runtime_error& e) {
+      throw Error(e.what());
+    }
+    std::vector<v::BenchObject> objs;
+    std::vector<v::BenchScene> scenes;
+    toBench(b, objs, scenes);
+    std::vector<json::Value> rows;
+    std::string text = "vision bench: seed " + std::to_string(o->seed) + ", " + std::to_string(scenes.size()) + " images " +
+                       std::to_string(b.camera.width) + "x" + std::to_string(b.camera.height) + ", 10 objects + 4 distractors\n" +
+                       "method            same    changed  ms/image  ms/search\n";
+    for (const auto& m : methods) {
+      auto r = v::runDetectionBenchmark(m, objs, scenes, o->seed);
+      json::Object rj;
+      json::set(rj, "method", json::string(r.method));
+      json::set(rj, "same_lighting", json::number(r.same_lighting));
+      json::set(rj, "changed_lighting", json::number(r.changed_lighting));
+      json::set(rj, "ms_per_image", json::number(r.ms_per_image));
+      json::set(rj, "ms_per_search", json::number(r.ms_per_search));
+      rows.push_back(json::object(rj));
+      char line[160];
+      std::snprintf(line, sizeof line, "%-16s %6.1f%%  %6.1f%%  %8.2f  %9.2f\n", r.method.c_str(), 100 * r.same_lighting,
+                    100 * r.changed_lighting, r.ms_per_image, r.ms_per_search);
+      text += line;
+    }
+    // Speed of one 320x200 search against a baseline in the same run.
+    auto sp = v::measureSearchSpeed(objs[0], scenes[0].bgr, o->reps);
+    json::Object sj;
+    json::set(sj, "rfch_6d_ms", json::number(sp.rfch_ms));
+    json::set(sj, "quantize_ms", json::number(sp.quantize_ms));
+    json::set(sj, "baseline_match_template_ms", json::number(sp.baseline_ms));
+    json::set(sj, "ratio_to_baseline", json::number(sp.baseline_ms > 0 ? sp.rfch_ms / sp.baseline_ms : 0));
+    json::set(sj, "repetitions", json::number(sp.repetitions));
+    json::Object j;
+    json::set(j, "rows", json::array(rows));
+    json::set(j, "seed", json::number(double(o->seed)));
+    json::set(j, "images", json::number(double(scenes.size())));
+    json::set(j, "width", json::number(b.camera.width));
+    json::set(j, "height", json::number(b.camera.height));
+    json::set(j, "speed", json::object(sj));
+    text += "one 6d search of a " + std::to_string(b.camera.width) + "x" + std::to_string(b.camera.height) + " image: " +
+            fmt("%.2f", sp.rfch_ms) + " ms (quantization " + fmt("%.2f", sp.quantize_ms) + " ms); baseline matchTemplate " +
+            fmt("%.2f", sp.baseline_ms) + " ms; ratio " + fmt("%.2f", sp.baseline_ms > 0 ? sp.rfch_ms / sp.baseline_ms : 0) + "\n";
+    emit(o->json, json::print(j), text);
+  });
+}
+
+void addMakeBenchmark(CLI::App& vision) {
+  auto* c = vision.add_subcommand("make-benchmark", "write a generated CODID-like benchmark to a folder");
+  struct Opts { uint64_t seed = 1; int arrangements = 20; std::string out, textures = "/usr/share/doc/opencv-doc/examples/data"; };
+  auto o = std::make_shared<Opts>();
+  c->add_option("--out", o->out, "output folder")->required();
+  c->add_option("--seed", o->seed, "seed")->capture_default_str();
+  c->add_option("--arrangements", o->arrangements, "arrangements")->capture_default_str();
+  c->add_option("--textures", o->textures, "folder of OpenCV sample photographs")->capture_default_str();
+  c->callback([o] {
+    if (o->arrangements < 1 || o->arrangements > 500) throw Error("--arrangements must be in [1, 500]");
+    sc::CodidOptions co;
+    co.seed = o->seed;
+    co.arrangements = o->arrangements;
+    co.texture_dir = o->textures;
+    sc::CodidBenchmark b;
+    try { b = sc::generateCodid(co); } catch (const std::runtime_error& e) { throw Error(e.what()); }
+    std::error_code ec;
+    std::filesystem::create_directories(o->out, ec);
+    if (ec) throw Error(o->out + ": cannot create folder (" + ec.message() + ")");
+    json::Object j;
+    std::vector<json::Value> train, tests;
+    for (const auto& t : b.training) {
+      v::writeImage(o->out + "/train_" + t.name + ".png", t.bgr);
+      v::writeImage(o->out + "/train_" + t.name + "_mask.png", t.mask);
+      train.push_back(json::string(t.name));
+    }
+    for (const auto& t : b.tests) {
+      const std::string f = "test_" + std::to_string(t.arrangement) + "_" + std::to_string(t.lighting) + ".png";
+      v::writeImage(o->out + "/" + f, t.bgr);
+      json::Object tj;
+      json::set(tj, "image", json::string(f));
+      json::set(tj, "lighting", json::number(t.lighting));
+      json::Object boxes;
+      for (const auto& lb : t.targets) json::set(boxes, lb.name, rectJson(lb.box, lb.visible_px));
+      json::set(tj, "boxes", json::object(boxes));
+      tests.push_back(json::object(tj));
+    }
+    json::set(j, "training", json::array(train));
+    json::set(j, "tests", json::array(tests));
+    writeFileAtomic(o->out + "/benchmark.json", json::print(j));
+    emit(false, "", "wrote " + std::to_string(b.training.size()) + " training and " + std::to_string(b.tests.size()) +
+                        " test images to " + o->out + " (boxes in benchmark.json; score = visible pixels)");
+  });
+}
+
+static CommandRegistrar reg([](CLI::App& root) {
+  auto* vision = root.add_subcommand("vision", "object detection, verification and pose (thesis ch. 3, 6.3)");
+  vision->require_subcommand(1);
+  addTrain(*vision);
+  addDetect(*vision);
+  addLearn(*vision);
+  addBench(*vision);
+  addMakeBenchmark(*vision);
+});
+
+}  // namespace
+}  // namespace apprentice::cli
