@@ -265,14 +265,14 @@ class WorldForces : public SimTK::Force::Custom::Implementation {
   void contacts(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>* body_forces,
                 double pad_normal_n[2]) const {
     using namespace SimTK;
+    cacheKinematics(s);
     for (size_t pi = 0; pi < pairs.size(); ++pi) {
       const Pair& pr = pairs[pi];
       const ProbeSet& ps = probe_sets[pr.probes];
       const Target& tg = targets[pr.target];
-      const MobilizedBody& A = matter_.getMobilizedBody(ps.body);
-      const MobilizedBody& T = matter_.getMobilizedBody(tg.body);
-      const Transform X_GA = A.getBodyTransform(s);
-      const Transform X_GS = T.getBodyTransform(s) * tg.X_BS;
+      const Transform& X_GA = X_[ps.body];
+      const Transform& X_GT = X_[tg.body];
+      const Transform X_GS = X_GT * tg.X_BS;
       if ((X_GA.p() - X_GS.p()).norm() > ps.radius_m + tg.solid.boundingRadius_m()) continue;
       const double mu = std::sqrt(ps.friction * tg.friction);
       for (size_t k = 0; k < ps.points_B.size(); ++k) {
@@ -280,16 +280,14 @@ class WorldForces : public SimTK::Force::Custom::Implementation {
         const Penetration pen = penetrate(tg.solid, ~X_GS * p_G);
         if (!pen.inside) continue;
         const SimTK::Vec3 n_G = X_GS.R() * SimTK::Vec3(pen.normal);
-        const SimTK::Vec3 station_T = T.findStationAtGroundPoint(s, p_G);
-        const SimTK::Vec3 v_rel = A.findStationVelocityInGround(s, ps.points_B[k]) -
-                           T.findStationVelocityInGround(s, station_T);
+        const SimTK::Vec3 v_rel = pointVelocity(ps.body, p_G) - pointVelocity(tg.body, p_G);
         const double v_n = dot(v_rel, n_G);
         const double f_n = std::max(0.0, pr.k_n * pen.depth_m - pr.c_n * v_n);
         const SimTK::Vec3 v_t = v_rel - v_n * n_G;
         SimTK::Vec3 f_t = -pr.c_n * v_t;
         const Anchor& an = anchors[pi][k];
         if (an.active) {
-          SimTK::Vec3 d = p_G - T.findStationLocationInGround(s, an.station_T);
+          SimTK::Vec3 d = p_G - X_GT * an.station_T;
           d -= dot(d, n_G) * n_G;
           f_t -= pr.k_n * d;
         }
@@ -297,8 +295,9 @@ class WorldForces : public SimTK::Force::Custom::Implementation {
         if (ft_norm > mu * f_n && ft_norm > 0) f_t *= mu * f_n / ft_norm;
         const SimTK::Vec3 F = f_n * n_G + f_t;
         if (body_forces) {
-          A.applyForceToBodyPoint(s, ps.points_B[k], F, *body_forces);
-          T.applyForceToBodyPoint(s, station_T, -F, *body_forces);
+          // Spatial force about each body's origin: (moment, force), in Ground.
+          (*body_forces)[ps.body] += SpatialVec((p_G - X_GA.p()) % F, F);
+          (*body_forces)[tg.body] -= SpatialVec((p_G - X_GT.p()) % F, F);
         }
         if (pad_normal_n && ps.jaw >= 0) pad_normal_n[ps.jaw] += f_n;
       }
@@ -308,14 +307,14 @@ class WorldForces : public SimTK::Force::Custom::Implementation {
   /// Spring-slider bookkeeping at the end of a control period (state realized to Velocity).
   void updateAnchors(const SimTK::State& s) {
     using namespace SimTK;
+    cacheKinematics(s);
     for (size_t pi = 0; pi < pairs.size(); ++pi) {
       const Pair& pr = pairs[pi];
       const ProbeSet& ps = probe_sets[pr.probes];
       const Target& tg = targets[pr.target];
-      const MobilizedBody& A = matter_.getMobilizedBody(ps.body);
-      const MobilizedBody& T = matter_.getMobilizedBody(tg.body);
-      const Transform X_GA = A.getBodyTransform(s);
-      const Transform X_GS = T.getBodyTransform(s) * tg.X_BS;
+      const Transform& X_GA = X_[ps.body];
+      const Transform& X_GT = X_[tg.body];
+      const Transform X_GS = X_GT * tg.X_BS;
       const bool near =
           (X_GA.p() - X_GS.p()).norm() <= ps.radius_m + tg.solid.boundingRadius_m();
       const double mu = std::sqrt(ps.friction * tg.friction);
@@ -333,28 +332,44 @@ class WorldForces : public SimTK::Force::Custom::Implementation {
         }
         if (!an.active) {
           an.active = true;
-          an.station_T = T.findStationAtGroundPoint(s, p_G);
+          an.station_T = ~X_GT * p_G;
           continue;
         }
         const SimTK::Vec3 n_G = X_GS.R() * SimTK::Vec3(pen.normal);
-        const SimTK::Vec3 station_T = T.findStationAtGroundPoint(s, p_G);
-        const SimTK::Vec3 v_rel = A.findStationVelocityInGround(s, ps.points_B[k]) -
-                           T.findStationVelocityInGround(s, station_T);
+        const SimTK::Vec3 v_rel = pointVelocity(ps.body, p_G) - pointVelocity(tg.body, p_G);
         const double f_n = std::max(0.0, pr.k_n * pen.depth_m - pr.c_n * dot(v_rel, n_G));
-        SimTK::Vec3 d = p_G - T.findStationLocationInGround(s, an.station_T);
+        SimTK::Vec3 d = p_G - X_GT * an.station_T;
         d -= dot(d, n_G) * n_G;
         const double spring = pr.k_n * d.norm();
         if (spring > mu * f_n) {
           // Slide: the anchor follows so that the spring sits on the friction cone.
           const SimTK::Vec3 d_cone = spring > 0 ? d * (mu * f_n / spring) : SimTK::Vec3(0);
-          an.station_T = T.findStationAtGroundPoint(s, p_G - d_cone);
+          an.station_T = ~X_GT * (p_G - d_cone);
         }
       }
     }
   }
 
  private:
+  // Body poses and spatial velocities, read from the state once per evaluation (each State
+  // cache access costs a lookup and a dynamic_cast).
+  void cacheKinematics(const SimTK::State& s) const {
+    const int nb = matter_.getNumBodies();
+    X_.resize(nb);
+    V_.resize(nb);
+    for (SimTK::MobilizedBodyIndex b(0); b < nb; ++b) {
+      const SimTK::MobilizedBody& mb = matter_.getMobilizedBody(b);
+      X_[b] = mb.getBodyTransform(s);
+      V_[b] = mb.getBodyVelocity(s);
+    }
+  }
+  // Velocity in Ground of the point of body b that is at p_G now.
+  SimTK::Vec3 pointVelocity(SimTK::MobilizedBodyIndex b, const SimTK::Vec3& p_G) const {
+    return V_[b][1] + V_[b][0] % (p_G - X_[b].p());
+  }
   const SimTK::SimbodyMatterSubsystem& matter_;
+  mutable std::vector<SimTK::Transform> X_;
+  mutable std::vector<SimTK::SpatialVec> V_;
 };
 
 }  // namespace
@@ -396,6 +411,24 @@ SimTK::MassProperties brickMassProperties(double m, const SimTK::Vec3& com,
   using namespace SimTK;
   const Inertia I_com = Inertia(UnitInertia::brick(half[0], half[1], half[2])) * m;
   return MassProperties(m, com, I_com.shiftFromMassCenter(-com, m));
+}
+
+/// The smallest mass an object shows at any surface point for any force direction:
+/// 1 / m_eff = 1 / m + r^2 / I_min (r: bounding radius). Contacts on a tall, light box act on
+/// much less than its mass (they also turn it), and the contact stiffness must respect that.
+double contactMass(const SceneObject& o) {
+  const Solid s = solidOf(o);
+  const double m = o.mass_kg();
+  double i_min;
+  if (s.kind == Solid::Kind::kBox) {
+    const double a = 2 * s.half_m[0], b = 2 * s.half_m[1], c = 2 * s.half_m[2];
+    i_min = m / 12 * std::min({b * b + c * c, a * a + c * c, a * a + b * b});
+  } else {
+    const double r = s.half_m[0], h = 2 * s.half_m[2];
+    i_min = std::min(m * r * r / 2, m * (3 * r * r + h * h) / 12);
+  }
+  const double r = s.boundingRadius_m();
+  return 1.0 / (1.0 / m + r * r / i_min);
 }
 
 }  // namespace
@@ -498,7 +531,7 @@ void SimWorld::loadScene(const Scene& scene_in) {
   const int first_object_target = static_cast<int>(wf->targets.size());
   for (int i = 0; i < scene.objects_size(); ++i)
     wf->targets.push_back(Target{m->objects[i].getMobilizedBodyIndex(), Transform(),
-                                 solidOf(scene.objects(i)), scene.objects(i).mass_kg(),
+                                 solidOf(scene.objects(i)), contactMass(scene.objects(i)),
                                  scene.objects(i).friction()});
   auto addProbes = [&](ProbeSet ps) {
     for (const SimTK::Vec3& p : ps.points_B) ps.radius_m = std::max(ps.radius_m, p.norm());
@@ -517,8 +550,8 @@ void SimWorld::loadScene(const Scene& scene_in) {
     const SceneObject& o = scene.objects(i);
     const Solid s = solidOf(o);
     object_probes.push_back(addProbes(ProbeSet{m->objects[i].getMobilizedBodyIndex(),
-                                               surfaceProbes(s, 12), o.mass_kg(), o.friction(),
-                                               s.kind == Solid::Kind::kBox ? 4 : 8}));
+                                               surfaceProbes(s, 12), contactMass(o), o.friction(),
+                                               s.kind == Solid::Kind::kBox ? 8 : 13}));
   }
   std::vector<int> pad_probes, tip_probes;
   for (int j = 0; j < 2; ++j) {

@@ -3,6 +3,7 @@
 #include "sim/robot/sim_world.h"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -166,15 +167,23 @@ TEST(SimWorldObjects, BoxesAndCylinderRestOnTheTable) {
   c.set_shape(SceneObject::SHAPE_CYLINDER);
   *s.add_objects() = c;
   w.loadScene(s);
+  std::vector<ObjectPose> half_way;
   for (int k = 0; k < 1000; ++k) {
     double q[6], g[6];
     w.jointPositions(q);
     w.gravityTorques(q, g);
     w.setJointTorques(g);
     w.step();
+    if (k == 499) half_way = w.objectPoses();
   }
   EXPECT_EQ(w.time_us(), 1000000u);
   const auto poses = w.objectPoses();
+  ASSERT_EQ(half_way.size(), 3u);
+  for (int i = 0; i < 3; ++i) {  // at rest: no creep in the second half second
+    EXPECT_NEAR(poses[i].pose().position_m().x(), half_way[i].pose().position_m().x(), 1e-6);
+    EXPECT_NEAR(poses[i].pose().position_m().y(), half_way[i].pose().position_m().y(), 1e-6);
+    EXPECT_NEAR(poses[i].pose().position_m().z(), half_way[i].pose().position_m().z(), 1e-6);
+  }
   ASSERT_EQ(poses.size(), 3u);
   for (int i = 0; i < 3; ++i) {
     const auto& p = poses[i].pose();
