@@ -31,7 +31,10 @@ struct Phase {
   double grip_n;
 };
 
-TEST(SimGrasp, BoxIsPickedCarriedAndPutDownStanding) {
+class SimGrasp : public ::testing::TestWithParam<SceneObject::Shape> {};
+
+TEST_P(SimGrasp, ObjectIsPickedCarriedAndPutDownStanding) {
+  const SceneObject::Shape shape = GetParam();
   SimWorld w;
   const double x = -0.45, box_h = 0.07, z_grasp = box_h / 2;
   double q_grasp[6], q_lift[6], q_carry[6], q_down[6];
@@ -52,9 +55,9 @@ TEST(SimGrasp, BoxIsPickedCarriedAndPutDownStanding) {
   for (double q : q_grasp) scene.add_initial_joints_rad(q);
   SceneObject& box = *scene.add_objects();
   box.set_name("box");
-  box.set_shape(SceneObject::SHAPE_BOX);
+  box.set_shape(shape);
   box.mutable_size_m()->set_x(0.05);
-  box.mutable_size_m()->set_y(0.05);
+  box.mutable_size_m()->set_y(shape == SceneObject::SHAPE_BOX ? 0.05 : 0.0);
   box.mutable_size_m()->set_z(box_h);
   box.set_mass_kg(0.2);
   // Box centre at the TCP, faces square to the jaws (flange y = tool y).
@@ -114,7 +117,9 @@ TEST(SimGrasp, BoxIsPickedCarriedAndPutDownStanding) {
               "upright cos %.6f\n", squeeze_n, width_m, max_dev_m * 1000, max_lift_z,
               end_pose.position_m[2], end_pose.rotation[2][2]);
   EXPECT_NEAR(squeeze_n, 40.0, 4.0);
-  EXPECT_NEAR(width_m, 0.05, 1.5e-3);  // the pads sink ~0.5 mm into the box at 40 N
+  // The compliant pads sink into the object at 40 N: ~0.5 mm each on a box face, ~1.5 mm on
+  // a cylinder (a line contact loads fewer probes).
+  EXPECT_NEAR(width_m, 0.05, shape == SceneObject::SHAPE_BOX ? 1.5e-3 : 3.5e-3);
   EXPECT_LT(max_dev_m, 0.005) << "the box slipped in the fingers";
   EXPECT_GT(max_lift_z, z_grasp + 0.095) << "the box was not lifted";
   // Put down where the TCP went, standing upright on the table, the gripper gone.
@@ -129,6 +134,9 @@ TEST(SimGrasp, BoxIsPickedCarriedAndPutDownStanding) {
   EXPECT_GT(std::hypot(end.position_m[0] - tcp.position_m[0],
                        end.position_m[1] - tcp.position_m[1]), 0.15);
 }
+
+INSTANTIATE_TEST_SUITE_P(BoxAndCylinder, SimGrasp,
+                         ::testing::Values(SceneObject::SHAPE_BOX, SceneObject::SHAPE_CYLINDER));
 
 }  // namespace
 }  // namespace apprentice::sim
