@@ -3,4 +3,4 @@
 set -eu
 cd "$(dirname "$0")/.."
 ./scripts/build.sh
-exec ./build/host/cli/apprentice demo "$@"
+exec ./build/bin/apprentice demo "$@"

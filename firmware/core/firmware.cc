@@ -87,6 +87,19 @@ hal::Status Firmware::init() {
 
 void Firmware::tick() { sched_.tick(); }
 
+void Firmware::holdCurrentPosition() {
+  taskSense(this);
+  if (motion_ != apprentice_link_MotionState_MOTION_IDLE && motion_ != apprentice_link_MotionState_MOTION_FAULT &&
+      motion_ != apprentice_link_MotionState_MOTION_ESTOP) {
+    motion_result_ = apprentice_link_Result_RESULT_STOPPED;
+    motion_ = apprentice_link_MotionState_MOTION_IDLE;
+  }
+  q_ref_ = q_;
+  qd_ref_.setZero();
+  servo_.reset();
+  gripper_.open();
+}
+
 // ---- sensing ----------------------------------------------------------------------------
 
 void Firmware::taskSense(void* p) {
@@ -104,8 +117,19 @@ void Firmware::taskSense(void* p) {
   Kinematics k;
   forwardKinematics(f.model_, f.q_, k);
   f.tool_ = k.tool;
-  if (f.hal_.gripper.read(f.grip_) != hal::Status::kOk)
+  if (f.hal_.gripper.read(f.grip_) != hal::Status::kOk) {
     f.raise(apprentice_link_FaultCode_FAULT_HAL, 0, 0.0, "gripper read failed");
+    return;
+  }
+  // The jaw speed is estimated from the width (a first-order filter of its differences), as
+  // on a gripper that only has a position encoder; the backend's own speed is not trusted.
+  if (f.grip_width_valid_) {
+    const double raw = (f.grip_.width_m - f.grip_width_prev_m_) / kDt_s;
+    f.grip_speed_m_s_ += 0.2 * (raw - f.grip_speed_m_s_);
+  }
+  f.grip_width_prev_m_ = f.grip_.width_m;
+  f.grip_width_valid_ = true;
+  f.grip_.velocity_m_s = f.grip_speed_m_s_;
 }
 
 // ---- link -------------------------------------------------------------------------------

@@ -42,6 +42,9 @@ class Firmware {
   hal::Status init();
   /// One 1 kHz control tick: link, motion, safety, servo, gripper, glove, telemetry.
   void tick();
+  /// The arm was moved under the firmware (a simulator reset, a manual move with brakes
+  /// released): cancels any motion and holds the arm where the encoders say it is now.
+  void holdCurrentPosition();
 
   // Read-only views for tests and the simulator's console.
   apprentice_link_MotionState motion() const { return motion_; }
@@ -101,6 +104,8 @@ class Firmware {
   Vector6d q_ = Vector6d::Zero(), qd_ = Vector6d::Zero();
   Eigen::Isometry3d tool_ = Eigen::Isometry3d::Identity();
   hal::GripperReading grip_{};
+  double grip_width_prev_m_ = 0.0, grip_speed_m_s_ = 0.0;
+  bool grip_width_valid_ = false;
   bool sensed_ok_ = false;
 
   // Motion.

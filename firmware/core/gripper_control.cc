@@ -5,13 +5,13 @@
 namespace apprentice::fw {
 
 namespace {
-constexpr double kCloseSpeed_m_s = 0.06;   // approach speed while closing
+constexpr double kCloseSpeed_m_s = 0.08;   // approach speed while closing
 constexpr double kOpenForce_n = 30.0;
 constexpr double kContactForce_n = 2.0;    // measured squeeze force that means contact
 constexpr double kStallSpeed_m_s = 0.002;  // slower than this while pushing: blocked
 constexpr double kStallTime_s = 0.05;
 constexpr double kSettleTime_s = 0.15;
-constexpr double kVelGain = 600.0;         // N per m/s of speed error
+constexpr double kVelGain = 1000.0;        // N per m/s of speed error
 constexpr double kPosGain = 2000.0;        // N per m of width error
 constexpr double kPosDamp = 80.0;
 double clampd(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }

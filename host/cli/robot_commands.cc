@@ -1,0 +1,418 @@
+// Robot subcommands: sim, status, move, grip, pick, place, telemetry, demo. Without --link
+// each starts its own simulated robot (apprentice-firmware) and stops it when done.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "host/cli/registry.h"
+#include "host/common/error.h"
+#include "host/common/files.h"
+#include "host/common/json_out.h"
+#include "host/link/link_client.h"
+#include "host/link/sim_client.h"
+#include "host/robot/demo.h"
+#include "host/robot/sim_process.h"
+#include "proto/robot.pb.h"
+
+namespace apprentice::cli {
+namespace {
+
+using robot::SimProcess;
+
+/// Where a command's robot is: an embedded simulator or a firmware given by --link.
+struct Connection {
+  std::string link_url, sim_url, scene_path;
+  double speedup = 1.0;
+  bool json = false;
+
+  void addOptions(CLI::App* c, bool with_sim = true) {
+    c->add_option("--link", link_url, "firmware link URL (tcp://HOST:PORT or serial:/dev/tty..?baud=N); "
+                                      "without it a simulated robot is started");
+    if (with_sim) c->add_option("--sim", sim_url, "sim-only endpoint URL of that firmware (ground truth)");
+    c->add_option("--scene", scene_path, "scene file for the embedded simulator (JSON Scene)");
+    c->add_option("--speedup", speedup, "embedded simulator: sim time per wall time (0 = unpaced)")
+        ->capture_default_str();
+    c->add_flag("--json", json, "print figures as JSON");
+  }
+
+  std::unique_ptr<SimProcess> process;
+  std::unique_ptr<link::LinkClient> client;
+
+  link::LinkClient& open() {
+    if (link_url.empty()) {
+      robot::SimProcessOptions o;
+      o.scene_path = scene_path;
+      o.speedup = speedup;
+      process = std::make_unique<SimProcess>(o);
+      link_url = process->linkUrl();
+      sim_url = process->simUrl();
+    }
+    client = std::make_unique<link::LinkClient>();
+    client->open(link_url);
+    return *client;
+  }
+  link::SimClient sim() {
+    if (sim_url.empty())
+      throw Error("this needs ground-truth object poses: give --sim URL of the simulator "
+                  "(printed by apprentice sim) or leave out --link");
+    return link::SimClient(sim_url);
+  }
+};
+
+std::vector<double> parseList(const std::string& text, const std::string& what, size_t n_min,
+                              size_t n_max) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(x))
+      throw Error(what + ": '" + item + "' is not a number");
+    v.push_back(x);
+  }
+  if (v.size() < n_min || v.size() > n_max)
+    throw Error(what + ": expected " + std::to_string(n_min) +
+                (n_min == n_max ? "" : " to " + std::to_string(n_max)) + " comma-separated numbers, got " +
+                std::to_string(v.size()));
+  return v;
+}
+
+json::Value poseJson(const Eigen::Isometry3d& T) {
+  json::Object o;
+  json::set(o, "x_m", json::number(T.translation().x()));
+  json::set(o, "y_m", json::number(T.translation().y()));
+  json::set(o, "z_m", json::number(T.translation().z()));
+  const Eigen::Quaterniond q(T.linear());
+  json::set(o, "quaternion_wxyz", json::numbers({q.w(), q.x(), q.y(), q.z()}));
+  return json::object(o);
+}
+
+std::string motionName(link::MotionState m) {
+  std::string n = link::MotionState_Name(m);
+  return n.rfind("MOTION_", 0) == 0 ? n.substr(7) : n;
+}
+
+std::string faultNames(uint32_t bits) {
+  std::string s;
+  for (int c = 1; c < 32; ++c)
+    if (bits & (1u << c)) s += (s.empty() ? "" : ",") + link::FaultCode_Name(static_cast<link::FaultCode>(c));
+  return s.empty() ? "none" : s;
+}
+
+void addSim(CLI::App& root) {
+  auto* c = root.add_subcommand("sim", "start the firmware in the simulator and print its link URL");
+  auto link = std::make_shared<std::string>("tcp://127.0.0.1:0");
+  auto sim = std::make_shared<std::string>("tcp://127.0.0.1:0");
+  auto scene = std::make_shared<std::string>();
+  auto speedup = std::make_shared<double>(1.0);
+  c->add_option("--link", *link, "tcp://127.0.0.1:PORT (0 = free port) or serial:pty")->capture_default_str();
+  c->add_option("--sim", *sim, "sim-only endpoint, tcp://HOST:PORT")->capture_default_str();
+  c->add_option("--scene", *scene, "scene file (JSON Scene)");
+  c->add_option("--speedup", *speedup, "sim time per wall time (0 = unpaced)")->capture_default_str();
+  c->callback([=] {
+    std::vector<std::string> args = {robot::firmwareExecutable(), "--link", *link, "--sim", *sim,
+                                     "--speedup", std::to_string(*speedup)};
+    if (!scene->empty()) {
+      args.push_back("--scene");
+      args.push_back(*scene);
+    }
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execvp(argv[0], argv.data());
+    throw Error("cannot run " + args[0] + ": " + std::strerror(errno));
+  });
+}
+
+void addStatus(CLI::App& root) {
+  auto* c = root.add_subcommand("status", "show the firmware's state, faults and link counters");
+  auto con = std::make_shared<Connection>();
+  con->addOptions(c, false);
+  c->callback([con] {
+    auto& l = con->open();
+    const link::Status s = l.status();
+    json::Object o;
+    json::set(o, "time_s", json::number(s.time_us() * 1e-6));
+    json::set(o, "motion", json::string(motionName(s.motion())));
+    json::set(o, "faults", json::string(faultNames(s.faults())));
+    json::set(o, "handshaken", json::boolean(s.handshaken()));
+    json::set(o, "ticks", json::number(static_cast<double>(s.ticks())));
+    json::set(o, "control_overruns", json::number(s.control_overruns()));
+    json::Object lc;
+    const auto* d = link::LinkCounters::descriptor();
+    const auto* r = s.link().GetReflection();
+    for (int i = 0; i < d->field_count(); ++i)
+      json::set(lc, d->field(i)->name(), json::number(r->GetUInt32(s.link(), d->field(i))));
+    json::set(o, "link", json::object(lc));
+    std::ostringstream t;
+    t << "url " << l.url() << "\nmotion " << motionName(s.motion()) << "\nfaults " << faultNames(s.faults())
+      << "\nfirmware time " << s.time_us() * 1e-6 << " s, " << s.ticks() << " ticks, "
+      << s.control_overruns() << " overruns\nlink";
+    for (int i = 0; i < d->field_count(); ++i)
+      t << " " << d->field(i)->name() << "=" << r->GetUInt32(s.link(), d->field(i));
+    emit(con->json, json::print(o), t.str());
+  });
+}
+
+void addMove(CLI::App& root) {
+  auto* c = root.add_subcommand("move", "move the arm: --joints q1,..,q6 (rad) or --pose x,y,z[,roll,pitch,yaw] (m, deg)");
+  auto con = std::make_shared<Connection>();
+  auto joints = std::make_shared<std::string>();
+  auto pose = std::make_shared<std::string>();
+  auto speed = std::make_shared<double>(0.0);
+  con->addOptions(c, false);
+  auto* j = c->add_option("--joints", *joints, "six joint angles, rad, comma-separated");
+  auto* p = c->add_option("--pose", *pose, "tool position x,y,z (m) and optional roll,pitch,yaw (deg); "
+                                           "default orientation: tool pointing down");
+  j->excludes(p);
+  c->add_option("--speed", *speed, "Cartesian speed m/s, or joint velocity scale (0, 1]; 0 = default");
+  c->callback([=] {
+    if (joints->empty() && pose->empty()) throw Error("move: give --joints or --pose");
+    auto& l = con->open();
+    robot::Robot r(l);
+    robot::MoveOptions mo;
+    if (!joints->empty()) {
+      const auto q = parseList(*joints, "--joints", 6, 6);
+      mo.velocity_scale = *speed;
+      r.moveJoints({q[0], q[1], q[2], q[3], q[4], q[5]}, mo);
+    } else {
+      const auto v = parseList(*pose, "--pose", 3, 6);
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.translation() << v[0], v[1], v[2];
+      T.linear() = robot::toolDown(Eigen::Vector3d::UnitX());
+      if (v.size() == 6) {
+        const double k = M_PI / 180.0;
+        T.linear() = (Eigen::AngleAxisd(v[5] * k, Eigen::Vector3d::UnitZ()) *
+                      Eigen::AngleAxisd(v[4] * k, Eigen::Vector3d::UnitY()) *
+                      Eigen::AngleAxisd(v[3] * k, Eigen::Vector3d::UnitX())).toRotationMatrix();
+      } else if (v.size() != 3) {
+        throw Error("--pose: give x,y,z or x,y,z,roll,pitch,yaw");
+      }
+      mo.speed_m_s = *speed;
+      r.moveTool(T, mo);
+    }
+    const link::Telemetry t = r.telemetry();
+    json::Object o;
+    json::set(o, "joints_rad", json::numbers({t.position_rad().begin(), t.position_rad().end()}));
+    json::set(o, "tool", poseJson(robot::toIsometry(t.tool())));
+    std::ostringstream s;
+    s << "reached: tool at (" << t.tool().x_m() << ", " << t.tool().y_m() << ", " << t.tool().z_m() << ") m";
+    emit(con->json, json::print(o), s.str());
+  });
+}
+
+void addGrip(CLI::App& root) {
+  auto* c = root.add_subcommand("grip", "gripper: open, close (to force) or --width W");
+  auto con = std::make_shared<Connection>();
+  auto action = std::make_shared<std::string>();
+  auto width = std::make_shared<double>(-1.0);
+  auto force = std::make_shared<double>(40.0);
+  con->addOptions(c, false);
+  c->add_option("action", *action, "open | close")->check(CLI::IsMember({"open", "close"}));
+  c->add_option("--width", *width, "move the jaws to this opening (m)");
+  c->add_option("--force", *force, "grip force when closing (N)")->capture_default_str();
+  c->callback([=] {
+    if (action->empty() && *width < 0) throw Error("grip: give open, close or --width W");
+    if (!(*force > 0 && *force <= 100)) throw Error("--force must be in (0, 100] N");
+    auto& l = con->open();
+    robot::Robot r(l);
+    if (*action == "open") r.openGripper();
+    else if (*action == "close") r.closeGripper(*force);
+    else r.gripperWidth(*width);
+    const link::Telemetry t = r.telemetry();
+    json::Object o;
+    json::set(o, "width_m", json::number(t.gripper().width_m()));
+    json::set(o, "force_n", json::number(t.gripper().force_n()));
+    json::set(o, "contact", json::boolean(t.gripper().contact()));
+    std::ostringstream s;
+    s << "gripper width " << t.gripper().width_m() << " m, force " << t.gripper().force_n() << " N, "
+      << (t.gripper().contact() ? "holding" : "no contact");
+    emit(con->json, json::print(o), s.str());
+  });
+}
+
+robot::TablePose parseTarget(double x, double y, double theta_deg) {
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(theta_deg))
+    throw Error("target pose must be finite");
+  return {x, y, theta_deg * M_PI / 180.0};
+}
+
+json::Object placeJson(const robot::PlaceResult& r, const std::string& object, const robot::TablePose& t) {
+  json::Object o;
+  json::set(o, "success", json::boolean(r.success));
+  json::set(o, "object", json::string(object));
+  json::set(o, "position_error_m", json::number(r.position_error_m));
+  json::set(o, "orientation_error_deg", json::number(r.orientation_error_deg));
+  json::set(o, "target", json::numbers({t.x_m, t.y_m, t.theta_rad * 180.0 / M_PI}));
+  json::set(o, "final", json::numbers({r.final_position_m.x(), r.final_position_m.y(),
+                                       r.final_position_m.z(), r.final_theta_deg}));
+  json::set(o, "sim_time_s", json::number(r.sim_time_s));
+  return o;
+}
+
+std::string placeText(const robot::PlaceResult& r, const std::string& object) {
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%s: %s placed %.1f mm and %.2f deg from its target (%.1f s of robot time)",
+                r.success ? "success" : "FAILED", object.c_str(), r.position_error_m * 1000,
+                r.orientation_error_deg, r.sim_time_s);
+  return buf;
+}
+
+sim::Scene sceneFor(const Connection& con) {
+  sim::Scene s = robot::demoScene();
+  if (!con.scene_path.empty()) {
+    s.Clear();
+    readJsonFile(con.scene_path, s);
+  }
+  return s;
+}
+
+void addPickPlace(CLI::App& root) {
+  auto* c = root.add_subcommand("pick", "pick a named object from the table (ground-truth pose) and hold it");
+  auto con = std::make_shared<Connection>();
+  auto object = std::make_shared<std::string>();
+  con->addOptions(c);
+  c->add_option("--object", *object, "object name in the scene")->required();
+  c->callback([=] {
+    auto& l = con->open();
+    auto sim = con->sim();
+    const sim::Scene scene = sceneFor(*con);
+    if (con->process) sim.loadScene(scene);
+    robot::Robot r(l);
+    robot::PickPlace pp(r);
+    pp.pick(robot::findObject(scene, *object), robot::toIsometry(sim.getPose(*object)));
+    const auto p = robot::toIsometry(sim.getPose(*object));
+    json::Object o;
+    json::set(o, "object", json::string(*object));
+    json::set(o, "held", json::boolean(r.telemetry().gripper().contact()));
+    json::set(o, "pose", poseJson(p));
+    emit(con->json, json::print(o), "holding " + *object);
+  });
+
+  auto* pl = root.add_subcommand("place", "pick a named object and place it at --x --y --theta-deg");
+  auto con2 = std::make_shared<Connection>();
+  auto obj2 = std::make_shared<std::string>();
+  auto x = std::make_shared<double>(NAN), y = std::make_shared<double>(NAN), th = std::make_shared<double>(0.0);
+  con2->addOptions(pl);
+  pl->add_option("--object", *obj2, "object name in the scene")->required();
+  pl->add_option("--x", *x, "target x of the object's centre (m, base frame)")->required();
+  pl->add_option("--y", *y, "target y (m)")->required();
+  pl->add_option("--theta-deg", *th, "target yaw about the vertical (deg)");
+  pl->callback([=] {
+    auto& l = con2->open();
+    auto sim = con2->sim();
+    const sim::Scene scene = sceneFor(*con2);
+    if (con2->process) sim.loadScene(scene);
+    const auto target = parseTarget(*x, *y, *th);
+    const auto r = robot::pickAndPlace(l, sim, scene, *obj2, target);
+    emit(con2->json, json::print(placeJson(r, *obj2, target)), placeText(r, *obj2));
+    if (!r.success) throw Error("placement outside tolerance");
+  });
+}
+
+void addTelemetry(CLI::App& root) {
+  auto* c = root.add_subcommand("telemetry", "stream telemetry as lines, or record it to a file");
+  auto con = std::make_shared<Connection>();
+  auto duration = std::make_shared<double>(1.0);
+  auto rate = std::make_shared<unsigned>(100);
+  auto out = std::make_shared<std::string>();
+  auto glove = std::make_shared<bool>(false);
+  con->addOptions(c, false);
+  c->add_option("--duration", *duration, "seconds of firmware time to stream")->capture_default_str();
+  c->add_option("--rate", *rate, "telemetry rate in Hz (a divisor of 1000)")->capture_default_str();
+  c->add_option("--out", *out, "record to this file (binary apprentice.robot.TelemetryLog)");
+  c->add_flag("--glove", *glove, "also stream the glove's samples");
+  c->callback([=] {
+    if (!(*duration > 0)) throw Error("--duration must be > 0");
+    if (*rate == 0 || *rate > 1000 || 1000 % *rate != 0) throw Error("--rate must divide 1000");
+    auto& l = con->open();
+    robot::TelemetryLog log;
+    const int id = l.subscribe([&](const link::Envelope& e) {
+      if (e.has_glove() && *glove) *log.add_glove() = e.glove();
+    });
+    link::Envelope cfg;
+    cfg.mutable_telemetry_config()->set_telemetry_hz(*rate);
+    cfg.mutable_telemetry_config()->set_glove(*glove);
+    l.startRecording();
+    const auto ack = l.command(cfg);
+    if (ack.result() != link::RESULT_OK) throw Error("telemetry configuration refused: " + ack.detail());
+    const uint64_t t0 = l.waitTelemetry([](const link::Telemetry&) { return true; }, 10.0).time_us();
+    const uint64_t t_end = t0 + static_cast<uint64_t>(*duration * 1e6);
+    l.waitTelemetry([t_end](const link::Telemetry& t) { return t.time_us() >= t_end; },
+                    *duration * 20 + 10, "telemetry until the end time");
+    auto samples = l.stopRecording();
+    l.unsubscribe(id);
+    uint64_t first = 0, last = 0;
+    for (const auto& t : samples) {
+      if (t.time_us() < t0 || t.time_us() > t_end) continue;
+      if (!first) first = t.time_us();
+      last = t.time_us();
+      *log.add_telemetry() = t;
+    }
+    const auto counters = l.counters();
+    if (!out->empty()) writeProtoFile(*out, log);
+    json::Object o;
+    json::set(o, "samples", json::number(log.telemetry_size()));
+    json::set(o, "glove_samples", json::number(log.glove_size()));
+    json::set(o, "span_s", json::number((last - first) * 1e-6));
+    json::set(o, "seq_gaps", json::number(static_cast<double>(counters.seq_gaps)));
+    std::ostringstream s;
+    if (out->empty()) {
+      for (const auto& t : log.telemetry()) {
+        s << t.time_us() * 1e-6 << " " << motionName(t.motion());
+        for (float q : t.position_rad()) s << " " << q;
+        s << " tool " << t.tool().x_m() << " " << t.tool().y_m() << " " << t.tool().z_m() << " grip "
+          << t.gripper().width_m() << "\n";
+      }
+    }
+    s << log.telemetry_size() << " telemetry samples over " << (last - first) * 1e-6 << " s, "
+      << counters.seq_gaps << " lost" << (out->empty() ? "" : ", written to " + *out);
+    emit(con->json, json::print(o), s.str());
+  });
+}
+
+void addDemo(CLI::App& root) {
+  auto* c = root.add_subcommand("demo", "pick the box from the table and place it at a target pose, "
+                                        "checked against the simulator's ground truth");
+  auto con = std::make_shared<Connection>();
+  auto object = std::make_shared<std::string>("box");
+  auto x = std::make_shared<double>(-0.40), y = std::make_shared<double>(0.10), th = std::make_shared<double>(30.0);
+  con->addOptions(c);
+  c->add_option("--object", *object, "object to move")->capture_default_str();
+  c->add_option("--x", *x, "target x (m)")->capture_default_str();
+  c->add_option("--y", *y, "target y (m)")->capture_default_str();
+  c->add_option("--theta-deg", *th, "target yaw (deg)")->capture_default_str();
+  c->callback([=] {
+    auto& l = con->open();
+    auto sim = con->sim();
+    const sim::Scene scene = sceneFor(*con);
+    sim.loadScene(scene);
+    const auto target = parseTarget(*x, *y, *th);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = robot::pickAndPlace(l, sim, scene, *object, target);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    json::Object o = placeJson(r, *object, target);
+    json::set(o, "wall_time_s", json::number(wall));
+    emit(con->json, json::print(o), placeText(r, *object));
+    if (!r.success) throw Error("placement outside tolerance (1 cm, 5 deg)");
+  });
+}
+
+CommandRegistrar reg([](CLI::App& root) {
+  addSim(root);
+  addStatus(root);
+  addMove(root);
+  addGrip(root);
+  addPickPlace(root);
+  addTelemetry(root);
+  addDemo(root);
+});
+
+}  // namespace
+}  // namespace apprentice::cli

@@ -1,0 +1,180 @@
+// apprentice-firmware: the firmware core "flashed" into the simulator. The same Firmware
+// object that would run on a board ticks at 1 kHz in lockstep with the Simbody world, serving
+// the host over TCP or a pseudo-terminal, plus a sim-only endpoint for scenes and ground truth.
+//
+//   apprentice-firmware --link tcp://127.0.0.1:0 [--sim tcp://127.0.0.1:0] [--scene S.json]
+//                       [--speedup 1] [--store nv.bin] [--duration-s 0]
+// Prints "sim URL" and then, when ready to serve, "link URL" on stdout.
+#include <signal.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "firmware/core/board_storage.h"
+#include "firmware/core/firmware.h"
+#include "host/common/error.h"
+#include "host/common/files.h"
+#include "proto/schema_hash.h"
+#include "sim/link/open_firmware_link.h"
+#include "sim/link/sim_endpoint_server.h"
+#include "sim/robot/pacer.h"
+#include "sim/robot/sim_hal.h"
+
+namespace {
+
+volatile sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
+
+/// Firmware time must never go backwards, but a scene load restarts the world's clock:
+/// this clock adds the time of every earlier world.
+class MonotonicSimClock final : public apprentice::hal::Clock {
+ public:
+  explicit MonotonicSimClock(const apprentice::sim::SimWorld& w) : world_(w) {}
+  uint64_t micros() const override { return offset_us_ + world_.time_us(); }
+  void worldRestarted(uint64_t old_world_time_us) { offset_us_ += old_world_time_us; }
+
+ private:
+  const apprentice::sim::SimWorld& world_;
+  uint64_t offset_us_ = 0;
+};
+
+std::string parseEndpointHostPort(const std::string& url, uint16_t& port) {
+  const std::string prefix = "tcp://";
+  if (url.rfind(prefix, 0) != 0) throw apprentice::Error("--sim: expected tcp://HOST:PORT, got '" + url + "'");
+  const std::string rest = url.substr(prefix.size());
+  const auto colon = rest.rfind(':');
+  if (colon == std::string::npos) throw apprentice::Error("--sim: missing :PORT in '" + url + "'");
+  char* end = nullptr;
+  const long p = std::strtol(rest.c_str() + colon + 1, &end, 10);
+  if (*end != '\0' || p < 0 || p > 65535 || colon + 1 == rest.size())
+    throw apprentice::Error("--sim: bad port in '" + url + "'");
+  port = static_cast<uint16_t>(p);
+  return rest.substr(0, colon);
+}
+
+int run(int argc, char** argv) {
+  namespace sim = apprentice::sim;
+  namespace fw = apprentice::fw;
+  CLI::App app{"apprentice-firmware: the Apprentice firmware running on the simulated robot",
+               "apprentice-firmware"};
+  std::string link_spec = "tcp://127.0.0.1:0", sim_url = "tcp://127.0.0.1:0", scene_path, store_path;
+  double speedup = 1.0, duration_s = 0.0;
+  std::string schema_hash_text;
+  uint64_t glove_seed = 1;
+  app.add_option("--link", link_spec, "tcp://127.0.0.1:PORT (0 = any free port) or serial:pty")
+      ->capture_default_str();
+  app.add_option("--sim", sim_url, "sim-only endpoint (scenes, ground truth): tcp://HOST:PORT")
+      ->capture_default_str();
+  app.add_option("--scene", scene_path, "scene file (protobuf JSON of apprentice.sim.Scene)");
+  app.add_option("--speedup", speedup, "simulated time per wall time; 0 runs unpaced")
+      ->capture_default_str();
+  app.add_option("--store", store_path, "file backing the non-volatile store (default: a new temp file)");
+  app.add_option("--duration-s", duration_s, "exit after this much simulated time (0 = run until signalled)");
+  app.add_option("--glove-seed", glove_seed, "seed of the glove's sensor noise")->capture_default_str();
+  app.add_option("--schema-hash", schema_hash_text,
+                 "for tests: act as a firmware built from a schema with this hash (hex)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (!(speedup >= 0.0) || !(duration_s >= 0.0))
+    throw apprentice::Error("--speedup and --duration-s must be >= 0");
+
+  fw::FirmwareConfig config = fw::defaultFirmwareConfig();
+  if (!schema_hash_text.empty()) {
+    char* end = nullptr;
+    config.schema_hash = static_cast<uint32_t>(std::strtoul(schema_hash_text.c_str(), &end, 16));
+    if (*end != '\0') throw apprentice::Error("--schema-hash: not a hex number: " + schema_hash_text);
+  }
+
+  sim::Scene scene = sim::defaultScene();
+  if (!scene_path.empty()) apprentice::readJsonFile(scene_path, scene);
+
+  bool temp_store = store_path.empty();
+  if (temp_store) {
+    char tmpl[] = "/tmp/apprentice-nv-XXXXXX";
+    int fd = mkstemp(tmpl);
+    if (fd < 0) throw apprentice::Error("cannot create a temporary store file");
+    close(fd);
+    unlink(tmpl);  // SimNvStore creates it fresh (fully erased)
+    store_path = tmpl;
+  }
+
+  sim::SimWorld world;
+  world.loadScene(scene);
+  sim::SimBoardOptions bopt;
+  bopt.nv_store_path = store_path;
+  bopt.nv_store_size = fw::StoreLayout::kMinimumSize;
+  bopt.glove_seed = glove_seed;
+  sim::SimBoard board(world, bopt);
+  MonotonicSimClock clock(world);
+
+  uint16_t sim_port = 0;
+  const std::string sim_host = parseEndpointHostPort(sim_url, sim_port);
+  sim::SimEndpointServer endpoint(sim_host, sim_port);
+  std::unique_ptr<sim::SimByteLink> link = sim::openFirmwareLink(link_spec);
+
+  const apprentice::hal::Hal hal{clock, board.arm(), board.gripper(), board.glove(), *link,
+                                 board.store(), sim::SimBoard::kBoardName};
+  fw::Firmware& firmware = fw::constructBoardFirmware(hal, config);
+  if (firmware.init() != apprentice::hal::Status::kOk) throw apprentice::Error("firmware init failed");
+
+  sim::Pacer pacer(speedup);
+  auto handler = [&](const sim::SimRequest& req) {
+    sim::SimResponse resp;
+    resp.set_ok(true);
+    switch (req.body_case()) {
+      case sim::SimRequest::kLoadScene: {
+        const uint64_t before = world.time_us();
+        world.loadScene(req.load_scene());  // throws on a bad scene: the old world stays
+        clock.worldRestarted(before);
+        firmware.holdCurrentPosition();
+        pacer.reset();
+        break;
+      }
+      case sim::SimRequest::kGetPoses:
+      case sim::SimRequest::kGetTime:
+        break;
+      default:
+        throw apprentice::Error("request without a body");
+    }
+    for (const auto& p : world.objectPoses()) *resp.add_poses() = p;
+    resp.set_time_us(clock.micros());
+    return resp;
+  };
+
+  std::printf("sim %s\n", endpoint.url().c_str());
+  std::printf("link %s\n", link->url().c_str());
+  std::fflush(stdout);
+
+  const uint64_t end_us = static_cast<uint64_t>(duration_s * 1e6);
+  while (!g_stop) {
+    endpoint.poll(handler);
+    firmware.tick();
+    world.step();
+    if (end_us != 0 && clock.micros() >= end_us) break;
+    pacer.wait(world.time_us());
+  }
+  if (temp_store) unlink(store_path.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  signal(SIGINT, onSignal);
+  signal(SIGTERM, onSignal);
+  signal(SIGPIPE, SIG_IGN);
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "apprentice-firmware: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,4 @@
+# Firmware + simulator together: in one process (lockstep) and as separate processes over
+# real TCP and pty links (HIL-style).
+apprentice_test(hil_firmware_on_sim_tests SOURCES firmware_on_sim_test.cc
+  LIBS apprentice_firmware apprentice_sim_robot apprentice_hal_fake)

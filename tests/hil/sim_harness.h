@@ -1,0 +1,137 @@
+// The firmware on the simulated board in one process: Firmware + SimWorld in lockstep, with a
+// host side that speaks real frames through a fake byte link (no sockets, no threads), so
+// closed-loop behaviour on the Simbody arm is tested deterministically in firmware time.
+#pragma once
+#include <gtest/gtest.h>
+#include <pb_decode.h>
+#include <pb_encode.h>
+
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "firmware/core/firmware.h"
+#include "firmware/link/frame.h"
+#include "hal/fake/fake_hal.h"
+#include "proto/schema_hash.h"
+#include "sim/robot/sim_hal.h"
+
+namespace apprentice::hil {
+
+struct SimHarness {
+  sim::SimWorld world;
+  std::string store_path;
+  std::unique_ptr<sim::SimBoard> board;
+  hal::fake::FakeByteLink link;
+  std::unique_ptr<fw::Firmware> fw;
+  fw::FrameDecoder decoder;
+  std::vector<apprentice_link_Envelope> received;
+  uint32_t host_seq = 0;
+  uint64_t heartbeat_every_ticks = 50;
+
+  explicit SimHarness(const sim::Scene& scene = sim::defaultScene()) {
+    world.loadScene(scene);
+    char tmpl[] = "/tmp/apprentice-hil-nv-XXXXXX";
+    int fd = mkstemp(tmpl);
+    close(fd);
+    unlink(tmpl);
+    store_path = tmpl;
+    sim::SimBoardOptions o;
+    o.nv_store_path = store_path;
+    o.nv_store_size = fw::StoreLayout::kMinimumSize;
+    board = std::make_unique<sim::SimBoard>(world, o);
+    fw = std::make_unique<fw::Firmware>(board->hal(link), fw::defaultFirmwareConfig());
+    EXPECT_EQ(fw->init(), hal::Status::kOk);
+  }
+  ~SimHarness() { unlink(store_path.c_str()); }
+
+  uint32_t send(apprentice_link_Envelope env) {
+    env.seq = ++host_seq;
+    uint8_t payload[fw::kMaxEnvelopeSize], frame[fw::kMaxFrameSize];
+    pb_ostream_t os = pb_ostream_from_buffer(payload, sizeof(payload));
+    EXPECT_TRUE(pb_encode(&os, apprentice_link_Envelope_fields, &env));
+    link.inject(frame, fw::encodeFrame(payload, os.bytes_written, frame, sizeof(frame)));
+    return env.seq;
+  }
+  void tick() {
+    if (heartbeat_every_ticks && fw->ticks() % heartbeat_every_ticks == 0) {
+      apprentice_link_Envelope hb = apprentice_link_Envelope_init_zero;
+      hb.which_body = apprentice_link_Envelope_heartbeat_tag;
+      send(hb);
+    }
+    fw->tick();
+    world.step();
+    uint8_t buf[4096];
+    size_t n;
+    while ((n = link.drain(buf, sizeof(buf))) > 0)
+      for (size_t i = 0; i < n; ++i)
+        if (decoder.push(buf[i]) == fw::FrameEvent::kFrame) {
+          apprentice_link_Envelope env = apprentice_link_Envelope_init_zero;
+          pb_istream_t is = pb_istream_from_buffer(decoder.payload(), decoder.size());
+          if (pb_decode(&is, apprentice_link_Envelope_fields, &env) &&
+              env.which_body != apprentice_link_Envelope_telemetry_tag)
+            received.push_back(env);
+        }
+  }
+  void run(int ticks) {
+    for (int i = 0; i < ticks; ++i) tick();
+  }
+  bool runUntil(const std::function<bool()>& pred, int max_ticks) {
+    for (int i = 0; i < max_ticks; ++i) {
+      if (pred()) return true;
+      tick();
+    }
+    return pred();
+  }
+  const apprentice_link_CommandAck* ackFor(uint32_t seq) const {
+    for (const auto& e : received)
+      if (e.which_body == apprentice_link_Envelope_command_ack_tag && e.body.command_ack.command_seq == seq)
+        return &e.body.command_ack;
+    return nullptr;
+  }
+  void hello() {
+    apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+    e.which_body = apprentice_link_Envelope_hello_tag;
+    e.body.hello.protocol_version = proto::kProtocolVersion;
+    e.body.hello.schema_hash = proto::kSchemaHash;
+    send(e);
+    tick();
+    ASSERT_TRUE(fw->handshaken());
+  }
+  /// Sends a command, checks it was accepted and waits until the motion or gripper settles.
+  void command(apprentice_link_Envelope e, int max_ticks = 20000) {
+    const uint32_t seq = send(e);
+    tick();
+    ASSERT_NE(ackFor(seq), nullptr);
+    ASSERT_EQ(ackFor(seq)->result, apprentice_link_Result_RESULT_OK) << ackFor(seq)->detail;
+    const bool gripper = e.which_body == apprentice_link_Envelope_gripper_tag;
+    ASSERT_TRUE(runUntil([&] {
+      return gripper ? !fw->gripper().moving() : fw->motion() == apprentice_link_MotionState_MOTION_IDLE;
+    }, max_ticks)) << "command did not finish; motion " << fw->motion() << " faults " << fw->faults();
+    ASSERT_EQ(fw->faults(), 0u);
+  }
+  void moveTool(const Eigen::Isometry3d& T, float v = 0.0f) {
+    apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+    e.which_body = apprentice_link_Envelope_cartesian_move_tag;
+    const Eigen::Quaterniond q(T.linear());
+    e.body.cartesian_move.has_target = true;
+    e.body.cartesian_move.target = {float(T.translation().x()), float(T.translation().y()),
+                                    float(T.translation().z()), float(q.w()), float(q.x()),
+                                    float(q.y()), float(q.z())};
+    e.body.cartesian_move.max_velocity_m_s = v;
+    command(e);
+  }
+  void grip(apprentice_link_GripperCommand_Mode mode, float width = 0.0f, float force = 0.0f) {
+    apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+    e.which_body = apprentice_link_Envelope_gripper_tag;
+    e.body.gripper.mode = mode;
+    e.body.gripper.width_m = width;
+    e.body.gripper.force_n = force;
+    command(e);
+  }
+};
+
+}  // namespace apprentice::hil
