@@ -188,6 +188,9 @@ struct EvalArgs {
   std::string intention_grasps = "large_diameter,small_diameter,three_finger_thumb,precision_disc,platform";
   std::string plots;
   int restarts = 6, iterations = 250;
+  int clusters = 50, states = 5;
+  double emission_floor = 1e-3;
+  int baum_welch_iterations = 15;
   bool json = false;
 };
 
@@ -208,7 +211,13 @@ void runEval(const EvalArgs& a) {
   if (a.restarts < 0 || a.iterations < 0) throw Error("--restarts and --iterations must be >= 0");
   const auto& names = graspTypeNames();
   const std::vector<std::string> intention = parseGraspList(a.intention_grasps);
-  MethodOptions opt = methodOptions(a.seed, 50, 5);
+  if (a.clusters < 2 || a.states < 1) throw Error("--clusters must be >= 2 and --states >= 1");
+  if (!(a.emission_floor >= 0 && a.emission_floor * a.clusters < 1))
+    throw Error("--emission-floor must be >= 0 and below 1/clusters");
+  MethodOptions opt = methodOptions(a.seed, a.clusters, a.states);
+  opt.hmm.baum_welch.emission_floor = a.emission_floor;
+  if (a.baum_welch_iterations < 1) throw Error("--baum-welch-iterations must be >= 1");
+  opt.hmm.baum_welch.max_iterations = a.baum_welch_iterations;
   opt.trajectory.restarts = a.restarts;
   opt.trajectory.iterations = a.iterations;
   opt.trajectory.optimize_weights = a.restarts > 0 && a.iterations > 0;
@@ -414,6 +423,10 @@ CommandRegistrar reg([](CLI::App& root) {
   eval->add_option("--intention-grasps", ea->intention_grasps, "the five types of the intention curve");
   eval->add_option("--restarts", ea->restarts, "threshold-accepting weight sets (0: all weights 1)");
   eval->add_option("--iterations", ea->iterations, "threshold-accepting steps per weight set");
+  eval->add_option("--clusters", ea->clusters, "posture clusters K of the HMM recognizer");
+  eval->add_option("--states", ea->states, "states per grasp HMM");
+  eval->add_option("--emission-floor", ea->emission_floor, "Baum-Welch emission floor");
+  eval->add_option("--baum-welch-iterations", ea->baum_welch_iterations, "most Baum-Welch iterations");
   eval->add_option("--plots", ea->plots, "write PNG figures into this folder");
   eval->add_flag("--json", ea->json, "print JSON");
   eval->callback([ea] { runEval(*ea); });

@@ -12,6 +12,7 @@ constexpr double kDeg = M_PI / 180.0;
 // Where the hand meets the object, which decides the final wrist pose and approach.
 enum class Approach {
   kSideWrap,       // palm against a standing object, fingers around it, thumb up
+  kTopWrap,        // palm down onto an object lying on the table, fingers around it
   kSidePrecision,  // object between thumb and fingertips, from the side
   kTopPower,       // palm down on top of the object (power sphere)
   kTopPrecision,   // fingertips around the object's top (precision disc)
@@ -28,40 +29,42 @@ struct GraspSpec {
   double large[10];
   Approach approach;
   bool preshape_opens;  // false for platform: the hand is flat from the start
+  double wrist_deg[3];  // yaw, pitch, roll people add for this grasp (e.g. the thumb along a
+                        // glass's axis for abducted_thumb)
 };
 
 // Cutkosky (1989) numbers 1-4, 5, 6, 7, 11, 12, 16 (fig. 4.15).
 const GraspSpec kGrasps[] = {
     {"large_diameter", {"binder", "box"}, 0.06, 0.10,
-     {60, 60, 30, 25, 3, 50, 55, 3, 55, 60}, {65, 55, 15, 10, 3, 35, 35, 3, 40, 40},
-     Approach::kSideWrap, true},
+     {50, 50, 35, 30, 2, 50, 55, 2, 55, 60}, {55, 50, 20, 15, 2, 35, 35, 2, 40, 40},
+     Approach::kSideWrap, true, {0, 0, 0}},
     {"small_diameter", {"broom handle", "bar"}, 0.02, 0.035,
      {40, 40, 50, 45, 0, 70, 95, 0, 75, 95}, {45, 45, 40, 35, 0, 62, 85, 0, 68, 88},
-     Approach::kSideWrap, true},
+     Approach::kTopWrap, true, {20, 0, 0}},
     {"medium_wrap", {"bottle", "can"}, 0.035, 0.06,
      {35, 30, 40, 35, 2, 58, 75, 2, 62, 78}, {40, 35, 30, 25, 2, 48, 60, 2, 52, 62},
-     Approach::kSideWrap, true},
+     Approach::kSideWrap, true, {0, 0, -15}},
     {"abducted_thumb", {"glass", "jar"}, 0.04, 0.06,
      {75, 15, 5, 5, 2, 55, 70, 2, 60, 72}, {78, 15, 5, 5, 2, 48, 60, 2, 52, 62},
-     Approach::kSideWrap, true},
+     Approach::kSideWrap, true, {0, -25, 0}},
     {"light_tool", {"screwdriver", "pen"}, 0.015, 0.03,
      {25, 25, 30, 30, 0, 35, 40, 0, 70, 95}, {28, 25, 25, 25, 0, 30, 35, 0, 65, 90},
-     Approach::kSideWrap, true},
+     Approach::kTopWrap, true, {-25, 15, 0}},
     {"four_finger_thumb", {"cassette", "book edge"}, 0.03, 0.08,
      {55, 55, 25, 20, 8, 40, 25, 8, 45, 30}, {60, 55, 10, 5, 8, 25, 10, 8, 30, 15},
-     Approach::kSidePrecision, true},
+     Approach::kSidePrecision, true, {0, 0, 20}},
     {"three_finger_thumb", {"marker", "small box"}, 0.02, 0.06,
      {50, 55, 30, 25, 5, 45, 30, 0, 75, 95}, {55, 55, 15, 10, 5, 30, 15, 0, 75, 95},
-     Approach::kSidePrecision, true},
+     Approach::kTopPrecision, true, {15, 0, 0}},
     {"power_sphere", {"ball", "orange"}, 0.06, 0.09,
-     {50, 65, 30, 20, 15, 45, 40, 18, 50, 45}, {55, 65, 20, 15, 18, 35, 30, 20, 40, 35},
-     Approach::kTopPower, true},
+     {52, 62, 25, 18, 22, 45, 40, 25, 50, 45}, {55, 62, 18, 12, 25, 35, 30, 28, 40, 35},
+     Approach::kTopPower, true, {0, 0, 0}},
     {"precision_disc", {"lid", "cd"}, 0.06, 0.10,
-     {55, 60, 20, 15, 18, 35, 25, 22, 40, 28}, {60, 60, 10, 5, 22, 25, 12, 25, 30, 15},
-     Approach::kTopPrecision, true},
+     {55, 60, 20, 15, 18, 30, 20, 22, 35, 22}, {60, 60, 10, 5, 22, 20, 10, 25, 25, 12},
+     Approach::kTopPrecision, true, {-15, 10, 0}},
     {"platform", {"plate", "tray"}, 0.15, 0.30,
      {15, 5, 5, 5, 2, 5, 5, 2, 5, 5}, {15, 5, 5, 5, 2, 5, 5, 2, 5, 5},
-     Approach::kUnder, false},
+     Approach::kUnder, false, {0, 0, 0}},
 };
 constexpr int kGraspCount = sizeof(kGrasps) / sizeof(kGrasps[0]);
 constexpr int kFourFingerThumb = 5;
@@ -134,6 +137,7 @@ Eigen::Matrix3d baseOrientation(Approach a) {
       r.col(1) = Eigen::Vector3d::UnitZ();
       r.col(2) = -Eigen::Vector3d::UnitY();
       break;
+    case Approach::kTopWrap:
     case Approach::kTopPower:
     case Approach::kTopPrecision:
       r.col(0) = Eigen::Vector3d::UnitX();
@@ -152,7 +156,8 @@ Eigen::Matrix3d baseOrientation(Approach a) {
 // The object's centre in the hand frame at grasp (m), for hand scale s and object size d.
 Eigen::Vector3d objectInHand(Approach a, double s, double d) {
   switch (a) {
-    case Approach::kSideWrap: return {0.035 * s, 0.0, -(0.028 + d / 2)};
+    case Approach::kSideWrap:
+    case Approach::kTopWrap: return {0.035 * s, 0.0, -(0.028 + d / 2)};
     case Approach::kSidePrecision: return {0.095 * s, 0.01 * s, -0.045 * s};
     case Approach::kTopPower: return {0.045 * s, 0.0, -(0.03 + 0.9 * d / 2)};
     case Approach::kTopPrecision: return {0.085 * s, 0.0, -0.065 * s};
@@ -260,6 +265,11 @@ HumanUser HumanUser::fromSeed(uint64_t seed) {
 
 std::string HumanUser::name() const { return "user" + std::to_string(seed); }
 
+double GloveNoise::sensorAxisSigma() const {
+  return std::sqrt(common_sigma_m * common_sigma_m + sensor_sigma_m * sensor_sigma_m +
+                   position_jitter_m * position_jitter_m);
+}
+
 HumanGraspEmulator::HumanGraspEmulator(HumanUser user, GloveNoise noise)
     : user_(std::move(user)), noise_(noise) {
   if (user_.style_rad.size() != static_cast<size_t>(kGraspCount))
@@ -327,16 +337,19 @@ GraspTrial HumanGraspEmulator::perform(const std::string& grasp, uint64_t trial_
   const Eigen::Vector3d object_pos(0.40 + 0.10 * (2 * u(rng) - 1), 0.15 * (2 * u(rng) - 1),
                                    spec.approach == Approach::kUnder ? 0.10 : trial.object_size_m / 2);
   const Eigen::Vector3d trial_wrist = Eigen::Vector3d(n(rng), n(rng), n(rng)) * 5.0 * kDeg;
+  const Eigen::Vector3d grasp_wrist(spec.wrist_deg[0] * kDeg, spec.wrist_deg[1] * kDeg,
+                                    spec.wrist_deg[2] * kDeg);
   const Eigen::Matrix3d r_final = yawPitchRoll(user_.wrist_offset_rad + trial_wrist) *
-                                  baseOrientation(spec.approach);
+                                  baseOrientation(spec.approach) * yawPitchRoll(grasp_wrist);
   const Eigen::Vector3d p_final =
       object_pos - r_final * objectInHand(spec.approach, user_.hand_scale, trial.object_size_m);
   Eigen::Vector3d approach_dir = -r_final.col(2);  // how the hand moves in the last part of the reach
   switch (spec.approach) {
     case Approach::kSideWrap:
-    case Approach::kTopPower: approach_dir = -r_final.col(2); break;  // palm first
-    case Approach::kSidePrecision:
-    case Approach::kTopPrecision: approach_dir = r_final.col(0); break;  // fingertips first
+    case Approach::kTopWrap:
+    case Approach::kTopPower:
+    case Approach::kTopPrecision: approach_dir = -r_final.col(2); break;  // palm first
+    case Approach::kSidePrecision: approach_dir = r_final.col(0); break;  // fingertips first
     case Approach::kUnder: approach_dir = (r_final.col(0) + Eigen::Vector3d::UnitZ()).normalized(); break;
   }
   const Eigen::Vector3d p_pre = p_final - (0.08 + 0.04 * u(rng)) * approach_dir;
@@ -356,9 +369,10 @@ GraspTrial HumanGraspEmulator::perform(const std::string& grasp, uint64_t trial_
   // Tracker: slowly varying position error on each sensor, jitter, and an orientation error
   // on the back-of-hand sensor (it rotates the computed fingertip features).
   const double dt = 1.0 / hal::kGloveRateHz;
+  GaussMarkov3 common_err(noise_.common_sigma_m, dt, noise_.correlation_time_s, rng);
   std::vector<GaussMarkov3> pos_err;
   for (int k = 0; k < hal::kGloveSensors; ++k)
-    pos_err.emplace_back(noise_.position_sigma_m, dt, noise_.correlation_time_s, rng);
+    pos_err.emplace_back(noise_.sensor_sigma_m, dt, noise_.correlation_time_s, rng);
   GaussMarkov3 rot_err(noise_.orientation_sigma_rad, dt, noise_.correlation_time_s, rng);
 
   const int frames = static_cast<int>(std::lround(trial.duration_s * hal::kGloveRateHz)) + 1;
@@ -393,8 +407,9 @@ GraspTrial HumanGraspEmulator::perform(const std::string& grasp, uint64_t trial_
     hal::GloveReading reading{};
     reading.time_us = static_cast<uint64_t>(std::llround(i * dt * 1e6));
     std::normal_distribution<double> jitter(0.0, noise_.position_jitter_m);
+    const Eigen::Vector3d common = common_err.step(rng);
     for (int k = 0; k < hal::kGloveSensors; ++k) {
-      const Eigen::Vector3d measured = world[k] + pos_err[static_cast<size_t>(k)].step(rng) +
+      const Eigen::Vector3d measured = world[k] + common + pos_err[static_cast<size_t>(k)].step(rng) +
                                        Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng));
       // Fingertip sensors report the hand's orientation (only their position is used).
       Eigen::Quaterniond qm = q;
