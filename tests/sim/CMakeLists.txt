@@ -1,4 +1,5 @@
 apprentice_test(sim_world_test SOURCES sim_world_test.cc LIBS apprentice_sim_robot)
+target_compile_definitions(sim_world_test PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
 apprentice_test(sim_grasp_test SOURCES sim_grasp_test.cc LIBS apprentice_sim_robot)
 apprentice_test(sim_hal_test SOURCES sim_hal_test.cc LIBS apprentice_sim_robot)
 if(APPRENTICE_BUILD_BENCHMARKS)

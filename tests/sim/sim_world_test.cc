@@ -3,11 +3,14 @@
 #include "sim/robot/sim_world.h"
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "host/common/error.h"
+#include "host/common/files.h"
+#include "tests/sim/test_postures.h"
 
 namespace apprentice::sim {
 namespace {
@@ -79,6 +82,33 @@ TEST(SimWorldArm, ToolPoseAgreesWithDenavitHartenberg) {
       for (int c = 0; c < 3; ++c) EXPECT_NEAR(p.rotation[r][c], T[r][c], 1e-9);
     }
   }
+}
+
+// The object area of the issue, x in [-0.65, -0.30], y in [-0.30, 0.20], is reachable with
+// the tool pointing straight down at every height from 2 cm to 30 cm above the table.
+TEST(SimWorldArm, ToolDownReachCoversTheObjectArea) {
+  SimWorld w;
+  int solved = 0;
+  for (double z : {0.02, 0.15, 0.30})
+    for (double x = -0.65; x <= -0.30 + 1e-9; x += 0.05)
+      for (double y = -0.30; y <= 0.20 + 1e-9; y += 0.05) {
+        double q[6];
+        ASSERT_TRUE(posture::solveToolDown(w, x, y, z, q)) << x << " " << y << " " << z;
+        const RigidPose p = w.toolPoseAt(q);
+        EXPECT_NEAR(p.rotation[2][2], -1.0, 1e-9);
+        ++solved;
+      }
+  EXPECT_EQ(solved, 3 * 8 * 11);
+  // Horizontal reach (distance of the TCP from the base axis) at grasp height, by bisection:
+  // reported in docs/sim.md.
+  double lo = 0.3, hi = 1.2, q[6];
+  for (int i = 0; i < 30; ++i) {
+    const double r = (lo + hi) / 2;
+    (posture::solveToolDown(w, -r, 0.0, 0.035, q) ? lo : hi) = r;
+  }
+  std::printf("tool-down reach at z = 0.035 m: %.3f m from the base axis\n", lo);
+  EXPECT_GT(lo, std::hypot(0.65, 0.30));
+  EXPECT_FALSE(posture::solveToolDown(w, -1.2, 0.0, 0.035, q));  // out of reach
 }
 
 TEST(SimWorldArm, GravityTorquesHoldTheArmStill) {
@@ -208,6 +238,19 @@ TEST(SimWorldObjects, DroppedBoxLandsAndStacks) {
   const RigidPose p = w.objectPose("top");
   EXPECT_NEAR(p.position_m[2], 0.07, 5e-4);
   EXPECT_NEAR(p.position_m[0], -0.5, 2e-3);
+}
+
+TEST(SimWorldScene, ExampleSceneFileLoadsAndSettles) {
+  Scene s;
+  readJsonFile(std::string(APPRENTICE_SOURCE_DIR) + "/sim/robot/scenes/tabletop.json", s);
+  SimWorld w;
+  w.loadScene(s);
+  EXPECT_EQ(w.scene().name(), "tabletop");
+  ASSERT_EQ(w.objectPoses().size(), 3u);
+  EXPECT_EQ(w.scene().initial_joints_rad_size(), 6);  // home filled in
+  EXPECT_DOUBLE_EQ(w.scene().objects(1).friction(), 0.8);  // default filled in
+  for (int k = 0; k < 200; ++k) w.step();
+  EXPECT_NEAR(w.objectPose("can").position_m[2], 0.06, 2e-4);
 }
 
 TEST(SimWorldScene, RejectsBadScenes) {

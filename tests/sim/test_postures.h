@@ -42,3 +42,55 @@ inline void solveXZ(const SimWorld& w, double x, double z, double q[6]) {
 }
 
 }  // namespace apprentice::sim::posture
+
+namespace apprentice::sim::posture {
+
+/// Tool-down posture with the TCP at (x, y, z) by Newton's method on (q1, q2, q3) with the
+/// world's own FK (q4 keeps the tool vertical, q5 = -pi/2, q6 = 0). Returns false if it does
+/// not converge to 0.01 mm or a joint leaves its limits.
+inline bool solveToolDown(const SimWorld& w, double x, double y, double z, double q[6]) {
+  double v[3] = {std::atan2(-y, -x) - std::atan2(0.10915, 0.5), ur5::kHome_rad[1],
+                 ur5::kHome_rad[2]};
+  for (int it = 0; it < 60; ++it) {
+    double qq[6];
+    verticalToolPosture(v[1], v[2], v[0], qq);
+    const RigidPose p = w.toolPoseAt(qq);
+    const double e[3] = {x - p.position_m[0], y - p.position_m[1], z - p.position_m[2]};
+    if (std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) < 1e-5) {
+      for (int i = 0; i < 6; ++i) {
+        q[i] = qq[i];
+        if (std::abs(q[i]) > ur5::kPositionMax_rad[i]) return false;
+      }
+      return true;
+    }
+    double J[3][3];
+    const double h = 1e-6;
+    for (int c = 0; c < 3; ++c) {
+      double d[3] = {0, 0, 0};
+      d[c] = h;
+      verticalToolPosture(v[1] + d[1], v[2] + d[2], v[0] + d[0], qq);
+      const RigidPose ph = w.toolPoseAt(qq);
+      for (int r = 0; r < 3; ++r) J[r][c] = (ph.position_m[r] - p.position_m[r]) / h;
+    }
+    // Solve J dv = e by Cramer's rule; damp big steps.
+    const double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
+                       J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+                       J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+    if (std::abs(det) < 1e-12) return false;
+    double dv[3];
+    for (int c = 0; c < 3; ++c) {
+      double M[3][3];
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) M[r][k] = k == c ? e[r] : J[r][k];
+      dv[c] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
+               M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+               M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) / det;
+    }
+    const double n = std::sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
+    const double scale = n > 0.3 ? 0.3 / n : 1.0;
+    for (int c = 0; c < 3; ++c) v[c] += scale * dv[c];
+  }
+  return false;
+}
+
+}  // namespace apprentice::sim::posture
