@@ -20,6 +20,10 @@ namespace apprentice::robot {
 std::string firmwareExecutable() {
   if (const char* env = std::getenv("APPRENTICE_FIRMWARE"); env && *env) return env;
   std::error_code ec;
+  if (const char* b = std::getenv("APPRENTICE_BUILD_DIR"); b && *b) {
+    const auto cand = std::filesystem::path(b) / "bin" / "apprentice-firmware";
+    if (std::filesystem::exists(cand, ec)) return cand.string();
+  }
   const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     for (const auto& cand : {self.parent_path() / "apprentice-firmware",

@@ -42,7 +42,8 @@ class SimProcess {
   std::string link_url_, sim_url_;
 };
 
-/// Path of the apprentice-firmware executable: $APPRENTICE_FIRMWARE, else next to the
+/// Path of the apprentice-firmware executable: $APPRENTICE_FIRMWARE, else
+/// $APPRENTICE_BUILD_DIR/bin (set by ctest), else next to the
 /// running executable, else ../bin relative to it, else "apprentice-firmware" on PATH.
 std::string firmwareExecutable();
 

@@ -1,0 +1,197 @@
+// HIL-style: apprentice-firmware runs as its own process on an ephemeral TCP port or a pty,
+// and the host talks to it through the real link client. Every wait is on readiness lines,
+// acknowledgements or firmware time carried in telemetry, never on sleeps.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "firmware/link/frame.h"
+#include "host/common/error.h"
+#include "host/link/link_client.h"
+#include "host/link/link_url.h"
+#include "host/link/sim_client.h"
+#include "host/link/transport.h"
+#include "host/robot/demo.h"
+#include "host/robot/sim_process.h"
+
+namespace apprentice::hil {
+namespace {
+
+using robot::SimProcess;
+using robot::SimProcessOptions;
+
+// Paced at 2x: fast, yet the host's 20 ms heartbeats stay far inside the 250 ms watchdog
+// even on a busy machine.
+SimProcessOptions options(const std::string& link = "tcp://127.0.0.1:0") {
+  SimProcessOptions o;
+  o.link_spec = link;
+  o.speedup = 2.0;
+  return o;
+}
+
+TEST(HilTcp, ReadinessLineHandshakeAndStatus) {
+  SimProcess sim(options());
+  EXPECT_EQ(sim.linkUrl().rfind("tcp://127.0.0.1:", 0), 0u) << sim.linkUrl();
+  link::LinkClient c;
+  const link::Hello h = c.open(sim.linkUrl());
+  EXPECT_TRUE(h.accepted());
+  EXPECT_EQ(h.board(), "sim-ur5");
+  const link::Status s = c.status();
+  EXPECT_TRUE(s.handshaken());
+  EXPECT_EQ(s.faults(), 0u);
+  EXPECT_EQ(s.motion(), link::MOTION_IDLE);
+}
+
+TEST(HilTcp, SchemaMismatchIsRefusedWithAClearMessage) {
+  SimProcessOptions o = options();
+  o.extra_args = {"--schema-hash", "12345678"};
+  SimProcess sim(o);
+  link::LinkClient c;
+  try {
+    c.open(sim.linkUrl());
+    FAIL() << "a firmware built from another schema was accepted";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("schema"), std::string::npos) << m;
+    EXPECT_NE(m.find("12345678"), std::string::npos) << m;
+  }
+}
+
+TEST(HilTcp, JointAndCartesianMoves) {
+  SimProcess sim(options());
+  link::LinkClient c;
+  c.open(sim.linkUrl());
+  robot::Robot r(c);
+  robot::Joints q = robot::homeJoints();
+  q[0] += 0.4;
+  r.moveJoints(q);
+  link::Telemetry t = r.telemetry();
+  EXPECT_NEAR(t.position_rad(0), q[0], 5e-3);
+  Eigen::Isometry3d goal = r.toolPose();
+  goal.translation().z() -= 0.1;
+  r.moveTool(goal);
+  // Settled within 2 mm of the goal, measured by the firmware's encoders.
+  const link::Telemetry end = c.waitTelemetry(
+      [&](const link::Telemetry& x) {
+        return (robot::toIsometry(x.tool()).translation() - goal.translation()).norm() < 2e-3;
+      }, 10.0, "tool at the goal", true);
+  EXPECT_EQ(end.faults(), 0u);
+}
+
+TEST(HilTcp, PickAndPlaceAgainstGroundTruth) {
+  SimProcess sim(options());
+  link::LinkClient c;
+  c.open(sim.linkUrl());
+  link::SimClient s(sim.simUrl());
+  const sim::Scene scene = robot::demoScene();
+  s.loadScene(scene);
+  const robot::TablePose target{-0.40, 0.10, 30.0 * M_PI / 180.0};
+  const robot::PlaceResult r = robot::pickAndPlace(c, s, scene, "box", target);
+  EXPECT_TRUE(r.success);
+  EXPECT_LT(r.position_error_m, 0.01);
+  EXPECT_LT(r.orientation_error_deg, 5.0);
+}
+
+TEST(HilTcp, CuttingTheLinkMidMoveStopsTheArmInBound) {
+  SimProcess sim(options());
+  robot::Joints target = robot::homeJoints();
+  target[0] += 2.5;  // a long move: the link is cut halfway
+  link::Telemetry at_cut;
+  {
+    link::LinkClient c;
+    c.open(sim.linkUrl());
+    robot::Robot r(c);
+    link::Envelope env;
+    for (double v : target) env.mutable_joint_move()->add_position_rad(static_cast<float>(v));
+    ASSERT_EQ(c.command(env).result(), link::RESULT_OK);
+    const uint64_t t0 = r.telemetry().time_us();
+    at_cut = c.waitTelemetry([&](const link::Telemetry& t) { return t.time_us() > t0 + 800000; }, 20.0,
+                             "0.8 s of motion");
+    EXPECT_EQ(at_cut.motion(), link::MOTION_JOINT_MOVE);
+    c.close();  // the host vanishes: no more heartbeats
+  }
+  // Let 0.6 s of firmware time pass in silence (asked of the sim endpoint, not the link).
+  link::SimClient clock(sim.simUrl());
+  while (clock.getTime_us() < at_cut.time_us() + 600000) {
+  }
+  // A new host finds the arm stopped by the watchdog, short of the target.
+  link::LinkClient c2;
+  c2.open(sim.linkUrl());
+  robot::Robot r2(c2);
+  const link::Telemetry t = c2.waitTelemetry(
+      [](const link::Telemetry& t) { return t.motion() != link::MOTION_STOPPING && std::abs(t.velocity_rad_s(0)) < 0.01; },
+      20.0, "the arm at rest");
+  EXPECT_TRUE(t.faults() & (1u << link::FAULT_WATCHDOG)) << "faults " << t.faults();
+  EXPECT_EQ(t.motion(), link::MOTION_FAULT);
+  const double travelled = t.position_rad(0) - at_cut.position_rad(0);
+  // Braking from at most 1.575 rad/s at 1.5 rad/s^2 takes 0.83 rad; 250 ms of silence at
+  // that speed 0.4 rad more; host reaction time adds little at 2x.
+  EXPECT_LT(travelled, 1.6);
+  EXPECT_LT(t.position_rad(0), target[0] - 0.05);
+  const auto s = c2.status();
+  EXPECT_TRUE(s.faults() & (1u << link::FAULT_WATCHDOG));
+}
+
+TEST(HilTcp, TenThousandCorruptFramesAreCountedAndTheLinkRecovers) {
+  SimProcess sim(options());
+  {
+    auto raw = link::openTransport(link::parseLinkUrl(sim.linkUrl()), 5.0);
+    std::mt19937 rng(2024);
+    std::vector<uint8_t> bytes;
+    for (int i = 0; i < 10000; ++i) {
+      const size_t n = 1 + rng() % 300;
+      for (size_t k = 0; k < n; ++k) bytes.push_back(static_cast<uint8_t>(1 + rng() % 255));
+      bytes.push_back(0x00);  // each one frame, so each lands in exactly one counter
+    }
+    raw->writeAll(bytes.data(), bytes.size(), 60.0);
+  }
+  link::LinkClient c;
+  c.open(sim.linkUrl());
+  // The firmware has read everything before it answered our Hello (one stream, in order).
+  const link::Status s = c.status();
+  const auto& k = s.link();
+  const uint64_t dropped = k.bad_crc() + k.bad_cobs() + k.oversize() + k.truncated() +
+                           k.decode_error() + k.unknown_body();
+  EXPECT_EQ(dropped, 10000u) << k.DebugString();
+  EXPECT_EQ(s.faults(), 0u);
+  robot::Robot r(c);
+  robot::Joints q = robot::homeJoints();
+  q[5] += 0.3;
+  r.moveJoints(q);  // and it still moves
+}
+
+TEST(HilTcp, TelemetryAt1kHzFor60sOfFirmwareTimeLosesNoFrame) {
+  SimProcessOptions o = options();
+  o.speedup = 0.0;  // as fast as the machine allows: the host must keep up
+  SimProcess sim(o);
+  link::LinkClient c;
+  c.open(sim.linkUrl());
+  link::Envelope cfg;
+  cfg.mutable_telemetry_config()->set_telemetry_hz(1000);
+  ASSERT_EQ(c.command(cfg).result(), link::RESULT_OK);
+  const uint64_t t0 = c.waitTelemetry([](const link::Telemetry&) { return true; }, 10.0).time_us();
+  c.startRecording();
+  c.waitTelemetry([&](const link::Telemetry& t) { return t.time_us() >= t0 + 60000000; }, 600.0,
+                  "60 s of firmware time");
+  const auto rec = c.stopRecording();
+  ASSERT_GE(rec.size(), 60000u);
+  for (size_t i = 1; i < rec.size(); ++i)
+    ASSERT_EQ(rec[i].time_us() - rec[i - 1].time_us(), 1000u) << "gap at sample " << i;
+  EXPECT_EQ(c.counters().seq_gaps, 0u);
+  EXPECT_EQ(c.status().link().tx_dropped(), 0u);
+}
+
+TEST(HilPty, HandshakeAndMoveOverAPseudoTerminal) {
+  SimProcess sim(options("serial:pty"));
+  EXPECT_EQ(sim.linkUrl().rfind("serial:/dev/pts/", 0), 0u) << sim.linkUrl();
+  link::LinkClient c;
+  EXPECT_TRUE(c.open(sim.linkUrl()).accepted());
+  robot::Robot r(c, 50);
+  robot::Joints q = robot::homeJoints();
+  q[0] -= 0.3;
+  r.moveJoints(q);
+  EXPECT_NEAR(r.telemetry().position_rad(0), q[0], 5e-3);
+}
+
+}  // namespace
+}  // namespace apprentice::hil
