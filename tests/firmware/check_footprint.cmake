@@ -1,0 +1,22 @@
+# Memory of the firmware as for a board: .text, .data and .bss of the firmware objects as
+# `size` reports them (the Firmware instance lives in .bss, see firmware/core/board_storage.cc).
+# Fails above a Cortex-M7-class budget: 128 KiB RAM (.data + .bss), 512 KiB code (.text).
+execute_process(COMMAND size -t -B ${LIBS} OUTPUT_VARIABLE out RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "size failed")
+endif()
+string(REGEX MATCH "[ \t]*([0-9]+)[ \t]+([0-9]+)[ \t]+([0-9]+)[ \t]+[0-9]+[ \t]+[0-9a-f]+[ \t]+\\(TOTALS\\)" m "${out}")
+if(NOT m)
+  message(FATAL_ERROR "no TOTALS line in size output:\n${out}")
+endif()
+set(text ${CMAKE_MATCH_1})
+math(EXPR ram "${CMAKE_MATCH_2} + ${CMAKE_MATCH_3}")
+math(EXPR ram_kib "${ram} / 1024")
+math(EXPR text_kib "${text} / 1024")
+message(STATUS "firmware footprint: .text ${text} B (${text_kib} KiB), .data+.bss ${ram} B (${ram_kib} KiB)")
+if(ram GREATER 131072)
+  message(FATAL_ERROR "firmware RAM ${ram} B exceeds 128 KiB")
+endif()
+if(text GREATER 524288)
+  message(FATAL_ERROR "firmware code ${text} B exceeds 512 KiB")
+endif()
