@@ -24,15 +24,17 @@ cv::Mat readImage(const std::string& path, const ImageLimits& lim) {
   const std::string bytes = readFile(path);  // names the path when unreadable
   if (bytes.empty()) throw Error(path + ": empty file, not an image");
   std::vector<uint8_t> buf(bytes.begin(), bytes.end());
-  // Header first: IMREAD_REDUCED_GRAYSCALE_8 decodes at 1/8 scale cheaply for the size check.
+  // Size first: IMREAD_REDUCED_GRAYSCALE_8 decodes at 1/8 scale, cheaply, so a huge image is
+  // refused before it is decoded in full. (Tiny images make the reduced decoder throw; they
+  // are small enough to decode directly.)
   cv::Mat small;
   try {
     small = cv::imdecode(buf, cv::IMREAD_REDUCED_GRAYSCALE_8);
-  } catch (const cv::Exception& e) {
-    throw Error(path + ": not a readable image (" + e.msg + ")");
+  } catch (const cv::Exception&) {
+    small.release();
   }
-  if (small.empty()) throw Error(path + ": not a readable image");
-  if (static_cast<long long>(small.cols) * 8 > lim.max_side_px + 8 || static_cast<long long>(small.rows) * 8 > lim.max_side_px + 8)
+  if (!small.empty() && (static_cast<long long>(small.cols) * 8 > lim.max_side_px + 8 ||
+                         static_cast<long long>(small.rows) * 8 > lim.max_side_px + 8))
     throw Error(path + ": image is about " + std::to_string(small.cols * 8) + "x" + std::to_string(small.rows * 8) +
                 " px, larger than the limit of " + std::to_string(lim.max_side_px) + " px a side");
   cv::Mat img;
