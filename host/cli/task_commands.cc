@@ -145,7 +145,7 @@ void planCommand(const PlanArgs& a) {
                                 json::string(scene.objects[m.object_after].name),
                                 json::string(p.locations()[m.location_after].name)}));
   json::set(o, "must_occur_before", json::array(cons));
-  json::set(o, "search", json::string(searchMethodName(tp.result.method)));
+  json::set(o, "search", tp.searched ? json::string(searchMethodName(tp.result.method)) : json::null());
   json::set(o, "expanded_states", json::number(static_cast<double>(tp.result.expanded_states)));
   json::set(o, "search_time_ms", json::number(tp.result.search_time_ms));
   if (!tp.result.found) {
@@ -181,12 +181,12 @@ void planCommand(const PlanArgs& a) {
   emit(a.json, json::print(o), text.str());
 }
 
-void benchPlannerCommand(bool as_json, uint32_t seed, int64_t baseline_max_states) {
+void benchPlannerCommand(bool as_json, uint32_t seed, int64_t baseline_max_states, int reps) {
   std::vector<json::Value> rows;
   std::ostringstream t;
   t << "objects  method    time_ms   length  optimal  expanded    | bfs time_ms  bfs length  bfs expanded  speed-up\n";
   for (int n : {3, 5, 10, 15, 20}) {
-    const PlannerBenchRow r = benchPlanner(n, seed, baseline_max_states);
+    const PlannerBenchRow r = benchPlanner(n, seed, baseline_max_states, reps);
     json::Object o;
     json::set(o, "objects", json::number(n));
     json::set(o, "method", json::string(r.method));
@@ -214,6 +214,7 @@ void benchPlannerCommand(bool as_json, uint32_t seed, int64_t baseline_max_state
   json::set(doc, "rows", json::array(rows));
   json::set(doc, "seed", json::number(seed));
   json::set(doc, "baseline_max_states", json::number(static_cast<double>(baseline_max_states)));
+  json::set(doc, "repetitions", json::number(reps));
   emit(as_json, json::print(doc), t.str());
 }
 
@@ -266,12 +267,15 @@ static CommandRegistrar reg([](CLI::App& root) {
   static bool bench_json = false;
   static uint32_t bench_seed = 1;
   static int64_t bench_max = 2'000'000;
+  static int bench_reps = 3;
   bp->add_flag("--json", bench_json, "print JSON");
   bp->add_option("--seed", bench_seed, "seed of the target permutations");
   bp->add_option("--baseline-max-states", bench_max, "stored states before the baseline gives up");
+  bp->add_option("--repetitions", bench_reps, "runs per search; the median-time run is reported");
   bp->callback([] {
     if (bench_max < 1) throw Error("--baseline-max-states must be positive");
-    benchPlannerCommand(bench_json, bench_seed, bench_max);
+    if (bench_reps < 1 || bench_reps > 100) throw Error("--repetitions must be in [1, 100]");
+    benchPlannerCommand(bench_json, bench_seed, bench_max, bench_reps);
   });
 });
 

@@ -1,5 +1,6 @@
 #include "host/task/bench.h"
 
+#include <algorithm>
 #include <random>
 
 #include "host/common/error.h"
@@ -83,12 +84,26 @@ int narrowWorkspaceOptimalLength(int objects, uint32_t seed) {
   return length;
 }
 
-PlannerBenchRow benchPlanner(int objects, uint32_t seed, int64_t baseline_max_states) {
+namespace {
+// Runs the search `repetitions` times; returns the run with the median search time.
+PlanResult medianRun(const PlanningProblem& problem, const SearchOptions& options, int repetitions) {
+  std::vector<PlanResult> runs;
+  for (int k = 0; k < repetitions; ++k) runs.push_back(plan(problem, options));
+  std::sort(runs.begin(), runs.end(), [](const PlanResult& a, const PlanResult& b) {
+    return a.search_time_ms < b.search_time_ms;
+  });
+  return runs[runs.size() / 2];
+}
+}  // namespace
+
+PlannerBenchRow benchPlanner(int objects, uint32_t seed, int64_t baseline_max_states,
+                             int repetitions) {
+  if (repetitions < 1) throw Error("bench: repetitions must be at least 1");
   PlannerBenchRow row;
   row.objects = objects;
   const PlanningProblem problem(narrowWorkspaceScene(objects, seed), {});
   row.optimal_length = narrowWorkspaceOptimalLength(objects, seed);
-  const PlanResult r = plan(problem, SearchOptions{});
+  const PlanResult r = medianRun(problem, SearchOptions{}, repetitions);
   if (!r.found) throw Error("bench: no plan for " + std::to_string(objects) + " objects: " + r.reason);
   row.time_ms = r.search_time_ms;
   row.plan_length = static_cast<int>(r.steps.size());
@@ -97,7 +112,7 @@ PlannerBenchRow benchPlanner(int objects, uint32_t seed, int64_t baseline_max_st
   SearchOptions bfs;
   bfs.method = SearchMethod::kBreadthFirst;
   bfs.max_states = baseline_max_states;
-  const PlanResult b = plan(problem, bfs);
+  const PlanResult b = medianRun(problem, bfs, repetitions);
   row.baseline_expanded_states = b.expanded_states;
   if (b.found) {
     row.baseline_time_ms = b.search_time_ms;

@@ -33,7 +33,9 @@ struct PlannerBenchRow {
 };
 
 /// Plans narrowWorkspaceScene(n, seed) with the default (auto) search and with breadth-first
-/// search limited to baseline_max_states stored states.
-PlannerBenchRow benchPlanner(int objects, uint32_t seed, int64_t baseline_max_states);
+/// search limited to baseline_max_states stored states, each `repetitions` times; the
+/// figures are those of the median-time run (searches are deterministic, only times vary).
+PlannerBenchRow benchPlanner(int objects, uint32_t seed, int64_t baseline_max_states,
+                             int repetitions = 3);
 
 }  // namespace apprentice::task

@@ -203,6 +203,7 @@ TaskPlan planTask(const Scene& scene, const std::vector<ObjectOrder>& orders,
   tp.reason = precheck(*tp.problem);
   if (!tp.reason.empty()) return tp;
   tp.result = plan(*tp.problem, options);
+  tp.searched = true;
   if (!tp.result.found) tp.reason = tp.result.reason;
   return tp;
 }

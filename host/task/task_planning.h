@@ -28,6 +28,7 @@ struct TaskPlan {
   std::unique_ptr<PlanningProblem> problem;  ///< the grounded problem (for PDDL, names)
   PlanResult result;                         ///< result.found, steps, statistics
   std::string reason;                        ///< why there is no plan, when !result.found
+  bool searched = false;                     ///< false when a check refused before searching
 };
 
 /// Grounds and plans. Before searching it refuses, with the reason, contradictory orders

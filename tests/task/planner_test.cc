@@ -160,7 +160,9 @@ TEST(TaskPlanner, NoPlanReasonsNameTheProblem) {
                object("b", 0, Pose2{0, 0.2, 0}, Pose2{0.2, 0.2, 0})};
   // Contradictory advice.
   std::vector<ObjectOrder> orders = parseAdvice(s, "a before b; b before a");
-  EXPECT_NE(planTask(s, orders, {}).reason.find("contradictory"), std::string::npos);
+  const TaskPlan contra = planTask(s, orders, {});
+  EXPECT_NE(contra.reason.find("contradictory"), std::string::npos);
+  EXPECT_FALSE(contra.searched);
   // Unreachable target.
   Scene far = s;
   far.objects[0].target = Pose2{0.45, 0, 0};
