@@ -31,9 +31,9 @@ struct Phase {
   double grip_n;
 };
 
-class SimGrasp : public ::testing::TestWithParam<SceneObject::Shape> {};
+class Grasp : public ::testing::TestWithParam<SceneObject::Shape> {};
 
-TEST_P(SimGrasp, ObjectIsPickedCarriedAndPutDownStanding) {
+TEST_P(Grasp, ObjectIsPickedCarriedAndPutDownStanding) {
   const SceneObject::Shape shape = GetParam();
   SimWorld w;
   const double x = -0.45, box_h = 0.07, z_grasp = box_h / 2;
@@ -135,7 +135,7 @@ TEST_P(SimGrasp, ObjectIsPickedCarriedAndPutDownStanding) {
                        end.position_m[1] - tcp.position_m[1]), 0.15);
 }
 
-INSTANTIATE_TEST_SUITE_P(BoxAndCylinder, SimGrasp,
+INSTANTIATE_TEST_SUITE_P(BoxAndCylinder, Grasp,
                          ::testing::Values(SceneObject::SHAPE_BOX, SceneObject::SHAPE_CYLINDER));
 
 }  // namespace

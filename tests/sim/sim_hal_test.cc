@@ -35,7 +35,7 @@ std::string tempPath(const std::string& name) {
          "_" + name;
 }
 
-TEST(SimHalArm, ReadsTheWorldAndRejectsBadTorques) {
+TEST(HalArm, ReadsTheWorldAndRejectsBadTorques) {
   SimWorld w;
   SimClock clock(w);
   SimArm arm(w);
@@ -66,7 +66,7 @@ TEST(SimHalArm, ReadsTheWorldAndRejectsBadTorques) {
   EXPECT_EQ(arm.limits(-1, lim), hal::Status::kInvalid);
 }
 
-TEST(SimHalGripper, LimitsAndCommands) {
+TEST(HalGripper, LimitsAndCommands) {
   SimWorld w;
   SimGripper g(w);
   hal::GripperLimits lim;
@@ -88,7 +88,7 @@ hal::SensorPose at(double x, double y, double z) {
   return p;
 }
 
-TEST(SimHalGlove, SamplesAtThirtyHertzOfSimTime) {
+TEST(HalGlove, SamplesAtThirtyHertzOfSimTime) {
   ManualClock clock;
   SimGlove glove(clock, 7);
   int samples = 0;
@@ -115,7 +115,7 @@ TEST(SimHalGlove, SamplesAtThirtyHertzOfSimTime) {
   EXPECT_EQ(r.time_us, 1000000u);
 }
 
-TEST(SimHalGlove, BuiltInMotionMovesSlowlyOverTheTable) {
+TEST(HalGlove, BuiltInMotionMovesSlowlyOverTheTable) {
   ManualClock clock;
   SimGlove glove(clock, 1, 0.0);
   double min_x = 1, max_x = -1, max_step = 0, prev[3] = {0, 0, 0};
@@ -140,7 +140,7 @@ TEST(SimHalGlove, BuiltInMotionMovesSlowlyOverTheTable) {
   EXPECT_LT(max_step, 0.02);      // slowly: under 2 cm per 1/30 s
 }
 
-TEST(SimHalGlove, NoiseIsSeededGaussianOfTheRequestedSize) {
+TEST(HalGlove, NoiseIsSeededGaussianOfTheRequestedSize) {
   std::vector<HandKeyframe> still(1);
   still[0].time_s = 0;
   for (int s = 0; s < 4; ++s) still[0].sensor[s] = at(-0.4, 0.1 * s, 0.3);
@@ -169,7 +169,7 @@ TEST(SimHalGlove, NoiseIsSeededGaussianOfTheRequestedSize) {
   EXPECT_NEAR(sd, 0.015, 0.0015);
 }
 
-TEST(SimHalGlove, KeyframesAreInterpolatedAndValidated) {
+TEST(HalGlove, KeyframesAreInterpolatedAndValidated) {
   std::vector<HandKeyframe> f(2);
   f[0].time_s = 0;
   f[1].time_s = 2;
@@ -203,7 +203,7 @@ TEST(SimHalGlove, KeyframesAreInterpolatedAndValidated) {
   EXPECT_THROW(SimGlove(clock, 1, -0.01), Error);
 }
 
-TEST(SimHalNvStore, BehavesLikeNorFlashAndPersists) {
+TEST(HalNvStore, BehavesLikeNorFlashAndPersists) {
   const std::string path = tempPath("nv.bin");
   std::remove(path.c_str());
   {
@@ -254,7 +254,7 @@ TEST(SimHalNvStore, BehavesLikeNorFlashAndPersists) {
   std::remove(path.c_str());
 }
 
-TEST(SimHalBoard, HandsOutTheHal) {
+TEST(HalBoard, HandsOutTheHal) {
   const std::string path = tempPath("board.bin");
   std::remove(path.c_str());
   SimWorld w;
@@ -274,7 +274,7 @@ TEST(SimHalBoard, HandsOutTheHal) {
   std::remove(path.c_str());
 }
 
-TEST(SimPacer, DeadlinesScaleWithTheSpeedup) {
+TEST(Pacing, DeadlinesScaleWithTheSpeedup) {
   Pacer unpaced(0.0);
   EXPECT_FALSE(unpaced.paced());
   EXPECT_FALSE(Pacer(-1).paced());

@@ -57,7 +57,7 @@ SceneObject box(const std::string& name, double x, double y, double sx, double s
   return o;
 }
 
-TEST(SimWorldArm, HomeToolPoseMatchesTheIssue) {
+TEST(WorldArm, HomeToolPoseMatchesTheIssue) {
   SimWorld w;
   const RigidPose p = w.toolPose();
   EXPECT_NEAR(p.position_m[0], -0.487, 1e-3);
@@ -67,7 +67,7 @@ TEST(SimWorldArm, HomeToolPoseMatchesTheIssue) {
   EXPECT_NEAR(p.rotation[2][2], -1.0, 1e-5);
 }
 
-TEST(SimWorldArm, ToolPoseAgreesWithDenavitHartenberg) {
+TEST(WorldArm, ToolPoseAgreesWithDenavitHartenberg) {
   SimWorld w;
   const double qs[3][6] = {{0.3, -1.0, 1.2, -0.4, 0.9, 2.0},
                            {-2.0, -0.5, -2.5, 1.5, -1.0, -3.0},
@@ -86,7 +86,7 @@ TEST(SimWorldArm, ToolPoseAgreesWithDenavitHartenberg) {
 
 // The object area of the issue, x in [-0.65, -0.30], y in [-0.30, 0.20], is reachable with
 // the tool pointing straight down at every height from 2 cm to 30 cm above the table.
-TEST(SimWorldArm, ToolDownReachCoversTheObjectArea) {
+TEST(WorldArm, ToolDownReachCoversTheObjectArea) {
   SimWorld w;
   int solved = 0;
   for (double z : {0.02, 0.15, 0.30})
@@ -111,7 +111,7 @@ TEST(SimWorldArm, ToolDownReachCoversTheObjectArea) {
   EXPECT_FALSE(posture::solveToolDown(w, -1.2, 0.0, 0.035, q));  // out of reach
 }
 
-TEST(SimWorldArm, GravityTorquesHoldTheArmStill) {
+TEST(WorldArm, GravityTorquesHoldTheArmStill) {
   SimWorld w;
   double q0[6], tau[6];
   w.jointPositions(q0);
@@ -131,7 +131,7 @@ TEST(SimWorldArm, GravityTorquesHoldTheArmStill) {
   EXPECT_GT(std::abs(tau[1]), 10.0);
 }
 
-TEST(SimWorldArm, ArmFallsUnderGravityWithoutTorque) {
+TEST(WorldArm, ArmFallsUnderGravityWithoutTorque) {
   SimWorld w;
   double q0[6];
   w.jointPositions(q0);
@@ -144,7 +144,7 @@ TEST(SimWorldArm, ArmFallsUnderGravityWithoutTorque) {
   for (int i = 0; i < 6; ++i) EXPECT_TRUE(std::isfinite(q[i]));
 }
 
-TEST(SimWorldArm, TorquesAreSaturatedAtTheLimits) {
+TEST(WorldArm, TorquesAreSaturatedAtTheLimits) {
   SimWorld w;
   // 1000 N m on the wrist would spin it far faster than 28 N m can within 10 ms.
   double tau[6] = {0, 0, 0, 0, 0, 1000};
@@ -170,7 +170,7 @@ TEST(SimWorldArm, TorquesAreSaturatedAtTheLimits) {
   EXPECT_NEAR(u[5], u_ref[5], 1e-9);
 }
 
-TEST(SimWorldGripper, OpensAndClosesWithinItsRange) {
+TEST(WorldGripper, OpensAndClosesWithinItsRange) {
   SimWorld w;
   EXPECT_NEAR(w.gripperWidth_m(), ur5::kWidthMax_m, 1e-6);
   w.setGripperForce(-30);
@@ -188,7 +188,7 @@ TEST(SimWorldGripper, OpensAndClosesWithinItsRange) {
   EXPECT_NEAR(w.gripperWidth_m(), ur5::kWidthMax_m, 2e-3);
 }
 
-TEST(SimWorldObjects, BoxesAndCylinderRestOnTheTable) {
+TEST(WorldObjects, BoxesAndCylinderRestOnTheTable) {
   SimWorld w;
   Scene s = defaultScene();
   *s.add_objects() = box("a", -0.5, -0.2, 0.05, 0.05, 0.08, 0.2);
@@ -226,7 +226,7 @@ TEST(SimWorldObjects, BoxesAndCylinderRestOnTheTable) {
   }
 }
 
-TEST(SimWorldObjects, DroppedBoxLandsAndStacks) {
+TEST(WorldObjects, DroppedBoxLandsAndStacks) {
   SimWorld w;
   Scene s = defaultScene();
   *s.add_objects() = box("base", -0.5, 0.0, 0.1, 0.1, 0.05, 0.5);
@@ -240,7 +240,7 @@ TEST(SimWorldObjects, DroppedBoxLandsAndStacks) {
   EXPECT_NEAR(p.position_m[0], -0.5, 2e-3);
 }
 
-TEST(SimWorldScene, ExampleSceneFileLoadsAndSettles) {
+TEST(WorldScene, ExampleSceneFileLoadsAndSettles) {
   Scene s;
   readJsonFile(std::string(APPRENTICE_SOURCE_DIR) + "/sim/robot/scenes/tabletop.json", s);
   SimWorld w;
@@ -253,7 +253,7 @@ TEST(SimWorldScene, ExampleSceneFileLoadsAndSettles) {
   EXPECT_NEAR(w.objectPose("can").position_m[2], 0.06, 2e-4);
 }
 
-TEST(SimWorldScene, RejectsBadScenes) {
+TEST(WorldScene, RejectsBadScenes) {
   SimWorld w;
   auto expectError = [&](const Scene& s, const std::string& fragment) {
     try {
