@@ -14,6 +14,14 @@ std::vector<AddCommands>& registry() {
   return r;
 }
 
+CLI::App* subcommandGroup(CLI::App& parent, const std::string& name, const std::string& help) {
+  for (CLI::App* sub : parent.get_subcommands([&](CLI::App* a) { return a->get_name() == name; }))
+    return sub;
+  CLI::App* sub = parent.add_subcommand(name, help);
+  sub->require_subcommand(1);
+  return sub;
+}
+
 void emit(bool json, const std::string& json_text, const std::string& text) {
   std::cout << (json ? json_text : text);
   if (!(json ? json_text : text).empty() && (json ? json_text : text).back() != '\n')

@@ -18,6 +18,10 @@ struct CommandRegistrar {
   explicit CommandRegistrar(AddCommands add) { registry().push_back(std::move(add)); }
 };
 
+/// The subcommand `name` of parent, created (requiring a subcommand of its own) if no area
+/// has added it yet: for groups several areas share, such as `bench`.
+CLI::App* subcommandGroup(CLI::App& parent, const std::string& name, const std::string& help);
+
 /// Prints a result: pretty JSON when json is true, else the text. Every command's output
 /// goes through here so --json output is always one JSON document on stdout.
 void emit(bool json, const std::string& json_text, const std::string& text);
