@@ -7,3 +7,9 @@ apprentice_test(vision_verification_tests
 apprentice_test(vision_sim_camera_tests
   SOURCES sim_camera_test.cc
   LIBS apprentice_sim_camera apprentice_vision)
+apprentice_test(vision_cli_tests
+  SOURCES cli_test.cc
+  LIBS apprentice_proto_host opencv_core opencv_imgcodecs)
+if(TARGET apprentice)
+  add_dependencies(vision_cli_tests apprentice)
+endif()
