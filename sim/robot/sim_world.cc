@@ -553,6 +553,21 @@ void SimWorld::loadScene(const Scene& scene_in) {
                                                surfaceProbes(s, 12), contactMass(o), o.friction(),
                                                s.kind == Solid::Kind::kBox ? 8 : 13}));
   }
+  // The palm's underside (between and around the fingers' roots), against the table and the
+  // objects: an object pushed up between the jaws stops at the palm.
+  int palm_probes;
+  {
+    ProbeSet palm_ps{palm_mb.getMobilizedBodyIndex(), {}, ur5::kGripperMass_kg, kTableFriction, 9,
+                     -1};
+    for (int a = -1; a <= 1; ++a)
+      for (int b = -1; b <= 1; ++b)
+        palm_ps.points_B.emplace_back(a * ur5::kGripperBoxSize_m[0] / 2,
+                                      b * ur5::kGripperBoxSize_m[1] / 2,
+                                      ur5::kGripperBoxSize_m[2]);
+    palm_probes = addProbes(palm_ps);
+  }
+  addPair(palm_probes, 0);
+  for (int i = 0; i < scene.objects_size(); ++i) addPair(palm_probes, first_object_target + i);
   std::vector<int> pad_probes, tip_probes;
   for (int j = 0; j < 2; ++j) {
     ProbeSet pad{m->jaws[j].getMobilizedBodyIndex(), {}, ur5::kJawMass_kg, ur5::kPadFriction,

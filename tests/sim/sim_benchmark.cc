@@ -43,7 +43,7 @@ void holdStep(SimWorld& w, const double q_ref[6], double grip_n) {
 void BM_RealTimeFactorGraspAndThreeObjects(benchmark::State& state) {
   SimWorld w;
   double q[6];
-  posture::solveXZ(w, -0.45, 0.035, q);
+  posture::solveXZ(w, -0.45, 0.045, q);  // TCP 1 cm above the held box's centre
   const RigidPose tcp = w.toolPoseAt(q);
   Scene s = defaultScene();
   for (double v : q) s.add_initial_joints_rad(v);

@@ -36,7 +36,9 @@ class Grasp : public ::testing::TestWithParam<SceneObject::Shape> {};
 TEST_P(Grasp, ObjectIsPickedCarriedAndPutDownStanding) {
   const SceneObject::Shape shape = GetParam();
   SimWorld w;
-  const double x = -0.45, box_h = 0.07, z_grasp = box_h / 2;
+  // The TCP (pad centre) 1 cm above the object's centre, so the 7 cm object's top stays
+  // 5 mm clear of the palm (pads span 2 cm either side of the TCP, the palm starts 3 cm up).
+  const double x = -0.45, box_h = 0.07, z_grasp = box_h / 2 + 0.01;
   double q_grasp[6], q_lift[6], q_carry[6], q_down[6];
   solveXZ(w, x, z_grasp, q_grasp);
   solveXZ(w, x, z_grasp + 0.10, q_lift);
@@ -64,7 +66,7 @@ TEST_P(Grasp, ObjectIsPickedCarriedAndPutDownStanding) {
   const double yaw = std::atan2(tcp.rotation[1][1], tcp.rotation[0][1]);
   box.mutable_pose()->mutable_position_m()->set_x(tcp.position_m[0]);
   box.mutable_pose()->mutable_position_m()->set_y(tcp.position_m[1]);
-  box.mutable_pose()->mutable_position_m()->set_z(z_grasp);
+  box.mutable_pose()->mutable_position_m()->set_z(box_h / 2);
   box.mutable_pose()->set_qw(std::cos(yaw / 2));
   box.mutable_pose()->set_qz(std::sin(yaw / 2));
   w.loadScene(scene);
@@ -121,7 +123,7 @@ TEST_P(Grasp, ObjectIsPickedCarriedAndPutDownStanding) {
   // a cylinder (a line contact loads fewer probes).
   EXPECT_NEAR(width_m, 0.05, shape == SceneObject::SHAPE_BOX ? 1.5e-3 : 3.5e-3);
   EXPECT_LT(max_dev_m, 0.005) << "the box slipped in the fingers";
-  EXPECT_GT(max_lift_z, z_grasp + 0.095) << "the box was not lifted";
+  EXPECT_GT(max_lift_z, box_h / 2 + 0.095) << "the box was not lifted";
   // Put down where the TCP went, standing upright on the table, the gripper gone.
   const RigidPose end = w.objectPose("box");
   const RigidPose down = w.toolPoseAt(q_down);

@@ -111,6 +111,78 @@ TEST(WorldArm, ToolDownReachCoversTheObjectArea) {
   EXPECT_FALSE(posture::solveToolDown(w, -1.2, 0.0, 0.035, q));  // out of reach
 }
 
+// Simbody's gravity torques equal the textbook sum over the DH chain built from
+// ur5_parameters.h alone (what a firmware model computes): tau_i = -z_{i-1} . sum_j
+// (c_j - o_{i-1}) x m_j g, with the gripper's palm (0.9 kg at z 0.06) and both jaws
+// (2 x 0.1 kg at z 0.15, symmetric) on the flange.
+TEST(WorldArm, GravityTorquesMatchTheParameterModel) {
+  SimWorld w;
+  const double qs[3][6] = {{0, -1.571, 1.571, -1.571, -1.571, 0},
+                           {0.4, -0.7, 1.1, -2.0, 0.6, 1.0},
+                           {-1.2, -2.2, -0.8, 0.3, -1.3, -0.5}};
+  for (const auto& q : qs) {
+    // Frames 0..6: origin o and z axis of each, and every mass with its centre in base frame.
+    double T[7][4][4];
+    double o[7][3], z[7][3];
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) T[0][r][c] = r == c;
+    for (int i = 0; i < 6; ++i) {
+      double qi[6] = {0, 0, 0, 0, 0, 0};
+      for (int k = 0; k <= i; ++k) qi[k] = q[k];
+      // dhForward over the first i+1 joints: zero the rest and undo their constant part by
+      // recomputing the product directly.
+      double A[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+      for (int k = 0; k <= i; ++k) {
+        const double ct = std::cos(qi[k]), st = std::sin(qi[k]);
+        const double ca = std::cos(ur5::kDhAlpha_rad[k]), sa = std::sin(ur5::kDhAlpha_rad[k]);
+        const double Ti[4][4] = {{ct, -st * ca, st * sa, ur5::kDhA_m[k] * ct},
+                                 {st, ct * ca, -ct * sa, ur5::kDhA_m[k] * st},
+                                 {0, sa, ca, ur5::kDhD_m[k]},
+                                 {0, 0, 0, 1}};
+        double R[4][4];
+        for (int r = 0; r < 4; ++r)
+          for (int c = 0; c < 4; ++c) {
+            R[r][c] = 0;
+            for (int m = 0; m < 4; ++m) R[r][c] += A[r][m] * Ti[m][c];
+          }
+        for (int r = 0; r < 4; ++r)
+          for (int c = 0; c < 4; ++c) A[r][c] = R[r][c];
+      }
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) T[i + 1][r][c] = A[r][c];
+    }
+    for (int i = 0; i < 7; ++i)
+      for (int r = 0; r < 3; ++r) {
+        o[i][r] = T[i][r][3];
+        z[i][r] = T[i][r][2];
+      }
+    struct Mass { int frame; double m; double c[3]; };
+    std::vector<Mass> masses;
+    for (int j = 0; j < 6; ++j)
+      masses.push_back({j + 1, ur5::kLinkMass_kg[j],
+                        {ur5::kLinkCom_m[j][0], ur5::kLinkCom_m[j][1], ur5::kLinkCom_m[j][2]}});
+    masses.push_back({6, ur5::kGripperMass_kg, {0, 0, ur5::kGripperCom_m[2]}});
+    masses.push_back({6, 2 * ur5::kJawMass_kg, {0, 0, ur5::kPadCenterZ_m}});
+    double expected[6] = {0, 0, 0, 0, 0, 0};
+    for (const Mass& ms : masses) {
+      double c[3];
+      for (int r = 0; r < 3; ++r)
+        c[r] = T[ms.frame][r][0] * ms.c[0] + T[ms.frame][r][1] * ms.c[1] +
+               T[ms.frame][r][2] * ms.c[2] + T[ms.frame][r][3];
+      const double F[3] = {0, 0, -9.81 * ms.m};
+      for (int i = 0; i < ms.frame; ++i) {  // joint i+1 turns about z_i through o_i
+        const double d[3] = {c[0] - o[i][0], c[1] - o[i][1], c[2] - o[i][2]};
+        const double moment[3] = {d[1] * F[2] - d[2] * F[1], d[2] * F[0] - d[0] * F[2],
+                                  d[0] * F[1] - d[1] * F[0]};
+        expected[i] -= z[i][0] * moment[0] + z[i][1] * moment[1] + z[i][2] * moment[2];
+      }
+    }
+    double tau[6];
+    w.gravityTorques(q, tau);
+    for (int i = 0; i < 6; ++i) EXPECT_NEAR(tau[i], expected[i], 1e-6) << "joint " << i + 1;
+  }
+}
+
 TEST(WorldArm, GravityTorquesHoldTheArmStill) {
   SimWorld w;
   double q0[6], tau[6];
