@@ -174,15 +174,19 @@ void addMove(CLI::App& root) {
   c->add_option("--speed", *speed, "Cartesian speed m/s, or joint velocity scale (0, 1]; 0 = default");
   c->callback([=] {
     if (joints->empty() && pose->empty()) throw Error("move: give --joints or --pose");
+    // Arguments are checked before any robot is started.
+    std::vector<double> q, v;
+    if (!joints->empty()) q = parseList(*joints, "--joints", 6, 6);
+    else v = parseList(*pose, "--pose", 3, 6);
+    if (!v.empty() && v.size() != 3 && v.size() != 6) throw Error("--pose: give x,y,z or x,y,z,roll,pitch,yaw");
+    if (*speed < 0) throw Error("--speed must be >= 0");
     auto& l = con->open();
     robot::Robot r(l);
     robot::MoveOptions mo;
-    if (!joints->empty()) {
-      const auto q = parseList(*joints, "--joints", 6, 6);
+    if (!q.empty()) {
       mo.velocity_scale = *speed;
       r.moveJoints({q[0], q[1], q[2], q[3], q[4], q[5]}, mo);
     } else {
-      const auto v = parseList(*pose, "--pose", 3, 6);
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
       T.translation() << v[0], v[1], v[2];
       T.linear() = robot::toolDown(Eigen::Vector3d::UnitX());
@@ -191,8 +195,6 @@ void addMove(CLI::App& root) {
         T.linear() = (Eigen::AngleAxisd(v[5] * k, Eigen::Vector3d::UnitZ()) *
                       Eigen::AngleAxisd(v[4] * k, Eigen::Vector3d::UnitY()) *
                       Eigen::AngleAxisd(v[3] * k, Eigen::Vector3d::UnitX())).toRotationMatrix();
-      } else if (v.size() != 3) {
-        throw Error("--pose: give x,y,z or x,y,z,roll,pitch,yaw");
       }
       mo.speed_m_s = *speed;
       r.moveTool(T, mo);

@@ -3,6 +3,7 @@
 // acknowledgements or firmware time carried in telemetry, never on sleeps.
 #include <gtest/gtest.h>
 
+#include <mutex>
 #include <random>
 
 #include "firmware/link/frame.h"
@@ -179,6 +180,36 @@ TEST(HilTcp, TelemetryAt1kHzFor60sOfFirmwareTimeLosesNoFrame) {
     ASSERT_EQ(rec[i].time_us() - rec[i - 1].time_us(), 1000u) << "gap at sample " << i;
   EXPECT_EQ(c.counters().seq_gaps, 0u);
   EXPECT_EQ(c.status().link().tx_dropped(), 0u);
+}
+
+TEST(HilTcp, GloveSamplesStreamAt30HzWithFourSensors) {
+  SimProcess sim(options());
+  link::LinkClient c;
+  c.open(sim.linkUrl());
+  std::mutex mu;
+  std::vector<link::GloveSample> got;
+  const int id = c.subscribe([&](const link::Envelope& e) {
+    if (!e.has_glove()) return;
+    std::lock_guard<std::mutex> l(mu);
+    got.push_back(e.glove());
+  });
+  link::Envelope cfg;
+  cfg.mutable_telemetry_config()->set_telemetry_hz(100);
+  cfg.mutable_telemetry_config()->set_glove(true);
+  ASSERT_EQ(c.command(cfg).result(), link::RESULT_OK);
+  const uint64_t t0 = c.waitTelemetry([](const link::Telemetry&) { return true; }, 10.0).time_us();
+  c.waitTelemetry([&](const link::Telemetry& t) { return t.time_us() > t0 + 2000000; }, 30.0, "2 s");
+  c.unsubscribe(id);
+  std::lock_guard<std::mutex> l(mu);
+  ASSERT_GE(got.size(), 55u);  // 30 Hz for 2 s
+  ASSERT_LE(got.size(), 65u);
+  for (size_t i = 1; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].sensors_size(), 4);
+    const double dt = (got[i].time_us() - got[i - 1].time_us()) * 1e-6;
+    EXPECT_NEAR(dt, 1.0 / 30.0, 0.0015);
+    for (const auto& s : got[i].sensors())
+      EXPECT_NEAR(s.qw() * s.qw() + s.qx() * s.qx() + s.qy() * s.qy() + s.qz() * s.qz(), 1.0, 1e-3);
+  }
 }
 
 TEST(HilPty, HandshakeAndMoveOverAPseudoTerminal) {
