@@ -623,6 +623,8 @@ void SimWorld::loadScene(const Scene& scene_in) {
 
 const Scene& SimWorld::scene() const { return model_->scene; }
 
+void SimWorld::reset() { loadScene(Scene(model_->scene)); }
+
 void SimWorld::setJointTorques(const double torque_nm[ur5::kJoints]) {
   for (int i = 0; i < ur5::kJoints; ++i) {
     const double t = std::isfinite(torque_nm[i]) ? torque_nm[i] : 0.0;
@@ -650,12 +652,17 @@ void SimWorld::step() {
   const uint64_t next_us = m.time_us + options_.control_period_us;
   const double t_next = static_cast<double>(next_us) * 1e-6;
   const int before = m.integrator->getNumStepsTaken();
-  while (m.integrator->getTime() < t_next - 1e-9) {
-    const Integrator::SuccessfulStepStatus st = m.integrator->stepTo(t_next);
-    if (st == Integrator::EndOfSimulation || st == Integrator::StartOfContinuousInterval) {
-      if (m.integrator->getTime() >= t_next - 1e-9) break;
-    }
+  try {
+    while (m.integrator->getTime() < t_next - 1e-9) m.integrator->stepTo(t_next);
+  } catch (const std::exception& e) {
+    throw Error("sim: Simbody failed to advance scene '" + m.scene.name() + "' at t = " +
+                std::to_string(m.time_us * 1e-6) + " s: " + e.what());
   }
+  const Vector& q = m.integrator->getState().getQ();
+  for (int i = 0; i < q.size(); ++i)
+    if (!std::isfinite(q[i]))
+      throw Error("sim: the state of scene '" + m.scene.name() + "' diverged at t = " +
+                  std::to_string(next_us * 1e-6) + " s");
   m.steps += static_cast<uint64_t>(std::max(0, m.integrator->getNumStepsTaken() - before));
   m.time_us = next_us;
 }

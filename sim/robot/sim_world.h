@@ -58,6 +58,8 @@ class SimWorld {
   /// initial joints (home if none), time to 0, commands to zero. Throws apprentice::Error on
   /// a bad scene; the previous world is kept then.
   void loadScene(const Scene& scene);
+  /// Reloads the current scene: objects back at their poses, robot at its initial joints.
+  void reset();
   /// The scene loaded last (with defaults filled in).
   const Scene& scene() const;
 
@@ -66,7 +68,8 @@ class SimWorld {
   void setJointTorques(const double torque_nm[ur5::kJoints]);
   /// Gripper actuator force (N), positive opens, negative squeezes; saturated at +-100 N.
   void setGripperForce(double force_n);
-  /// Advances simulated time by exactly one control period.
+  /// Advances simulated time by exactly one control period. Throws apprentice::Error if
+  /// Simbody fails or the state diverges (not expected for a validated scene).
   void step();
 
   /// Simulated time since loadScene (us).

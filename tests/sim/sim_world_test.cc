@@ -365,7 +365,10 @@ TEST(WorldScene, RejectsBadScenes) {
   s = base;
   s.mutable_objects(0)->set_name("");
   expectError(s, "name is empty");
-  // The failed loads kept the previous world.
+  // The failed loads kept the previous world; reset() reloads it.
+  for (int k = 0; k < 10; ++k) w.step();
+  w.reset();
+  EXPECT_EQ(w.time_us(), 0u);
   EXPECT_EQ(w.objectPoses().size(), 1u);
   EXPECT_THROW(w.objectPose("nope"), Error);
   // Touching is fine: two boxes side by side, exactly in contact.
