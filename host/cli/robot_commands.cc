@@ -3,6 +3,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -406,8 +409,89 @@ void addDemo(CLI::App& root) {
   });
 }
 
+void addSafety(CLI::App& root) {
+  struct Simple {
+    const char* name;
+    const char* help;
+    void (*fill)(link::Envelope&);
+  };
+  static const Simple kCommands[] = {
+      {"stop", "controlled stop of the current motion", [](link::Envelope& e) { e.mutable_stop(); }},
+      {"estop", "emergency stop: hold where the arm is; latched until reset",
+       [](link::Envelope& e) { e.mutable_estop(); }},
+      {"reset", "clear latched faults and e-stop", [](link::Envelope& e) { e.mutable_reset(); }},
+  };
+  for (const Simple& k : kCommands) {
+    auto* c = root.add_subcommand(k.name, k.help);
+    auto con = std::make_shared<Connection>();
+    con->addOptions(c, false);
+    auto fill = k.fill;
+    std::string name = k.name;
+    c->callback([con, fill, name] {
+      auto& l = con->open();
+      link::Envelope env;
+      fill(env);
+      const link::CommandAck a = l.command(env);
+      json::Object o;
+      json::set(o, "result", json::string(robot::resultName(a.result())));
+      json::set(o, "detail", json::string(a.detail()));
+      emit(con->json, json::print(o), name + ": " + robot::resultName(a.result()) +
+                                          (a.detail().empty() ? "" : " (" + a.detail() + ")"));
+      if (a.result() != link::RESULT_OK) throw Error(name + " refused");
+    });
+  }
+
+  auto* p = root.add_subcommand("param", "read or set a firmware parameter (NAME [VALUE])");
+  auto con = std::make_shared<Connection>();
+  auto name = std::make_shared<std::string>();
+  auto value = std::make_shared<double>(NAN);
+  auto persist = std::make_shared<bool>(false);
+  con->addOptions(p, false);
+  p->add_option("name", *name, "parameter name, e.g. watchdog_ms")->required();
+  p->add_option("value", *value, "new value (omit to read)");
+  p->add_flag("--persist", *persist, "also write it to the firmware's non-volatile store");
+  p->callback([=] {
+    if (name->empty() || name->size() > 23) throw Error("param: name must be 1 to 23 characters");
+    auto& l = con->open();
+    if (!std::isnan(*value)) {
+      link::Envelope env;
+      env.mutable_set_param()->set_name(*name);
+      env.mutable_set_param()->set_value(static_cast<float>(*value));
+      env.mutable_set_param()->set_persist(*persist);
+      const auto a = l.command(env);
+      if (a.result() != link::RESULT_OK)
+        throw Error("param " + *name + ": " + robot::resultName(a.result()) + " (" + a.detail() + ")");
+    }
+    std::optional<link::ParamValue> got;
+    std::mutex mu;
+    std::condition_variable cv;
+    const int id = l.subscribe([&](const link::Envelope& e) {
+      if (!e.has_param_value()) return;
+      std::lock_guard<std::mutex> g(mu);
+      got = e.param_value();
+      cv.notify_all();
+    });
+    link::Envelope q;
+    q.mutable_get_param()->set_name(*name);
+    l.send(q);
+    std::unique_lock<std::mutex> lk(mu);
+    const bool ok = cv.wait_for(lk, std::chrono::seconds(3), [&] { return got.has_value(); });
+    lk.unlock();
+    l.unsubscribe(id);
+    if (!ok) throw Error("param " + *name + ": no answer from the firmware");
+    if (!got->found()) throw Error("param: the firmware has no parameter '" + *name + "'");
+    json::Object o;
+    json::set(o, "name", json::string(got->name()));
+    json::set(o, "value", json::number(got->value()));
+    std::ostringstream t;
+    t << got->name() << " = " << got->value();
+    emit(con->json, json::print(o), t.str());
+  });
+}
+
 CommandRegistrar reg([](CLI::App& root) {
   addSim(root);
+  addSafety(root);
   addStatus(root);
   addMove(root);
   addGrip(root);
