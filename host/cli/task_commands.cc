@@ -94,8 +94,8 @@ struct PlanArgs {
   bool json = false;
 };
 
-void planCommand(const PlanArgs& a) {
-  Scene scene = loadScene(a.scene);
+// The scene with targets from --task, and the orders from --task and --advice.
+std::vector<ObjectOrder> buildOrders(const PlanArgs& a, Scene& scene) {
   std::vector<ObjectOrder> orders;
   if (!a.task.empty()) {
     google::protobuf::Struct doc;
@@ -107,6 +107,32 @@ void planCommand(const PlanArgs& a) {
     const auto adv_orders = parseAdvice(scene, adv);
     orders.insert(orders.end(), adv_orders.begin(), adv_orders.end());
   }
+  return orders;
+}
+
+void validateCommand(const PlanArgs& a, const std::string& plan_path) {
+  Scene scene = loadScene(a.scene);
+  const std::vector<ObjectOrder> orders = buildOrders(a, scene);
+  const PlanningProblem p(scene, orders);
+  google::protobuf::Struct doc;
+  readJsonStruct(plan_path, doc);
+  const std::vector<PlanStep> steps = planStepsFromJson(p, doc, plan_path);
+  const Validation v = validatePlan(p, steps);
+  json::Object o;
+  json::set(o, "valid", json::boolean(v.valid));
+  json::set(o, "length", json::number(static_cast<double>(steps.size())));
+  json::set(o, "failed_step", v.valid ? json::null() : json::number(v.failed_step));
+  json::set(o, "reason", v.valid ? json::null() : json::string(v.reason));
+  if (!v.valid) {
+    if (a.json) emit(true, json::print(o), "");
+    throw Error("plan invalid: " + v.reason);
+  }
+  emit(a.json, json::print(o), "valid plan of " + std::to_string(steps.size()) + " steps\n");
+}
+
+void planCommand(const PlanArgs& a) {
+  Scene scene = loadScene(a.scene);
+  const std::vector<ObjectOrder> orders = buildOrders(a, scene);
   bool any_target = false;
   for (const auto& o : scene.objects) any_target = any_target || o.target.has_value();
   if (!any_target) throw Error(a.scene + ": no object has a target (give targets or --task)");
@@ -261,6 +287,16 @@ static CommandRegistrar reg([](CLI::App& root) {
   plan_cmd->add_option("--weight", pa.weight, "w of weighted A* (>= 1)");
   plan_cmd->add_option("--max-states", pa.max_states, "give up after storing this many states");
   plan_cmd->callback([] { planCommand(pa); });
+
+  auto* val_cmd = task->add_subcommand("validate", "replay a plan against the predicates of a scene");
+  static PlanArgs va;
+  static std::string plan_path;
+  val_cmd->add_option("PLAN", plan_path, "plan JSON ({\"plan\": [{\"op\", \"object\", \"location\", \"grasp\"}]})")->required();
+  val_cmd->add_option("--scene", va.scene, "scene JSON file")->required();
+  val_cmd->add_option("--task", va.task, "task model JSON (targets and constraints)");
+  val_cmd->add_option("--advice", va.advice, "human advice (repeatable)");
+  val_cmd->add_flag("--json", va.json, "print JSON");
+  val_cmd->callback([] { validateCommand(va, plan_path); });
 
   CLI::App* bench = findOrAdd(root, "bench", "benchmarks and system evaluations");
   auto* bp = bench->add_subcommand("planner", "planner vs breadth-first baseline, 3-20 objects, narrow workspace");

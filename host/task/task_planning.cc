@@ -208,4 +208,42 @@ TaskPlan planTask(const Scene& scene, const std::vector<ObjectOrder>& orders,
   return tp;
 }
 
+std::vector<PlanStep> planStepsFromJson(const PlanningProblem& p, const google::protobuf::Struct& doc,
+                                        const std::string& where) {
+  auto it = doc.fields().find("plan");
+  if (it == doc.fields().end() || !it->second.has_list_value())
+    throw Error(where + ": \"plan\" must be an array of steps");
+  std::vector<PlanStep> steps;
+  const auto& list = it->second.list_value();
+  for (int i = 0; i < list.values_size(); ++i) {
+    const std::string f = where + ": plan[" + std::to_string(i) + "]";
+    if (!list.values(i).has_struct_value()) throw Error(f + " must be an object");
+    const auto& st = list.values(i).struct_value();
+    auto str = [&](const std::string& key) {
+      auto k = st.fields().find(key);
+      if (k == st.fields().end() || k->second.kind_case() != google::protobuf::Value::kStringValue)
+        throw Error(f + ": \"" + key + "\" must be a string");
+      return k->second.string_value();
+    };
+    PlanStep s;
+    const std::string op = str("op");
+    if (op == "pickUp") s.op = Op::kPickUp;
+    else if (op == "putDown") s.op = Op::kPutDown;
+    else throw Error(f + ": unknown op '" + op + "' (pickUp or putDown)");
+    s.object = p.scene().objectIndex(str("object"), f);
+    const std::string loc = str("location");
+    for (size_t l = 0; l < p.locations().size(); ++l)
+      if (p.locations()[l].name == loc) s.location = static_cast<int>(l);
+    if (s.location < 0) throw Error(f + ": unknown location '" + loc + "'");
+    const std::string grasp = str("grasp");
+    for (int g = 0; g < p.numGrasps(s.object); ++g)
+      if (p.graspName(s.object, g) == grasp) s.grasp = g;
+    if (s.grasp < 0)
+      throw Error(f + ": unknown grasp '" + grasp + "' for object '" +
+                  p.scene().objects[s.object].name + "'");
+    steps.push_back(s);
+  }
+  return steps;
+}
+
 }  // namespace apprentice::task

@@ -37,4 +37,11 @@ struct TaskPlan {
 TaskPlan planTask(const Scene& scene, const std::vector<ObjectOrder>& orders,
                   const SearchOptions& options);
 
+/// Reads the steps of a plan in the form `task plan --json` prints ({"plan": [{"op",
+/// "object", "location", "grasp"}, ...]}; other keys ignored) against problem's names.
+/// Throws Error naming the step and the unknown op, object, location or grasp.
+std::vector<PlanStep> planStepsFromJson(const PlanningProblem& problem,
+                                        const google::protobuf::Struct& doc,
+                                        const std::string& where);
+
 }  // namespace apprentice::task

@@ -139,3 +139,35 @@ TEST(TaskBadInput, TaskFilesAndSequencesAreChecked) {
 
 }  // namespace
 }  // namespace apprentice::task
+
+namespace apprentice::task {
+namespace {
+
+TEST(TaskBadInput, PlanFilesNameUnknownOpsObjectsLocationsAndGrasps) {
+  SceneSpec spec;
+  parseJson(kScene, spec, "scene.json");
+  const PlanningProblem p(sceneFromSpec(spec, "scene.json"), {});
+  auto steps = [&](const std::string& json) {
+    google::protobuf::Struct doc;
+    parseJson(json, doc, "plan.json");
+    return planStepsFromJson(p, doc, "plan.json");
+  };
+  const std::string ok = R"({"plan": [
+      {"op": "pickUp", "object": "a", "location": "loc_a_s", "grasp": "cube_top"},
+      {"op": "putDown", "object": "a", "location": "loc_a_t", "grasp": "cube_top"}]})";
+  const auto good = steps(ok);
+  ASSERT_EQ(good.size(), 2u);
+  EXPECT_TRUE(validatePlan(p, good).valid);
+  EXPECT_THAT(errorOf([&] { steps(replaced(ok, "\"grasp\": \"cube_top\"", "\"grasp\": \"pinch\"")); }),
+              HasSubstr("plan[0]: unknown grasp 'pinch' for object 'a'"));
+  EXPECT_THAT(errorOf([&] { steps(replaced(ok, "\"op\": \"pickUp\"", "\"op\": \"grab\"")); }),
+              HasSubstr("unknown op 'grab'"));
+  EXPECT_THAT(errorOf([&] { steps(replaced(ok, "\"loc_a_t\"", "\"loc_z\"")); }),
+              HasSubstr("plan[1]: unknown location 'loc_z'"));
+  EXPECT_THAT(errorOf([&] { steps(replaced(ok, "\"object\": \"a\"", "\"object\": \"zz\"")); }),
+              HasSubstr("unknown object 'zz'"));
+  EXPECT_THAT(errorOf([&] { steps("{\"plan\": 3}"); }), HasSubstr("must be an array"));
+}
+
+}  // namespace
+}  // namespace apprentice::task
