@@ -4,6 +4,7 @@
 // with Simbody's gravity compensation holds the arm, as the firmware's servo would.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "sim/robot/sim_world.h"
@@ -56,9 +57,14 @@ void BM_RealTimeFactorGraspAndThreeObjects(benchmark::State& state) {
   if (std::abs(w.gripperSqueezeForce_n() - 40) > 5)
     state.SkipWithError("the gripper is not squeezing the box");
   const uint64_t t0_us = w.time_us(), steps0 = w.integratorSteps();
+  const auto wall0 = std::chrono::steady_clock::now();
   for (auto _ : state) holdStep(w, q, -40);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double sim_s = (w.time_us() - t0_us) * 1e-6;
-  state.counters["sim_s_per_wall_s"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+  // Per CPU second (what one core delivers) and per wall second (what this busy machine did).
+  state.counters["sim_s_per_cpu_s"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_wall_s"] = sim_s / wall_s;
   state.counters["integrator_steps_per_period"] =
       static_cast<double>(w.integratorSteps() - steps0) / static_cast<double>(state.iterations());
   state.counters["squeeze_N"] = w.gripperSqueezeForce_n();
@@ -74,9 +80,13 @@ void BM_RealTimeFactorArmOnly(benchmark::State& state) {
   for (double v : q) s.add_initial_joints_rad(v);
   w.loadScene(s);
   const uint64_t t0_us = w.time_us();
+  const auto wall0 = std::chrono::steady_clock::now();
   for (auto _ : state) holdStep(w, q, 0);
-  state.counters["sim_s_per_wall_s"] =
-      benchmark::Counter((w.time_us() - t0_us) * 1e-6, benchmark::Counter::kIsRate);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double sim_s = (w.time_us() - t0_us) * 1e-6;
+  state.counters["sim_s_per_cpu_s"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_wall_s"] = sim_s / wall_s;
 }
 BENCHMARK(BM_RealTimeFactorArmOnly)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 
