@@ -244,16 +244,8 @@ void benchPlannerCommand(bool as_json, uint32_t seed, int64_t baseline_max_state
   emit(as_json, json::print(doc), t.str());
 }
 
-CLI::App* findOrAdd(CLI::App& root, const std::string& name, const std::string& help) {
-  for (CLI::App* sub : root.get_subcommands([&](CLI::App* a) { return a->get_name() == name; }))
-    return sub;
-  CLI::App* sub = root.add_subcommand(name, help);
-  sub->require_subcommand(1);
-  return sub;
-}
-
 static CommandRegistrar reg([](CLI::App& root) {
-  CLI::App* task = findOrAdd(root, "task", "task-level learning and planning (thesis ch. 5)");
+  CLI::App* task = subcommandGroup(root, "task", "task-level learning and planning (thesis ch. 5)");
 
   auto* learn_cmd = task->add_subcommand("learn", "states, sequences, constraints and goal from demonstrations (5.4)");
   static std::string demos_path, out_path;
@@ -298,7 +290,7 @@ static CommandRegistrar reg([](CLI::App& root) {
   val_cmd->add_flag("--json", va.json, "print JSON");
   val_cmd->callback([] { validateCommand(va, plan_path); });
 
-  CLI::App* bench = findOrAdd(root, "bench", "benchmarks and system evaluations");
+  CLI::App* bench = subcommandGroup(root, "bench", "benchmarks and system evaluations");
   auto* bp = bench->add_subcommand("planner", "planner vs breadth-first baseline, 3-20 objects, narrow workspace");
   static bool bench_json = false;
   static uint32_t bench_seed = 1;
