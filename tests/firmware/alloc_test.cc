@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "firmware/core/virtual_fixture.h"
 #include "tests/firmware/fw_harness.h"
 
 extern "C" void* __libc_malloc(size_t);
@@ -99,6 +100,49 @@ TEST(FirmwareAllocation, NoHeapUseIn10000ControlCycles) {
   EXPECT_GE(h.count(apprentice_link_Envelope_telemetry_tag), 9900u);  // 1 kHz stream ran
   EXPECT_GE(h.count(apprentice_link_Envelope_glove_tag), 30u);
   EXPECT_GE(h.count(apprentice_link_Envelope_status_tag), 10u);
+}
+
+}  // namespace
+}  // namespace apprentice::fw
+
+namespace apprentice::fw {
+namespace {
+
+TEST(FirmwareAllocation, FixtureStepDoesNotAllocate) {
+  static apprentice_fixture_FixtureModel m;
+  m = apprentice_fixture_FixtureModel_init_zero;
+  m.schema_hash = proto::kFixtureSchemaHash;
+  m.kernel_sigma = 2.0f;
+  m.sigmoid_sigma = 0.5f;
+  m.xi = 0.8f;
+  m.states_count = 2;
+  for (int i = 0; i < 2; ++i) {
+    auto& s = m.states[i];
+    s.direction_count = 3;
+    s.direction[i] = 1.0f;
+    s.coefficients_count = 1;
+    s.coefficients[0] = 1.0f;
+    s.support_vectors_count = 3;
+    s.support_vectors[i] = 1.0f;
+  }
+  m.transition_count = 4;
+  m.transition[0] = m.transition[3] = 0.7f;
+  m.transition[1] = m.transition[2] = 0.3f;
+  m.initial_count = 2;
+  m.initial[0] = m.initial[1] = 0.5f;
+  static VirtualFixture vf;
+  ASSERT_EQ(vf.set(m, proto::kFixtureSchemaHash), hal::Status::kOk);
+  float x[3] = {1, 0, 0}, v[3] = {0.1f, 0.02f, 0}, out[3];
+  g_allocations = 0;
+  g_counting = true;
+  for (int i = 0; i < 10000; ++i) {
+    x[1] = (i % 100) * 0.01f;
+    vf.observe(x);
+    vf.apply(v, out);
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations, 0);
+  EXPECT_GT(out[0], 0.0f);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "firmware/core/firmware.h"
+#include "firmware/core/virtual_fixture.h"
 #include "firmware/link/frame.h"
 #include "hal/fake/fake_hal.h"
 #include "proto/schema_hash.h"
@@ -108,6 +109,58 @@ void BM_ControlCycle_CartesianMove(benchmark::State& state) {
   state.counters["faults"] = fw.faults();
 }
 BENCHMARK(BM_ControlCycle_CartesianMove)->MinTime(2.0);
+
+// Issue 3's firmware fixture step: 8 line states with 256 support vectors each, 3-D inputs:
+// eqs. 2.4-2.7 for one new observation plus eqs. 2.1-2.2 on the operator's velocity.
+void BM_FixtureStep_8States256Sv(benchmark::State& state) {
+  static apprentice_fixture_FixtureModel m;
+  m = apprentice_fixture_FixtureModel_init_zero;
+  m.schema_hash = proto::kFixtureSchemaHash;
+  m.kernel_sigma = 2.0f;
+  m.sigmoid_sigma = 0.5f;
+  m.xi = 0.8f;
+  m.states_count = 8;
+  uint32_t r = 12345;
+  auto rnd = [&r] { r = r * 1664525u + 1013904223u; return (r >> 8) * (1.0f / 16777216.0f) * 2.0f - 1.0f; };
+  for (int i = 0; i < 8; ++i) {
+    auto& st = m.states[i];
+    st.direction_count = 3;
+    const float a = i * 0.7f;
+    st.direction[0] = cosf(a);
+    st.direction[1] = sinf(a);
+    st.direction[2] = 0.0f;
+    st.coefficients_count = 256;
+    st.support_vectors_count = 768;
+    for (int k = 0; k < 768; ++k) st.support_vectors[k] = rnd();
+    for (int k = 0; k < 256; ++k) st.coefficients[k] = rnd();
+    st.bias = 0.0f;
+  }
+  m.transition_count = 64;
+  for (int i = 0; i < 64; ++i) m.transition[i] = (i % 9 == 0) ? 0.7f : 0.3f / 7.0f;
+  m.initial_count = 8;
+  for (int i = 0; i < 8; ++i) m.initial[i] = 0.125f;
+  static VirtualFixture vf;
+  if (vf.set(m, proto::kFixtureSchemaHash) != hal::Status::kOk) {
+    state.SkipWithError("model rejected");
+    return;
+  }
+  std::vector<double> ns;
+  ns.reserve(1 << 20);
+  float x[3] = {0.6f, 0.8f, 0.0f}, v[3] = {0.1f, 0.05f, 0.0f}, out[3];
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    vf.observe(x);
+    vf.apply(v, out);
+    ns.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
+    benchmark::DoNotOptimize(out);
+    x[2] += 1e-7f;
+  }
+  std::sort(ns.begin(), ns.end());
+  state.counters["median_us"] = ns[ns.size() / 2] * 1e-3;
+  state.counters["p99_us"] = ns[ns.size() * 99 / 100] * 1e-3;
+  if (g_fk_ns > 0) state.counters["ratio_to_fk"] = ns[ns.size() / 2] / g_fk_ns;
+}
+BENCHMARK(BM_FixtureStep_8States256Sv);
 
 void BM_Ik_ColdStart(benchmark::State& state) {
   const ArmModel m = ArmModel::ur5();
