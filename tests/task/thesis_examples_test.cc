@@ -1,6 +1,7 @@
 // The thesis's own results (sections 5.5.1, 5.5.3, 5.5.4): Tables 5.4 to 5.7 and the two
 // planning examples, from the example files shipped in examples/task/.
 #include <cmath>
+#include <random>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -126,6 +127,40 @@ TEST(TaskThesis, Section5_5_4_2LearnedTaskPlansLikeSection5_5_3) {
   EXPECT_NEAR(block.x_m - tape.x_m, -0.371 / 3, 1e-9);
   EXPECT_NEAR(radToDeg(wrapAngle_rad(block.theta_rad - tape.theta_rad)), -91, 1e-9);
   expectTapeFirstPlan(scene, planTask(scene, orders, SearchOptions{}));
+}
+
+}  // namespace
+}  // namespace apprentice::task
+
+namespace apprentice::task {
+namespace {
+
+// Random three-object configurations of the thesis objects: A* (auto) must be as short as
+// breadth-first search, and both must agree on whether there is a plan.
+TEST(TaskThesis, RandomConfigurationsOfTheThreeObjectsPlanShortest) {
+  const Scene base = loadScene(example("scene_5_5_3.json"));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(-0.20, 0.26), uy(-0.10, 0.10), ut(-180, 180);
+  auto randomPose = [&] { return Pose2{ux(rng), uy(rng), degToRad(ut(rng))}; };
+  int planned = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    Scene s = base;
+    for (SceneObject& o : s.objects) {
+      o.pose = randomPose();
+      o.target = randomPose();
+    }
+    SearchOptions bfs;
+    bfs.method = SearchMethod::kBreadthFirst;
+    const TaskPlan a = planTask(s, {}, SearchOptions{});
+    const TaskPlan b = planTask(s, {}, bfs);
+    SCOPED_TRACE("trial " + std::to_string(trial) + ": " + a.reason);
+    ASSERT_EQ(a.result.found, b.result.found);
+    if (!a.result.found) continue;
+    ++planned;
+    EXPECT_EQ(a.result.steps.size(), b.result.steps.size());
+    EXPECT_TRUE(validatePlan(*a.problem, a.result.steps).valid);
+  }
+  EXPECT_GE(planned, 8);  // the sample must exercise the planner, not only the checks
 }
 
 }  // namespace
