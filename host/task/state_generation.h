@@ -39,8 +39,9 @@ struct GeneratedState {
 };
 
 struct StateGenerationOptions {
-  /// Clusters of one object's placements must have centroids at least this far apart;
-  /// keeps eq. 5.2 from making one cluster per measurement.
+  /// Clusters of one object's placements must have centroids at least this far apart, in
+  /// the absolute frame and in every reference frame both could use (metres); keeps eq. 5.2
+  /// from making one cluster per measurement.
   double min_cluster_distance_m = 0.10;
   int kmeans_attempts = 10;  ///< cv::kmeans restarts
   uint64_t seed = 1;         ///< for cv::theRNG before each K-means, so results repeat
