@@ -281,17 +281,19 @@ void toBench(const sc::CodidBenchmark& b, std::vector<v::BenchObject>& objs, std
 
 void addBench(CLI::App& vision) {
   auto* c = vision.add_subcommand("bench", "Table 3.1 on a generated CODID-like benchmark");
-  struct Opts { uint64_t seed = 1; int arrangements = 20, reps = 21; bool json = false; std::vector<std::string> methods; std::string textures = "/usr/share/doc/opencv-doc/examples/data"; };
+  struct Opts { uint64_t seed = 1; int arrangements = 20, reps = 21, window = 30; bool json = false; std::vector<std::string> methods; std::string textures = "/usr/share/doc/opencv-doc/examples/data"; };
   auto o = std::make_shared<Opts>();
   c->add_option("--seed", o->seed, "benchmark seed (arrangements, poses, noise)")->capture_default_str();
   c->add_option("--arrangements", o->arrangements, "arrangements (two images each)")->capture_default_str();
   c->add_option("--methods", o->methods, "subset of methods")->delimiter(',');
   c->add_option("--textures", o->textures, "folder of OpenCV sample photographs")->capture_default_str();
   c->add_option("--speed-reps", o->reps, "repetitions of the speed measurement")->capture_default_str();
+  c->add_option("--window", o->window, "search window side of the histogram methods, px (stride = half)")->capture_default_str();
   c->add_flag("--json", o->json, "JSON output");
   c->callback([o] {
     if (o->arrangements < 1 || o->arrangements > 500) throw Error("--arrangements must be in [1, 500]");
     if (o->reps < 1 || o->reps > 10000) throw Error("--speed-reps must be in [1, 10000]");
+    if (o->window < 4 || o->window % 2 || o->window > 200) throw Error("--window must be an even number of pixels in [4, 200]");
     std::vector<std::string> methods = o->methods.empty() ? v::benchMethodNames() : o->methods;
     for (const auto& m : methods) {
       const auto& all = v::benchMethodNames();
@@ -313,9 +315,10 @@ void addBench(CLI::App& vision) {
     std::vector<json::Value> rows;
     std::string text = "vision bench: seed " + std::to_string(o->seed) + ", " + std::to_string(scenes.size()) + " images " +
                        std::to_string(b.camera.width) + "x" + std::to_string(b.camera.height) + ", 10 objects + 4 distractors\n" +
-                       "method            same    changed  ms/image  ms/search\n";
+                       "histogram methods: window " + std::to_string(o->window) + " px, stride " + std::to_string(o->window / 2) +
+                       " px; times are thread CPU ms\n" + "method            same    changed  ms/image  ms/search\n";
     for (const auto& m : methods) {
-      auto r = v::runDetectionBenchmark(m, objs, scenes, o->seed);
+      auto r = v::runDetectionBenchmark(m, objs, scenes, o->seed, o->window);
       json::Object rj;
       json::set(rj, "method", json::string(r.method));
       json::set(rj, "same_lighting", json::number(r.same_lighting));
@@ -329,7 +332,7 @@ void addBench(CLI::App& vision) {
       text += line;
     }
     // Speed of one 320x200 search against a baseline in the same run.
-    auto sp = v::measureSearchSpeed(objs[0], scenes[0].bgr, o->reps);
+    auto sp = v::measureSearchSpeed(objs[0], scenes[0].bgr, o->reps, "6d", o->window);
     json::Object sj;
     json::set(sj, "rfch_6d_ms", json::number(sp.rfch_ms));
     json::set(sj, "quantize_ms", json::number(sp.quantize_ms));
@@ -339,6 +342,7 @@ void addBench(CLI::App& vision) {
     json::Object j;
     json::set(j, "rows", json::array(rows));
     json::set(j, "seed", json::number(double(o->seed)));
+    json::set(j, "window_px", json::number(o->window));
     json::set(j, "images", json::number(double(scenes.size())));
     json::set(j, "width", json::number(b.camera.width));
     json::set(j, "height", json::number(b.camera.height));

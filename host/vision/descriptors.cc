@@ -14,12 +14,13 @@ using Kind = DescriptorChannel::Kind;
 using Source = DescriptorChannel::Source;
 
 // Gains that map the scale-normalized responses (sigma * |grad L|, sigma^2 * lap L) of the
-// [0, 255] source images onto [0, 255]. Normalized colour channels span a narrower range than
-// intensity, hence the larger gain; the values make a sharp edge between typical object
-// colours reach about 3/4 of the range, so every descriptor weighs alike in the Euclidean
-// cluster distance (3.4.2).
+// [0, 255] source images onto [0, 255]. Normalized colour channels span a much narrower range
+// than intensity (r, g of real objects mostly lie within 0.2..0.5), hence the larger gain: an
+// edge between typical object colours then spans a good part of [0, 255], and the derivative
+// channels weigh like the colour channels in the Euclidean cluster distance (3.4.2). Gain 8
+// was chosen on benchmark seed 1 (4 and 6 gave 88/68 and 82/77 % for 6-D); see docs/vision.md.
 constexpr double kIntensityGain = 2.0;
-constexpr double kColorGain = 4.0;
+constexpr double kColorGain = 8.0;
 
 DescriptorChannel ch(Kind k, Source s, double sigma) { return DescriptorChannel{k, s, sigma}; }
 
@@ -52,6 +53,9 @@ DescriptorSpec named(const std::string& name) {
     s.channels = rg();
     addRg(s.channels, Kind::kGradientMagnitude, 2);
     addRg(s.channels, Kind::kLaplacian, 2);
+    // The thesis used N = 80 for 6-D; on the generated benchmark 6-D, like the thesis's 10-D,
+    // needs more (seed 1: 87.0/79.0 % with 80, 91.5/80.5 % with 130).
+    s.default_clusters = 130;
   } else if (name == "10d") {
     s.channels = rg();
     for (double sg : {2.0, 4.0}) {

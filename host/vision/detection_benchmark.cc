@@ -45,8 +45,37 @@ BenchRow finish(const std::string& method, const Tally& t, double total_ms, int 
   return r;
 }
 
+// One cluster scheme shared by all objects (3.3.2): the image is quantized once per image.
+BenchRow runShared(const std::string& method, const std::vector<BenchObject>& objects,
+                   const std::vector<BenchScene>& scenes, uint64_t seed, int window) {
+  const DescriptorSpec spec = parseDescriptorSpec("6d");
+  std::vector<cv::Mat> imgs, masks;
+  std::vector<std::string> names;
+  for (const auto& o : objects) { imgs.push_back(o.bgr); masks.push_back(o.mask); names.push_back(o.name); }
+  TrainOptions opt;
+  opt.seed = seed;
+  opt.with_sift = false;
+  auto learned = trainObjectsShared(imgs, masks, names, spec, opt);
+  DetectionParams p;
+  p.window_px = window;
+  p.stride_px = window / 2;
+  p.max_hypotheses = 1;
+  Tally t;
+  double ms = 0;
+  for (const auto& s : scenes) {
+    auto t0 = Clock::now();
+    auto ds = detectObjectsShared(s.bgr, learned, p);
+    ms += msSince(t0);
+    for (size_t i = 0; i < ds.size(); ++i) {
+      const auto& h = ds[i].hypotheses.front();
+      t.add(s.lighting, i < s.boxes.size() ? s.boxes[i] : cv::Rect(), {h.window.x + h.window.width / 2.0, h.window.y + h.window.height / 2.0}, true);
+    }
+  }
+  return finish(method, t, ms, int(scenes.size()), int(scenes.size() * learned.size()));
+}
+
 BenchRow runHistogram(const std::string& method, const std::vector<BenchObject>& objects,
-                      const std::vector<BenchScene>& scenes, uint64_t seed) {
+                      const std::vector<BenchScene>& scenes, uint64_t seed, int window) {
   const bool chi = method == "6d-chi-square";
   const DescriptorSpec spec = parseDescriptorSpec(chi ? "6d" : method);
   std::vector<LearnedObject> learned;
@@ -55,6 +84,8 @@ BenchRow runHistogram(const std::string& method, const std::vector<BenchObject>&
   opt.with_sift = false;
   for (const auto& o : objects) learned.push_back(trainObject(o.bgr, o.mask, o.name, spec, opt));
   DetectionParams p;
+  p.window_px = window;
+  p.stride_px = window / 2;
   if (chi) p.similarity = Similarity::kChiSquare;
   p.max_hypotheses = 1;
   Tally t;
@@ -148,26 +179,31 @@ BenchRow runFeatures(const std::string& method, const std::vector<BenchObject>& 
 
 const std::vector<std::string>& benchMethodNames() {
   static const std::vector<std::string> n = {"color-histogram", "cch", "4d", "5d-gradient", "5d-laplacian",
-                                             "6d", "10d", "6d-chi-square", "sift", "orb"};
+                                             "6d", "10d", "6d-chi-square", "6d-shared", "sift", "orb"};
   return n;
 }
 
 BenchRow runDetectionBenchmark(const std::string& method, const std::vector<BenchObject>& objects,
-                               const std::vector<BenchScene>& scenes, uint64_t seed) {
+                               const std::vector<BenchScene>& scenes, uint64_t seed, int window) {
   const auto& names = benchMethodNames();
+  if (window < 2 || window % 2) throw Error("benchmark: window must be an even number of pixels");
   if (std::find(names.begin(), names.end(), method) == names.end()) throw Error("unknown benchmark method '" + method + "'");
   if (objects.empty() || scenes.empty()) throw Error("benchmark: no objects or no scenes");
   if (method == "sift" || method == "orb") return runFeatures(method, objects, scenes);
-  return runHistogram(method, objects, scenes, seed);
+  if (method == "6d-shared") return runShared(method, objects, scenes, seed, window);
+  return runHistogram(method, objects, scenes, seed, window);
 }
 
-SpeedFigures measureSearchSpeed(const BenchObject& object, const cv::Mat& scene, int reps, const std::string& method) {
+SpeedFigures measureSearchSpeed(const BenchObject& object, const cv::Mat& scene, int reps, const std::string& method,
+                                int window) {
   if (reps < 1) throw Error("speed: repetitions must be >= 1");
   TrainOptions opt;
   opt.with_sift = false;
   LearnedObject o = trainObject(object.bgr, object.mask, object.name, parseDescriptorSpec(method), opt);
   std::vector<double> full, quant, base;
   DetectionParams p;
+  p.window_px = window;
+  p.stride_px = window / 2;
   cv::Mat tmpl = object.bgr, out;
   for (int i = 0; i < reps; ++i) {
     auto t0 = Clock::now();

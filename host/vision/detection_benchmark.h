@@ -33,12 +33,13 @@ struct BenchRow {
 };
 
 /// Methods: the Table 3.1 names (color-histogram, cch, 4d, 5d-gradient, 5d-laplacian, 6d,
-/// 10d), "6d-chi-square" (6d voting with eq. 3.2), "sift" and "orb" (feature matching peers).
+/// 10d), "6d-chi-square" (6d voting with eq. 3.2), "6d-shared" (6d with one cluster scheme
+/// over all objects, N = 80), "sift" and "orb" (feature matching peers).
 const std::vector<std::string>& benchMethodNames();
 
 /// Runs one method. Throws Error for an unknown method.
 BenchRow runDetectionBenchmark(const std::string& method, const std::vector<BenchObject>& objects,
-                               const std::vector<BenchScene>& scenes, uint64_t seed = 1);
+                               const std::vector<BenchScene>& scenes, uint64_t seed = 1, int window_px = 40);
 
 /// Speed of one search of `scene` for `object` with the 6d RFCH, against a baseline in the
 /// same run: OpenCV's normalized cross-correlation template matching of the training image.
@@ -49,6 +50,6 @@ struct SpeedFigures {
   int repetitions = 0;
 };
 SpeedFigures measureSearchSpeed(const BenchObject& object, const cv::Mat& scene, int repetitions,
-                                const std::string& method = "6d");
+                                const std::string& method = "6d", int window_px = 40);
 
 }  // namespace apprentice::vision

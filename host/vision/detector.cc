@@ -125,6 +125,28 @@ Detection detectObject(const cv::Mat& image, const LearnedObject& object, const 
   return d;
 }
 
+std::vector<Detection> detectObjectsShared(const cv::Mat& image, const std::vector<LearnedObject>& objects,
+                                           const DetectionParams& p) {
+  if (objects.empty()) return {};
+  const auto& s0 = objects[0].scheme;
+  for (const auto& o : objects) {
+    if (o.d_max_px != objects[0].d_max_px || o.scheme.clusters() != s0.clusters() || o.scheme.dims() != s0.dims() ||
+        cv::norm(o.scheme.centers(), s0.centers(), cv::NORM_INF) != 0 || !(o.spec.channels == objects[0].spec.channels))
+      throw Error("shared detection: '" + o.name + "' has another cluster scheme than '" + objects[0].name + "'");
+  }
+  cv::Mat labels = objects[0].quantize(image);
+  CellHistograms cells = computeCellHistograms(labels, objects[0].layout(), p.stride_px);
+  std::vector<Detection> out;
+  for (const auto& o : objects) {
+    Detection d;
+    d.labels = labels;
+    d.vote_matrix = computeVoteMatrix(cells, o.histogram, p, image.size());
+    d.hypotheses = rankedHypotheses(d.vote_matrix, p, image.size());
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
 HistogramIntegralImage::HistogramIntegralImage(const CellHistograms& c)
     : rows_(c.rows), cols_(c.cols), bins_(c.bins), cell_px_(c.cell_px) {
   data_.assign(static_cast<size_t>(rows_ + 1) * (cols_ + 1) * bins_, 0.0f);

@@ -68,6 +68,12 @@ struct Detection {
 Detection detectObject(const cv::Mat& image, const LearnedObject& object,
                        const DetectionParams& params = {});
 
+/// Searches several objects that share one cluster scheme (trainObjectsShared): the image is
+/// quantized and its cell histograms built once, then one vote matrix per object. Throws
+/// Error when the objects' schemes or d_max differ.
+std::vector<Detection> detectObjectsShared(const cv::Mat& image, const std::vector<LearnedObject>& objects,
+                                           const DetectionParams& params = {});
+
 /// The integral image of cell histograms (3.4.3.1): I(r, c) = sum of cells above and left, so
 /// the histogram of any block of cells is A + D - B - C.
 class HistogramIntegralImage {

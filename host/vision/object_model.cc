@@ -29,6 +29,23 @@ void objectHistograms(const cv::Mat& labels, const CooccurrenceLayout& layout, c
     }
 }
 
+int borderErodePx(const DescriptorSpec& spec, int requested) {
+  if (requested >= 0) return requested;
+  double s = 0;
+  for (const auto& c : spec.channels) s = std::max(s, c.sigma_px);
+  return std::min(3, static_cast<int>(std::ceil(s)));
+}
+
+namespace {
+// The mask used for learning: eroded away from a real border, unless that leaves too little.
+cv::Mat learningMask(const cv::Mat& mask, int erode_px, bool whole_image) {
+  if (whole_image || erode_px <= 0) return mask;
+  cv::Mat e;
+  cv::erode(mask, e, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * erode_px + 1, 2 * erode_px + 1)));
+  return cv::countNonZero(e) >= cv::countNonZero(mask) / 3 ? e : mask;
+}
+}  // namespace
+
 LearnedObject trainObject(const cv::Mat& image, const cv::Mat& mask_in, const std::string& name,
                           const DescriptorSpec& spec, const TrainOptions& opt) {
   if (image.empty()) throw Error("training image of '" + name + "' is empty");
@@ -53,16 +70,48 @@ LearnedObject trainObject(const cv::Mat& image, const cv::Mat& mask_in, const st
   o.d_max_px = opt.d_max_px >= 0 ? opt.d_max_px : spec.default_d_max_px;
   const int n = opt.clusters > 0 ? opt.clusters : spec.default_clusters;
   cv::Mat desc = computeDescriptors(image, spec, "training image of '" + name + "'");
-  o.scheme = ClusterScheme::train({desc}, {mask}, n, opt.alpha, opt.seed);
+  const cv::Mat inner = learningMask(mask, borderErodePx(spec, opt.border_erode_px), mask_in.empty());
+  o.scheme = ClusterScheme::train({desc}, {inner}, n, opt.alpha, opt.seed);
   // The training image is quantized like a search image, so its histogram counts what a
   // search will count; only mask pixels take part (the "non-black pixels" of 3.5.2).
-  cv::Mat labels = o.scheme.quantize(desc, mask);
+  cv::Mat labels = o.scheme.quantize(desc, inner);
   o.box = cv::boundingRect(mask);
   o.train_size = image.size();
   objectHistograms(labels, o.layout(), o.box, o.histogram, o.sub_histograms);
   o.metres_per_pixel = opt.metres_per_pixel;
   if (opt.with_sift) extractSift(image, mask, o.sift_keypoints, o.sift_descriptors);
   return o;
+}
+
+std::vector<LearnedObject> trainObjectsShared(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& masks_in,
+                                              const std::vector<std::string>& names, const DescriptorSpec& spec,
+                                              const TrainOptions& opt) {
+  if (images.empty() || images.size() != names.size()) throw Error("shared training: one name per image needed");
+  std::vector<cv::Mat> descs, masks;
+  for (size_t i = 0; i < images.size(); ++i) {
+    const bool whole = !(i < masks_in.size() && !masks_in[i].empty());
+    cv::Mat m = whole ? cv::Mat(images[i].size(), CV_8U, cv::Scalar(255)) : cv::Mat(masks_in[i] > 0);
+    if (m.size() != images[i].size()) throw Error("shared training: mask of '" + names[i] + "' differs in size");
+    masks.push_back(learningMask(m, borderErodePx(spec, opt.border_erode_px), whole));
+    descs.push_back(computeDescriptors(images[i], spec, "training image of '" + names[i] + "'"));
+  }
+  const int n = opt.clusters > 0 ? opt.clusters : spec.default_clusters;
+  ClusterScheme scheme = ClusterScheme::train(descs, masks, n, opt.alpha, opt.seed, 40000);
+  std::vector<LearnedObject> out;
+  for (size_t i = 0; i < images.size(); ++i) {
+    LearnedObject o;
+    o.name = names[i];
+    o.spec = spec;
+    o.scheme = scheme;
+    o.d_max_px = opt.d_max_px >= 0 ? opt.d_max_px : spec.default_d_max_px;
+    o.box = cv::boundingRect(masks[i]);
+    o.train_size = images[i].size();
+    objectHistograms(scheme.quantize(descs[i], masks[i]), o.layout(), o.box, o.histogram, o.sub_histograms);
+    o.metres_per_pixel = opt.metres_per_pixel;
+    if (opt.with_sift) extractSift(images[i], masks[i], o.sift_keypoints, o.sift_descriptors);
+    out.push_back(std::move(o));
+  }
+  return out;
 }
 
 ObjectModel toProto(const LearnedObject& o) {

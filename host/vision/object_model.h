@@ -24,7 +24,14 @@ struct TrainOptions {
   uint64_t seed = 1;         ///< K-means initialization
   bool with_sift = true;     ///< extract SIFT features for verification
   double metres_per_pixel = 0.0;  ///< object face size per training pixel, 0 = unknown
+  /// Pixels within this distance of the mask's border are left out of the cluster scheme and
+  /// the histogram: their smoothed descriptors mix in the black background of a segmented
+  /// training image, which no scene shows. -1 = ceil(largest sigma), at most 3 px.
+  int border_erode_px = -1;
 };
+
+/// The erosion trainObject applies for a spec (see TrainOptions::border_erode_px).
+int borderErodePx(const DescriptorSpec& spec, int requested);
 
 /// Description of one learned object. Immutable after training or loading.
 struct LearnedObject {
@@ -54,6 +61,13 @@ LearnedObject trainObject(const cv::Mat& image, const cv::Mat& mask, const std::
 /// Histogram of a quantized training image over its object pixels, plus its 3x3 sub-blocks.
 void objectHistograms(const cv::Mat& labels, const CooccurrenceLayout& layout, cv::Rect box,
                       std::vector<float>& histogram, std::vector<std::vector<float>>& subs);
+
+/// Learns several objects over one shared cluster scheme (3.3.2: "an image only has to be
+/// quantized once"): K-means over the pixels of all training images, then each object's
+/// histograms. images, masks (may be empty) and names run in parallel.
+std::vector<LearnedObject> trainObjectsShared(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& masks,
+                                              const std::vector<std::string>& names, const DescriptorSpec& spec,
+                                              const TrainOptions& options = {});
 
 ObjectModel toProto(const LearnedObject& o);
 /// Validates every field; throws Error naming the field at fault.
