@@ -183,7 +183,10 @@ void SimGlove::load(std::unique_ptr<HandMotionSource> source) {
 
 hal::Status SimGlove::read(hal::GloveReading& out) {
   const uint64_t now = clock_.micros();
-  if (now < start_us_) return hal::Status::kNoData;
+  if (now < start_us_) {  // a clock that went back (a new board): start the motion over
+    start_us_ = now;
+    next_sample_ = 0;
+  }
   // Sample k is taken at start + k / 30 s.
   const uint64_t k = static_cast<uint64_t>((now - start_us_) * hal::kGloveRateHz / 1e6);
   if (k < next_sample_) return hal::Status::kNoData;

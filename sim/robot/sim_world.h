@@ -55,7 +55,8 @@ class SimWorld {
   SimWorld& operator=(const SimWorld&) = delete;
 
   /// Replaces the world by `scene` (validated, see validateScene) and resets the robot to its
-  /// initial joints (home if none), time to 0, commands to zero. Throws apprentice::Error on
+  /// initial joints (home if none) at rest, commands to zero. Simulated time goes on (it is the
+  /// board's monotonic clock, hal::Clock). Throws apprentice::Error on
   /// a bad scene; the previous world is kept then.
   void loadScene(const Scene& scene);
   /// Reloads the current scene: objects back at their poses, robot at its initial joints.
@@ -72,7 +73,7 @@ class SimWorld {
   /// Simbody fails or the state diverges (not expected for a validated scene).
   void step();
 
-  /// Simulated time since loadScene (us).
+  /// Simulated time since the world was created (us); never decreases, not even on loadScene.
   uint64_t time_us() const;
   /// The control period (us).
   uint32_t controlPeriod_us() const;
@@ -96,7 +97,7 @@ class SimWorld {
   /// Joint torques (N m) that hold the arm and gripper still against gravity at q, from
   /// Simbody's own multibody model (no payload).
   void gravityTorques(const double q_rad[ur5::kJoints], double out_nm[ur5::kJoints]) const;
-  /// Number of internal integrator steps taken since loadScene (for tests and benchmarks).
+  /// Number of internal integrator steps taken since the last loadScene (for tests, benchmarks).
   uint64_t integratorSteps() const;
 
  private:
