@@ -178,15 +178,17 @@ SimGlove::SimGlove(const hal::Clock& clock, uint64_t seed, double noise_m)
 void SimGlove::load(std::unique_ptr<HandMotionSource> source) {
   source_ = std::move(source);
   start_us_ = clock_.micros();
+  last_read_us_ = start_us_;
   next_sample_ = 0;
 }
 
 hal::Status SimGlove::read(hal::GloveReading& out) {
   const uint64_t now = clock_.micros();
-  if (now < start_us_) {  // a clock that went back (a new board): start the motion over
+  if (now < start_us_ || now < last_read_us_) {  // the clock went back: start over
     start_us_ = now;
     next_sample_ = 0;
   }
+  last_read_us_ = now;
   // Sample k is taken at start + k / 30 s.
   const uint64_t k = static_cast<uint64_t>((now - start_us_) * hal::kGloveRateHz / 1e6);
   if (k < next_sample_) return hal::Status::kNoData;

@@ -105,6 +105,7 @@ class SimGlove final : public hal::Glove {
   std::mt19937_64 rng_;
   std::normal_distribution<double> noise_;
   uint64_t start_us_ = 0;
+  uint64_t last_read_us_ = 0;
   uint64_t next_sample_ = 0;  // index of the next 30 Hz sample instant since start_us_
   hal::SensorPose last_[hal::kGloveSensors]{};
 };
