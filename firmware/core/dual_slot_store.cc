@@ -121,6 +121,11 @@ Status DualSlotStore::commit(uint32_t expected_crc) {
   return find() >= 0 ? Status::kOk : Status::kError;
 }
 
+Status DualSlotStore::readPending(size_t offset, uint8_t* buf, size_t n) {
+  if (target_ < 0 || offset + n > written_) return Status::kInvalid;
+  return nv_.read(slotOffset(target_) + kHeaderBytes + offset, buf, n);
+}
+
 Status DualSlotStore::write(const uint8_t* buf, size_t n) {
   Status s = begin(n);
   if (s != Status::kOk) return s;

@@ -31,6 +31,10 @@ class DualSlotStore {
   /// Verifies the written payload against crc (CRC-32 of its bytes, read back from memory)
   /// and then programs the header. Returns kInvalid on a CRC or length mismatch.
   hal::Status commit(uint32_t crc);
+  /// Reads back bytes of the write in progress (before commit), e.g. to check a model.
+  hal::Status readPending(size_t offset, uint8_t* buf, size_t n);
+  /// Abandons the write in progress; the newest valid copy stays as it was.
+  void abort() { target_ = -1; }
   /// Whole-record write: begin + append + commit.
   hal::Status write(const uint8_t* buf, size_t n);
 

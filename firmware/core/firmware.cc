@@ -38,7 +38,42 @@ void toPose(const Eigen::Isometry3d& T, apprentice_link_Pose& p) {
 }
 }  // namespace
 
-FirmwareConfig defaultFirmwareConfig() { return {proto::kProtocolVersion, proto::kSchemaHash}; }
+FirmwareConfig defaultFirmwareConfig() {
+  return {proto::kProtocolVersion, proto::kSchemaHash, proto::kFixtureSchemaHash};
+}
+
+namespace {
+/// nanopb input stream over a record of a DualSlotStore (committed or being written),
+/// starting after the 4-byte model-kind prefix.
+struct StoreStream {
+  DualSlotStore* store;
+  bool pending;
+  size_t offset;
+};
+bool readStore(pb_istream_t* stream, pb_byte_t* buf, size_t count) {
+  auto* s = static_cast<StoreStream*>(stream->state);
+  const hal::Status st = s->pending ? s->store->readPending(s->offset, buf, count)
+                                    : s->store->read(s->offset, buf, count);
+  s->offset += count;
+  return st == hal::Status::kOk;
+}
+}  // namespace
+
+bool Firmware::loadStoredFixture(bool pending) {
+  uint32_t kind = 0;
+  long len;
+  if (pending) {
+    if (model_store_.readPending(0, reinterpret_cast<uint8_t*>(&kind), 4) != hal::Status::kOk) return false;
+    len = static_cast<long>(upload_total_) + 4;
+  } else {
+    len = model_store_.find();
+    if (len < 4 || model_store_.read(0, reinterpret_cast<uint8_t*>(&kind), 4) != hal::Status::kOk) return false;
+  }
+  if (kind != static_cast<uint32_t>(ModelKind::kFixture)) return false;
+  StoreStream ss{&model_store_, pending, 4};
+  pb_istream_t is{&readStore, &ss, static_cast<size_t>(len - 4), nullptr};
+  return fixture_.load(is, config_.fixture_schema_hash) == hal::Status::kOk;
+}
 
 Firmware::Firmware(const hal::Hal& hal, const FirmwareConfig& config)
     : hal_(hal),
@@ -62,6 +97,7 @@ hal::Status Firmware::init() {
   hal::GripperLimits gl;
   if (hal_.gripper.limits(gl) == hal::Status::kOk) gripper_.configure(gl);
   params_.load(param_store_);
+  loadStoredFixture(false);  // a model uploaded before power-up, if any
 
   hal::JointState js;
   if (hal_.arm.read(js) != hal::Status::kOk) return hal::Status::kError;
@@ -183,6 +219,12 @@ void Firmware::raise(apprentice_link_FaultCode code, int joint, double value, co
   if (motion_ == apprentice_link_MotionState_MOTION_JOINT_MOVE ||
       motion_ == apprentice_link_MotionState_MOTION_CARTESIAN_MOVE)
     controlledStop(apprentice_link_Result_RESULT_STOPPED);
+  if (motion_ == apprentice_link_MotionState_MOTION_TELEOP) {
+    q_ref_ = q_;  // hold where the arm is
+    qd_ref_.setZero();
+    motion_ = apprentice_link_MotionState_MOTION_IDLE;
+    motion_result_ = apprentice_link_Result_RESULT_STOPPED;
+  }
 }
 
 bool Firmware::acceptingMotion(uint32_t seq) {
@@ -245,6 +287,10 @@ void Firmware::handle(const apprentice_link_Envelope& env) {
       onGripper(seq, env.body.gripper);
       break;
     case apprentice_link_Envelope_stop_tag:
+      if (motion_ == apprentice_link_MotionState_MOTION_TELEOP) {
+        motion_ = apprentice_link_MotionState_MOTION_IDLE;
+        motion_result_ = apprentice_link_Result_RESULT_STOPPED;
+      }
       if (motion_ == apprentice_link_MotionState_MOTION_JOINT_MOVE ||
           motion_ == apprentice_link_MotionState_MOTION_CARTESIAN_MOVE)
         controlledStop(apprentice_link_Result_RESULT_STOPPED);
@@ -321,6 +367,9 @@ void Firmware::handle(const apprentice_link_Envelope& env) {
     }
     case apprentice_link_Envelope_model_chunk_tag:
       onModelChunk(seq, env.body.model_chunk);
+      break;
+    case apprentice_link_Envelope_teleop_tag:
+      onTeleop(seq, env.body.teleop);
       break;
     default:
       // A body this firmware receives but never serves (one the firmware itself sends).
@@ -449,6 +498,10 @@ void Firmware::controlledStop(apprentice_link_Result result) {
 }
 
 void Firmware::updateMotion() {
+  if (motion_ == apprentice_link_MotionState_MOTION_TELEOP) {
+    teleopStep();
+    return;
+  }
   apprentice_link_MotionState kind = motion_ == apprentice_link_MotionState_MOTION_STOPPING ? stopping_from_ : motion_;
   if (kind != apprentice_link_MotionState_MOTION_JOINT_MOVE && kind != apprentice_link_MotionState_MOTION_CARTESIAN_MOVE) {
     qd_ref_.setZero();
@@ -512,7 +565,8 @@ void Firmware::checkSafety() {
           "tool left the workspace");
   // Watchdog: a silent link while moving stops the motion (firmware time).
   const bool moving = motion_ == apprentice_link_MotionState_MOTION_JOINT_MOVE ||
-                      motion_ == apprentice_link_MotionState_MOTION_CARTESIAN_MOVE;
+                      motion_ == apprentice_link_MotionState_MOTION_CARTESIAN_MOVE ||
+                      motion_ == apprentice_link_MotionState_MOTION_TELEOP;
   const uint64_t silence_us = hal_.clock.micros() - last_rx_us_;
   if (moving && silence_us > static_cast<uint64_t>(params_.get(Param::kWatchdog_ms) * 1000.0f))
     raise(apprentice_link_FaultCode_FAULT_WATCHDOG, 0, silence_us * 1e-3, "link silent while moving");
@@ -584,8 +638,8 @@ void Firmware::onGripper(uint32_t seq, const apprentice_link_GripperCommand& g) 
 void Firmware::onModelChunk(uint32_t seq, const apprentice_link_ModelChunk& c) {
   if (c.offset == 0) {
     uploading_ = false;
-    if (c.kind == 0) {
-      ack(seq, apprentice_link_Result_RESULT_INVALID, "model kind 0 is not a model");
+    if (c.kind != static_cast<uint32_t>(ModelKind::kFixture)) {
+      ack(seq, apprentice_link_Result_RESULT_INVALID, "unknown model kind (1 = fixture model)");
       return;
     }
     if (c.total_size == 0 || c.total_size + 4 > model_store_.capacity()) {
@@ -635,11 +689,116 @@ void Firmware::onModelChunk(uint32_t seq, const apprentice_link_ModelChunk& c) {
     ack(seq, apprentice_link_Result_RESULT_INVALID, "model CRC mismatch: image corrupt, not stored");
     return;
   }
+  if (upload_kind_ == static_cast<uint32_t>(ModelKind::kFixture) && !loadStoredFixture(true)) {
+    model_store_.abort();
+    ack(seq, apprentice_link_Result_RESULT_INVALID,
+        "fixture model refused: not a FixtureModel of this schema, or out of bounds");
+    return;
+  }
   if (model_store_.commit(upload_payload_crc_) != hal::Status::kOk) {
     ack(seq, apprentice_link_Result_RESULT_STORAGE_ERROR, "model verify after write failed");
     return;
   }
   ack(seq, apprentice_link_Result_RESULT_OK, "model stored");
+}
+
+// ---- teleoperation (thesis 2.5) ------------------------------------------------------------
+
+void Firmware::onTeleop(uint32_t seq, const apprentice_link_Teleop& t) {
+  if (!t.enable) {
+    if (motion_ == apprentice_link_MotionState_MOTION_TELEOP) {
+      motion_ = apprentice_link_MotionState_MOTION_IDLE;
+      motion_result_ = apprentice_link_Result_RESULT_OK;
+      qd_ref_.setZero();
+    }
+    ack(seq, apprentice_link_Result_RESULT_OK, "");
+    return;
+  }
+  if (!acceptingMotion(seq)) return;
+  if (motion_ != apprentice_link_MotionState_MOTION_IDLE) {
+    ack(seq, apprentice_link_Result_RESULT_REJECTED, "a motion is running: Stop it first");
+    return;
+  }
+  if (!finite(t.scale) || !finite(t.max_speed_m_s) || t.scale < 0.0f || t.scale > 10.0f ||
+      t.max_speed_m_s < 0.0f || t.max_speed_m_s > 1.0f) {
+    ack(seq, apprentice_link_Result_RESULT_INVALID, "scale must be in [0, 10], max speed in [0, 1] m/s");
+    return;
+  }
+  if (t.use_fixture && !fixture_.loaded()) {
+    ack(seq, apprentice_link_Result_RESULT_REJECTED, "no fixture model uploaded");
+    return;
+  }
+  teleop_scale_ = t.scale == 0.0f ? 1.0 : t.scale;
+  teleop_max_speed_ = t.max_speed_m_s == 0.0f ? 0.3 : t.max_speed_m_s;
+  teleop_fixture_ = t.use_fixture;
+  Kinematics k;
+  forwardKinematics(model_, q_ref_, k);
+  teleop_ref_ = k.tool;
+  hand_valid_ = false;
+  v_user_.setZero();
+  fixture_.restart();
+  motion_seq_ = seq;
+  motion_ = apprentice_link_MotionState_MOTION_TELEOP;
+  ack(seq, apprentice_link_Result_RESULT_OK, "");
+}
+
+void Firmware::teleopGlove(const hal::GloveReading& g) {
+  const hal::SensorPose& hand = g.sensor[static_cast<int>(hal::GloveSensor::kBackOfHand)];
+  const Eigen::Vector3d h(hand.position_m[0], hand.position_m[1], hand.position_m[2]);
+  if (!h.allFinite()) return;
+  if (hand_valid_ && g.time_us > hand_prev_us_) {
+    // Hand motion mapped to robot motion: the operator's desired tool velocity.
+    const double dt = (g.time_us - hand_prev_us_) * 1e-6;
+    Eigen::Vector3d v = (h - hand_prev_m_) * (teleop_scale_ / dt);
+    const double speed = v.norm();
+    if (speed > teleop_max_speed_) v *= teleop_max_speed_ / speed;
+    v_user_ = v;
+    v_user_us_ = g.time_us;
+    // Dead zone (section 2.4.1): a new observation once the hand has moved delta.
+    const double delta = fixture_.loaded() ? fixture_.model().dead_zone_m : 0.02;
+    const Eigen::Vector3d moved = h - hand_stored_m_;
+    if (teleop_fixture_ && moved.norm() >= (delta > 0.0 ? delta : 0.02)) {
+      const Eigen::Vector3d d = moved.normalized();
+      const float x[3] = {static_cast<float>(d.x()), static_cast<float>(d.y()), static_cast<float>(d.z())};
+      fixture_.observe(x);
+      hand_stored_m_ = h;
+    }
+  } else {
+    hand_stored_m_ = h;
+  }
+  hand_prev_m_ = h;
+  hand_prev_us_ = g.time_us;
+  hand_valid_ = true;
+}
+
+void Firmware::teleopStep() {
+  // A glove that went quiet (two samples missed) means no motion.
+  Eigen::Vector3d v = hal_.clock.micros() - v_user_us_ > 100000 ? Eigen::Vector3d::Zero() : v_user_;
+  if (teleop_fixture_) {
+    const float in[3] = {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+    float out[3];
+    fixture_.apply(in, out);
+    v = Eigen::Vector3d(out[0], out[1], out[2]);
+  }
+  Eigen::Vector3d p = teleop_ref_.translation() + v * kDt_s;
+  // The reference never leaves the workspace: it slides along its walls.
+  p.x() = fmin(fmax(p.x(), params_.get(Param::kWorkspaceXMin_m)), params_.get(Param::kWorkspaceXMax_m));
+  p.y() = fmin(fmax(p.y(), params_.get(Param::kWorkspaceYMin_m)), params_.get(Param::kWorkspaceYMax_m));
+  p.z() = fmin(fmax(p.z(), params_.get(Param::kWorkspaceZMin_m)), params_.get(Param::kWorkspaceZMax_m));
+  Eigen::Isometry3d target = teleop_ref_;
+  target.translation() = p;
+  Vector6d q = q_ref_;
+  IkOptions opt;
+  opt.max_iterations = 4;
+  const IkResult r = solveIk(model_, target, q_min_, q_max_, q, opt);
+  if (r.position_error_m > 0.002 || r.orientation_error_rad > 0.02) {
+    // Out of reach in that direction: hold and keep listening to the operator.
+    qd_ref_.setZero();
+    return;
+  }
+  qd_ref_ = (q - q_ref_) / kDt_s;
+  q_ref_ = q;
+  teleop_ref_ = target;
 }
 
 // ---- glove and telemetry ----------------------------------------------------------------
@@ -648,6 +807,7 @@ void Firmware::taskGlove(void* p) {
   auto& f = *static_cast<Firmware*>(p);
   hal::GloveReading g;
   if (f.hal_.glove.read(g) != hal::Status::kOk) return;
+  if (f.motion_ == apprentice_link_MotionState_MOTION_TELEOP) f.teleopGlove(g);
   if (!f.handshaken_ || !f.glove_stream_) return;
   f.tx_ = apprentice_link_Envelope_init_zero;
   f.tx_.which_body = apprentice_link_Envelope_glove_tag;
@@ -690,6 +850,10 @@ void Firmware::sendTelemetry() {
   t.motion_seq = motion_seq_;
   t.motion_result = motion_result_;
   t.gripper_seq = gripper_seq_;
+  t.state_probability_count = static_cast<pb_size_t>(fixture_.states());
+  for (int i = 0; i < fixture_.states(); ++i) t.state_probability[i] = fixture_.probabilities()[i];
+  t.fixturing_factor = fixture_.fixturingFactor();
+  t.fixture_state = static_cast<uint32_t>(fixture_.state());
   link_.send(tx_);
 }
 

@@ -12,6 +12,7 @@
 #include "firmware/core/scheduler.h"
 #include "firmware/core/servo.h"
 #include "firmware/core/trajectory.h"
+#include "firmware/core/virtual_fixture.h"
 #include "firmware/link/endpoint.h"
 #include "hal/hal.h"
 #include "proto/link.npb.h"
@@ -27,11 +28,17 @@ struct StoreLayout {
   static constexpr size_t kMinimumSize = kModelOffset + 2 * kModelSlot;
 };
 
+/// What a ModelChunk upload carries (ModelChunk.kind).
+enum class ModelKind : uint32_t {
+  kFixture = 1,  ///< apprentice.fixture.FixtureModel (virtual fixtures, thesis ch. 2)
+};
+
 /// Build-time identity of this firmware; tests may change the schema hash to act as a
 /// firmware built from another schema.
 struct FirmwareConfig {
   uint32_t protocol_version;
   uint32_t schema_hash;
+  uint32_t fixture_schema_hash;
 };
 FirmwareConfig defaultFirmwareConfig();
 
@@ -60,6 +67,7 @@ class Firmware {
   const GripperControl& gripper() const { return gripper_; }
   uint32_t modelGeneration() { return model_store_.find() >= 0 ? model_store_.generation() : 0; }
   const ArmModel& model() const { return model_; }
+  const VirtualFixture& fixture() const { return fixture_; }
 
  private:
   // Scheduler tasks.
@@ -79,6 +87,10 @@ class Firmware {
   void startCartesianMove(uint32_t seq, const apprentice_link_CartesianMove& m);
   void onGripper(uint32_t seq, const apprentice_link_GripperCommand& g);
   void onModelChunk(uint32_t seq, const apprentice_link_ModelChunk& c);
+  void onTeleop(uint32_t seq, const apprentice_link_Teleop& t);
+  void teleopGlove(const hal::GloveReading& g);
+  void teleopStep();
+  bool loadStoredFixture(bool pending);
   void controlledStop(apprentice_link_Result result);
   void updateMotion();
   void checkSafety();
@@ -130,6 +142,17 @@ class Firmware {
   uint64_t last_rx_us_ = 0;
   bool glove_stream_ = false;
   apprentice_link_Envelope rx_{}, tx_{};
+
+  // Teleoperation and the virtual fixture.
+  VirtualFixture fixture_;
+  bool teleop_fixture_ = false;
+  double teleop_scale_ = 1.0, teleop_max_speed_ = 0.3;
+  Eigen::Isometry3d teleop_ref_ = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d hand_prev_m_ = Eigen::Vector3d::Zero(), hand_stored_m_ = Eigen::Vector3d::Zero();
+  uint64_t hand_prev_us_ = 0;
+  bool hand_valid_ = false;
+  Eigen::Vector3d v_user_ = Eigen::Vector3d::Zero();
+  uint64_t v_user_us_ = 0;
 
   // Model upload in progress.
   bool uploading_ = false;

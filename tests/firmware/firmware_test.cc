@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 
 #include "firmware/link/crc32.h"
+#include "tests/firmware/fixture_models.h"
 #include "tests/firmware/fw_harness.h"
 
 namespace apprentice::fw {
@@ -293,29 +295,106 @@ TEST(Firmware, ModelUploadIsCheckedBeforeItIsStored) {
   Harness h;
   h.init();
   h.hello();
-  std::vector<uint8_t> image(5000);
-  std::mt19937 rng(1);
-  for (auto& b : image) b = static_cast<uint8_t>(rng());
-  const uint32_t crc = crc32(image.data(), image.size());
-  auto a = upload(h, image, crc);
+  const auto good = testing::encodeModel(*testing::lineStatesModel({{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}));
+  auto a = upload(h, good, crc32(good.data(), good.size()));
   EXPECT_EQ(a.result, apprentice_link_Result_RESULT_OK) << a.detail;
   EXPECT_EQ(h.fw->modelGeneration(), 1u);
-  // Corrupt image: refused, the stored model stays.
-  auto bad = image;
-  bad[1234] ^= 0x40;
-  a = upload(h, bad, crc);
+  EXPECT_EQ(h.fw->fixture().states(), 3);
+  // Corrupt image (one bit flipped in transit): refused by the CRC, the stored model stays.
+  auto bad = good;
+  bad[bad.size() / 2] ^= 0x40;
+  a = upload(h, bad, crc32(good.data(), good.size()));
   EXPECT_EQ(a.result, apprentice_link_Result_RESULT_INVALID);
-  EXPECT_NE(std::string(a.detail).find("CRC"), std::string::npos);
+  EXPECT_NE(std::string(a.detail).find("CRC"), std::string::npos) << a.detail;
   EXPECT_EQ(h.fw->modelGeneration(), 1u);
-  // Too large for the store.
+  // A model from another schema: CRC fine, refused by the fixture check.
+  auto other = testing::lineStatesModel({{{1, 0, 0}}, {{0, 1, 0}}});
+  other->schema_hash ^= 0x1;
+  const auto foreign = testing::encodeModel(*other);
+  a = upload(h, foreign, crc32(foreign.data(), foreign.size()));
+  EXPECT_EQ(a.result, apprentice_link_Result_RESULT_INVALID);
+  EXPECT_NE(std::string(a.detail).find("fixture model refused"), std::string::npos) << a.detail;
+  // Bytes that are no FixtureModel at all.
+  std::vector<uint8_t> junk(3000);
+  std::mt19937 rng(1);
+  for (auto& b : junk) b = static_cast<uint8_t>(rng());
+  a = upload(h, junk, crc32(junk.data(), junk.size()));
+  EXPECT_EQ(a.result, apprentice_link_Result_RESULT_INVALID);
+  // Too large for the store; unknown kind.
   std::vector<uint8_t> huge(200 * 1024, 1);
   a = upload(h, huge, crc32(huge.data(), huge.size()));
   EXPECT_EQ(a.result, apprentice_link_Result_RESULT_INVALID);
+  a = upload(h, good, crc32(good.data(), good.size()), 7);
+  EXPECT_EQ(a.result, apprentice_link_Result_RESULT_INVALID);
   EXPECT_EQ(h.fw->modelGeneration(), 1u);
-  // Second good upload supersedes.
-  a = upload(h, bad, crc32(bad.data(), bad.size()));
-  EXPECT_EQ(a.result, apprentice_link_Result_RESULT_OK);
+  EXPECT_EQ(h.fw->fixture().states(), 3);  // still the first model
+  // A second good model supersedes, and survives a restart.
+  const auto two = testing::encodeModel(*testing::lineStatesModel({{{1, 0, 0}}, {{0, 1, 0}}}));
+  a = upload(h, two, crc32(two.data(), two.size()), 1, 256);
+  EXPECT_EQ(a.result, apprentice_link_Result_RESULT_OK) << a.detail;
   EXPECT_EQ(h.fw->modelGeneration(), 2u);
+  auto again = std::make_unique<Firmware>(h.board.hal(), defaultFirmwareConfig());
+  ASSERT_EQ(again->init(), hal::Status::kOk);
+  EXPECT_EQ(again->fixture().states(), 2);
+}
+
+/// Teleoperation on the fake board: the hand sensor moves along a line with sideways tremor;
+/// returns the RMS sideways (y) deviation of the tool from its start after the first second
+/// (the fixture needs a few dead-zone observations before it takes hold).
+double teleopSideways(bool use_fixture, double& forward_m) {
+  Harness h;
+  h.init();
+  h.hello();
+  if (use_fixture) {
+    const auto m = testing::encodeModel(*testing::lineStatesModel({{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}));
+    EXPECT_EQ(upload(h, m, crc32(m.data(), m.size())).result, apprentice_link_Result_RESULT_OK);
+  }
+  apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+  e.which_body = apprentice_link_Envelope_teleop_tag;
+  e.body.teleop.enable = true;
+  e.body.teleop.use_fixture = use_fixture;
+  const uint32_t seq = h.send(e);
+  h.tick();
+  EXPECT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_OK) << h.ackFor(seq)->detail;
+  EXPECT_EQ(h.fw->motion(), apprentice_link_MotionState_MOTION_TELEOP);
+  const Eigen::Vector3d start = h.fw->toolPose().translation();
+  double sum2 = 0.0;
+  int n = 0;
+  for (int i = 0; i < 3000; ++i) {  // 3 s: the hand moves +x at 0.1 m/s, +-4 mm in y at 1 Hz
+    if (i % 33 == 0) {
+      hal::GloveReading r{};
+      r.time_us = h.board.clock.now_us;
+      const double t = i * 1e-3;
+      r.sensor[0].position_m[0] = 0.1 * t;
+      r.sensor[0].position_m[1] = 0.004 * sin(2 * M_PI * 1.0 * t);
+      r.sensor[0].quaternion[0] = 1.0;
+      h.board.glove.push(r);
+    }
+    if (i % 50 == 0) h.simple(apprentice_link_Envelope_heartbeat_tag);
+    h.tick();
+    const double dy = h.fw->toolPose().translation().y() - start.y();
+    if (i >= 1000) {
+      sum2 += dy * dy;
+      ++n;
+    }
+  }
+  forward_m = h.fw->toolPose().translation().x() - start.x();
+  EXPECT_EQ(h.fw->faults(), 0u);
+  if (use_fixture) {
+    EXPECT_EQ(h.fw->fixture().state(), 0);
+    EXPECT_GT(h.fw->fixture().fixturingFactor(), 0.6f);
+  }
+  return sqrt(sum2 / n);
+}
+
+TEST(Firmware, TeleoperationFollowsTheHandAndTheFixtureHoldsTheLine) {
+  double fwd_free = 0, fwd_fixed = 0;
+  const double free_y = teleopSideways(false, fwd_free);
+  const double fixed_y = teleopSideways(true, fwd_fixed);
+  EXPECT_NEAR(fwd_free, 0.3, 0.03);   // the tool moved with the hand
+  EXPECT_NEAR(fwd_fixed, 0.3, 0.05);  // the fixture keeps the speed (eq. 2.2)
+  EXPECT_GT(free_y, 0.0025);          // the tremor goes through without a fixture (RMS)
+  EXPECT_LT(fixed_y, 0.75 * free_y);  // and is damped with one (k about 0.7 here)
 }
 
 TEST(Firmware, SurvivesRandomAndCorruptedFramesAndCountsThem) {

@@ -1,0 +1,54 @@
+// Small fixture models for tests: line states along given unit directions, each SVM with a
+// positive support vector on its own direction and negative ones on the others.
+#pragma once
+#include <pb_encode.h>
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "proto/fixture.npb.h"
+#include "proto/schema_hash.h"
+
+namespace apprentice::fw::testing {
+
+inline std::unique_ptr<apprentice_fixture_FixtureModel> lineStatesModel(
+    const std::vector<std::array<float, 3>>& dirs, float xi = 0.8f) {
+  auto m = std::make_unique<apprentice_fixture_FixtureModel>();
+  *m = apprentice_fixture_FixtureModel_init_zero;
+  const int n = static_cast<int>(dirs.size());
+  m->schema_hash = proto::kFixtureSchemaHash;
+  m->kernel_sigma = 2.0f;
+  m->sigmoid_sigma = 0.5f;
+  m->xi = xi;
+  m->dead_zone_m = 0.02f;
+  m->states_count = static_cast<pb_size_t>(n);
+  for (int i = 0; i < n; ++i) {
+    auto& s = m->states[i];
+    s.direction_count = 3;
+    for (int k = 0; k < 3; ++k) s.direction[k] = dirs[i][k];
+    s.coefficients_count = static_cast<pb_size_t>(n);
+    s.support_vectors_count = static_cast<pb_size_t>(3 * n);
+    for (int j = 0; j < n; ++j) {
+      s.coefficients[j] = j == i ? 8.0f : -8.0f / (n - 1);
+      for (int k = 0; k < 3; ++k) s.support_vectors[3 * j + k] = dirs[j][k];
+    }
+    s.bias = 0.0f;
+  }
+  m->transition_count = static_cast<pb_size_t>(n * n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) m->transition[i * n + j] = i == j ? 0.7f : 0.3f / (n - 1);
+  m->initial_count = static_cast<pb_size_t>(n);
+  for (int i = 0; i < n; ++i) m->initial[i] = 1.0f / n;
+  return m;
+}
+
+inline std::vector<uint8_t> encodeModel(const apprentice_fixture_FixtureModel& m) {
+  std::vector<uint8_t> buf(apprentice_fixture_FixtureModel_size);
+  pb_ostream_t os = pb_ostream_from_buffer(buf.data(), buf.size());
+  pb_encode(&os, apprentice_fixture_FixtureModel_fields, &m);
+  buf.resize(os.bytes_written);
+  return buf;
+}
+
+}  // namespace apprentice::fw::testing
