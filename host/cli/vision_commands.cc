@@ -331,14 +331,24 @@ void addBench(CLI::App& vision) {
                     100 * r.changed_lighting, r.ms_per_image, r.ms_per_search);
       text += line;
     }
-    // Speed of one 320x200 search against a baseline in the same run.
-    auto sp = v::measureSearchSpeed(objs[0], scenes[0].bgr, o->reps, "6d", o->window);
-    json::Object sj;
-    json::set(sj, "rfch_6d_ms", json::number(sp.rfch_ms));
-    json::set(sj, "quantize_ms", json::number(sp.quantize_ms));
-    json::set(sj, "baseline_match_template_ms", json::number(sp.baseline_ms));
-    json::set(sj, "ratio_to_baseline", json::number(sp.baseline_ms > 0 ? sp.rfch_ms / sp.baseline_ms : 0));
-    json::set(sj, "repetitions", json::number(sp.repetitions));
+    // Speed of one 320x200 search against a baseline in the same run: at the benchmark's
+    // settings (6d default N = 130, --window) and at the thesis's (N = 80, 40 px windows).
+    std::vector<json::Value> speeds;
+    struct Config { std::string name; int window, clusters; };
+    for (const Config& cfg : {Config{"6d N=130 window " + std::to_string(o->window), o->window, 130}, Config{"6d N=80 window 40 (thesis)", 40, 80}}) {
+      auto sp = v::measureSearchSpeed(objs[0], scenes[0].bgr, o->reps, "6d", cfg.window, cfg.clusters);
+      json::Object sj;
+      json::set(sj, "config", json::string(cfg.name));
+      json::set(sj, "rfch_ms", json::number(sp.rfch_ms));
+      json::set(sj, "quantize_ms", json::number(sp.quantize_ms));
+      json::set(sj, "baseline_match_template_ms", json::number(sp.baseline_ms));
+      json::set(sj, "ratio_to_baseline", json::number(sp.baseline_ms > 0 ? sp.rfch_ms / sp.baseline_ms : 0));
+      json::set(sj, "repetitions", json::number(sp.repetitions));
+      speeds.push_back(json::object(sj));
+      text += "one search of a " + std::to_string(b.camera.width) + "x" + std::to_string(b.camera.height) + " image, " + cfg.name + ": " +
+              fmt("%.2f", sp.rfch_ms) + " ms (quantization " + fmt("%.2f", sp.quantize_ms) + " ms); baseline matchTemplate " +
+              fmt("%.2f", sp.baseline_ms) + " ms; ratio " + fmt("%.2f", sp.baseline_ms > 0 ? sp.rfch_ms / sp.baseline_ms : 0) + "\n";
+    }
     json::Object j;
     json::set(j, "rows", json::array(rows));
     json::set(j, "seed", json::number(double(o->seed)));
@@ -346,10 +356,7 @@ void addBench(CLI::App& vision) {
     json::set(j, "images", json::number(double(scenes.size())));
     json::set(j, "width", json::number(b.camera.width));
     json::set(j, "height", json::number(b.camera.height));
-    json::set(j, "speed", json::object(sj));
-    text += "one 6d search of a " + std::to_string(b.camera.width) + "x" + std::to_string(b.camera.height) + " image: " +
-            fmt("%.2f", sp.rfch_ms) + " ms (quantization " + fmt("%.2f", sp.quantize_ms) + " ms); baseline matchTemplate " +
-            fmt("%.2f", sp.baseline_ms) + " ms; ratio " + fmt("%.2f", sp.baseline_ms > 0 ? sp.rfch_ms / sp.baseline_ms : 0) + "\n";
+    json::set(j, "speed", json::array(speeds));
     emit(o->json, json::print(j), text);
   });
 }

@@ -195,10 +195,11 @@ BenchRow runDetectionBenchmark(const std::string& method, const std::vector<Benc
 }
 
 SpeedFigures measureSearchSpeed(const BenchObject& object, const cv::Mat& scene, int reps, const std::string& method,
-                                int window) {
+                                int window, int clusters) {
   if (reps < 1) throw Error("speed: repetitions must be >= 1");
   TrainOptions opt;
   opt.with_sift = false;
+  opt.clusters = clusters;
   LearnedObject o = trainObject(object.bgr, object.mask, object.name, parseDescriptorSpec(method), opt);
   std::vector<double> full, quant, base;
   DetectionParams p;

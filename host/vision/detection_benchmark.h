@@ -41,8 +41,9 @@ const std::vector<std::string>& benchMethodNames();
 BenchRow runDetectionBenchmark(const std::string& method, const std::vector<BenchObject>& objects,
                                const std::vector<BenchScene>& scenes, uint64_t seed = 1, int window_px = 40);
 
-/// Speed of one search of `scene` for `object` with the 6d RFCH, against a baseline in the
-/// same run: OpenCV's normalized cross-correlation template matching of the training image.
+/// Speed of one search of `scene` for `object` with an RFCH method (clusters 0 = the method's
+/// default N), against a baseline in the same run: OpenCV's normalized cross-correlation
+/// template matching of the training image.
 struct SpeedFigures {
   double rfch_ms = 0;        ///< median of the repetitions, thread CPU time
   double quantize_ms = 0;    ///< descriptors + quantization part of it
@@ -50,6 +51,6 @@ struct SpeedFigures {
   int repetitions = 0;
 };
 SpeedFigures measureSearchSpeed(const BenchObject& object, const cv::Mat& scene, int repetitions,
-                                const std::string& method = "6d", int window_px = 40);
+                                const std::string& method = "6d", int window_px = 40, int clusters = 0);
 
 }  // namespace apprentice::vision

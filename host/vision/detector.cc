@@ -37,21 +37,53 @@ VoteMatrix computeVoteMatrix(const CellHistograms& cells, const std::vector<floa
   VoteMatrix vm;
   vm.stride_px = p.stride_px;
   vm.window_px = p.window_px;
+  // Only bins where the object has pairs can add to eq. 3.1; for eq. 3.2 the other bins add
+  // their whole window frequency, i.e. 1 - (window frequency on the object's bins). So a
+  // window needs its total and its counts on the object's non-zero bins only.
+  std::vector<int> nz;
+  std::vector<float> objv;
+  for (int b = 0; b < cells.bins; ++b)
+    if (obj[b] > 0) { nz.push_back(b); objv.push_back(obj[b]); }
+  std::vector<double> cell_total(static_cast<size_t>(cells.rows) * cells.cols, 0.0);
+  for (int r = 0; r < cells.rows; ++r)
+    for (int c = 0; c < cells.cols; ++c) {
+      const float* h = cells.cell(r, c);
+      double t = 0;
+      for (int b = 0; b < cells.bins; ++b) t += h[b];
+      cell_total[static_cast<size_t>(r) * cells.cols + c] = t;
+    }
   // Windows that fit the image; an image smaller than one window gets a single window.
   const int rows = std::max(1, cells.rows - k + 1), cols = std::max(1, cells.cols - k + 1);
   vm.votes = cv::Mat(rows, cols, CV_32F, cv::Scalar(0));
-  std::vector<float> win(cells.bins);
+  std::vector<float> win(nz.size());
+  const size_t m = nz.size();
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) {
       std::fill(win.begin(), win.end(), 0.0f);
+      double total = 0;
       for (int dr = 0; dr < k && r + dr < cells.rows; ++dr)
         for (int dc = 0; dc < k && c + dc < cells.cols; ++dc) {
           const float* h = cells.cell(r + dr, c + dc);
-          for (int b = 0; b < cells.bins; ++b) win[b] += h[b];
+          for (size_t i = 0; i < m; ++i) win[i] += h[nz[i]];
+          total += cell_total[static_cast<size_t>(r + dr) * cells.cols + c + dc];
         }
-      double total = 0;
-      for (float v : win) total += v;
-      vm.votes.at<float>(r, c) = static_cast<float>(vote(obj, win.data(), total, p.similarity));
+      double v = 0;
+      if (total > 0) {
+        const float inv = static_cast<float>(1.0 / total);
+        if (p.similarity == Similarity::kIntersection) {
+          for (size_t i = 0; i < m; ++i) v += std::min(objv[i], win[i] * inv);  // eq. 3.1
+        } else {
+          double acc = 0, on = 0;
+          for (size_t i = 0; i < m; ++i) {
+            const double w = win[i] * inv, o = objv[i];
+            on += w;
+            acc += (o - w) * (o - w) / (o + w);  // eq. 3.2, bins the object has
+          }
+          acc += std::max(0.0, 1.0 - on);  // bins it has not: (0 - w)^2 / w = w
+          v = 1.0 - acc / 2.0;
+        }
+      }
+      vm.votes.at<float>(r, c) = static_cast<float>(v);
     }
   (void)image_size;
   return vm;
