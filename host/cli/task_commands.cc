@@ -174,6 +174,7 @@ void planCommand(const PlanArgs& a) {
   json::set(o, "search", tp.searched ? json::string(searchMethodName(tp.result.method)) : json::null());
   json::set(o, "expanded_states", json::number(static_cast<double>(tp.result.expanded_states)));
   json::set(o, "search_time_ms", json::number(tp.result.search_time_ms));
+  json::set(o, "grounding_time_ms", json::number(tp.grounding_time_ms));
   if (!tp.result.found) {
     json::set(o, "plan", json::null());
     json::set(o, "length", json::null());
@@ -203,20 +204,21 @@ void planCommand(const PlanArgs& a) {
   json::set(o, "valid", json::boolean(true));
   text << "length " << steps.size() << ", " << searchMethodName(tp.result.method) << ", "
        << tp.result.expanded_states << " states expanded, " << fixed(tp.result.search_time_ms, 2)
-       << " ms\n";
+       << " ms search, " << fixed(tp.grounding_time_ms, 2) << " ms grounding\n";
   emit(a.json, json::print(o), text.str());
 }
 
 void benchPlannerCommand(bool as_json, uint32_t seed, int64_t baseline_max_states, int reps) {
   std::vector<json::Value> rows;
   std::ostringstream t;
-  t << "objects  method    time_ms   length  optimal  expanded    | bfs time_ms  bfs length  bfs expanded  speed-up\n";
+  t << "objects  method    time_ms   length  optimal  expanded    ground_ms | bfs time_ms  bfs length  bfs expanded  speed-up\n";
   for (int n : {3, 5, 10, 15, 20}) {
     const PlannerBenchRow r = benchPlanner(n, seed, baseline_max_states, reps);
     json::Object o;
     json::set(o, "objects", json::number(n));
     json::set(o, "method", json::string(r.method));
     json::set(o, "time_ms", json::number(r.time_ms));
+    json::set(o, "grounding_time_ms", json::number(r.grounding_time_ms));
     json::set(o, "plan_length", json::number(r.plan_length));
     json::set(o, "optimal_length", json::number(r.optimal_length));
     json::set(o, "expanded_states", json::number(static_cast<double>(r.expanded_states)));
@@ -229,7 +231,8 @@ void benchPlannerCommand(bool as_json, uint32_t seed, int64_t baseline_max_state
     rows.push_back(json::object(o));
     t << std::left << std::setw(9) << n << std::setw(10) << r.method << std::setw(10)
       << fixed(r.time_ms, 2) << std::setw(8) << r.plan_length << std::setw(9) << r.optimal_length
-      << std::setw(12) << r.expanded_states << "| " << std::setw(13)
+      << std::setw(12) << r.expanded_states << std::setw(10) << fixed(r.grounding_time_ms, 2)
+      << "| " << std::setw(13)
       << (r.baseline_time_ms ? fixed(*r.baseline_time_ms, 2) : "gave up") << std::setw(12)
       << (r.baseline_plan_length ? std::to_string(*r.baseline_plan_length) : "-") << std::setw(14)
       << r.baseline_expanded_states

@@ -1,6 +1,7 @@
 #include "host/task/bench.h"
 
 #include <algorithm>
+#include <chrono>
 #include <random>
 
 #include "host/common/error.h"
@@ -101,7 +102,11 @@ PlannerBenchRow benchPlanner(int objects, uint32_t seed, int64_t baseline_max_st
   if (repetitions < 1) throw Error("bench: repetitions must be at least 1");
   PlannerBenchRow row;
   row.objects = objects;
-  const PlanningProblem problem(narrowWorkspaceScene(objects, seed), {});
+  const Scene scene = narrowWorkspaceScene(objects, seed);
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanningProblem problem(scene, {});
+  row.grounding_time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   row.optimal_length = narrowWorkspaceOptimalLength(objects, seed);
   const PlanResult r = medianRun(problem, SearchOptions{}, repetitions);
   if (!r.found) throw Error("bench: no plan for " + std::to_string(objects) + " objects: " + r.reason);

@@ -22,7 +22,8 @@ int narrowWorkspaceOptimalLength(int objects, uint32_t seed);
 /// One row of `apprentice bench planner`.
 struct PlannerBenchRow {
   int objects = 0;
-  double time_ms = 0;
+  double time_ms = 0;            ///< search wall time of the median run
+  double grounding_time_ms = 0;  ///< predicates + free-space search, once
   int plan_length = 0;
   int optimal_length = 0;
   int64_t expanded_states = 0;

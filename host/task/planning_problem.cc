@@ -20,6 +20,10 @@ bool samePose(const Pose2& a, const Pose2& b) {
 bool PlanningProblem::collides(int o1, const Pose2& p1, int grasp, int o2, const Pose2& p2) const {
   const ObjectType& t1 = scene_.typeOf(o1);
   const ObjectType& t2 = scene_.typeOf(o2);
+  // Bounding circles first: most pairs are far apart, and the exact tests are not free.
+  const int ty1 = scene_.objects[o1].type, ty2 = scene_.objects[o2].type;
+  const double reach = std::max(body_radius_[ty1], grasp_radius_[ty1][grasp]) + body_radius_[ty2];
+  if (std::hypot(p1.x_m - p2.x_m, p1.y_m - p2.y_m) > reach) return false;
   // Step 1 of section 5.3.2: the two bodies themselves (2-D, objects stand upright).
   if (footprintsOverlap(p1, t1.size_m, p2, t2.size_m)) return true;
   // Step 2: each collision sphere of the grasp against the other object's box (3-D).
@@ -48,8 +52,16 @@ PlanningProblem::PlanningProblem(Scene scene, const std::vector<ObjectOrder>& or
     : scene_(std::move(scene)) {
   const int n = numObjects();
   if (n == 0) throw Error("planning problem: the scene has no objects");
-  for (const ObjectType& t : scene_.types)
+  for (const ObjectType& t : scene_.types) {
     max_grasps_ = std::max(max_grasps_, static_cast<int>(t.grasps.size()));
+    body_radius_.push_back(t.size_m.norm() / 2);
+    grasp_radius_.emplace_back();
+    for (const Grasp& g : t.grasps) {
+      double r = 0;
+      for (const CollisionSphere& sp : g.spheres) r = std::max(r, sp.centre_m.head<2>().norm() + sp.radius_m);
+      grasp_radius_.back().push_back(r);
+    }
+  }
 
   // Sources and targets first, so the free-space search can score against them.
   for (int o = 0; o < n; ++o) {
@@ -120,11 +132,23 @@ void PlanningProblem::searchFreeSpace() {
   std::vector<Fixed> fixed;
   for (const Location& l : locations_) fixed.push_back({l.owner, l.pose});
 
+  double max_reach = 0, max_body = 0;
+  for (size_t t = 0; t < scene_.types.size(); ++t) {
+    max_body = std::max(max_body, body_radius_[t]);
+    for (double r : grasp_radius_[t]) max_reach = std::max(max_reach, r);
+    max_reach = std::max(max_reach, body_radius_[t]);
+  }
+  max_reach += max_body;
+  std::vector<const Fixed*> near;
   const int angles = std::max(1, static_cast<int>(std::floor(2 * M_PI / fo.angle_step_rad + 1e-9)));
   for (double x = ws.x_min_m; x <= ws.x_max_m + 1e-9; x += fo.grid_m)
     for (double y = ws.y_min_m; y <= ws.y_max_m + 1e-9; y += fo.grid_m)
       for (int a = 0; a < angles; ++a) {
         const Pose2 c{x, y, wrapAngle_rad(a * fo.angle_step_rad)};
+        // Only fixed locations within the largest interaction distance can collide.
+        near.clear();
+        for (const Fixed& f : fixed)
+          if (std::hypot(f.pose.x_m - c.x_m, f.pose.y_m - c.y_m) <= max_reach) near.push_back(&f);
         int collisions = 0;
         bool usable = false;
         for (int o = 0; o < n; ++o) {
@@ -136,17 +160,17 @@ void PlanningProblem::searchFreeSpace() {
               continue;
             }
             usable = true;
-            for (const Fixed& f : fixed) {
-              if (f.object == o) continue;
-              if (collides(o, c, g, f.object, f.pose)) ++collisions;
+            for (const Fixed* f : near) {
+              if (f->object == o) continue;
+              if (collides(o, c, g, f->object, f->pose)) ++collisions;
             }
           }
           if (!fits) continue;
           // The other direction: grasping the objects at their places with o standing here.
-          for (const Fixed& f : fixed) {
-            if (f.object == o) continue;
-            for (int g2 = 0; g2 < numGrasps(f.object); ++g2)
-              if (collides(f.object, f.pose, g2, o, c)) ++collisions;
+          for (const Fixed* f : near) {
+            if (f->object == o) continue;
+            for (int g2 = 0; g2 < numGrasps(f->object); ++g2)
+              if (collides(f->object, f->pose, g2, o, c)) ++collisions;
           }
         }
         if (usable) candidates_.push_back({c, collisions});

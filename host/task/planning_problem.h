@@ -103,6 +103,8 @@ class PlanningProblem {
  private:
   void searchFreeSpace();
   Scene scene_;
+  std::vector<double> body_radius_;                 // per type: half-diagonal of the footprint
+  std::vector<std::vector<double>> grasp_radius_;   // per type, grasp: farthest sphere reach
   int num_slots_ = 2;
   int max_grasps_ = 1;
   std::vector<Location> locations_;

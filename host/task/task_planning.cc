@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -195,7 +196,10 @@ TaskPlan planTask(const Scene& scene, const std::vector<ObjectOrder>& orders,
                   const SearchOptions& options) {
   TaskPlan tp;
   const std::string cycle = findCycle(scene, orders);
+  const auto t0 = std::chrono::steady_clock::now();
   tp.problem = std::make_unique<PlanningProblem>(scene, orders);
+  tp.grounding_time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!cycle.empty()) {
     tp.reason = "contradictory constraints or advice: " + cycle;
     return tp;

@@ -29,6 +29,7 @@ struct TaskPlan {
   PlanResult result;                         ///< result.found, steps, statistics
   std::string reason;                        ///< why there is no plan, when !result.found
   bool searched = false;                     ///< false when a check refused before searching
+  double grounding_time_ms = 0;              ///< predicates + free-space search, wall time
 };
 
 /// Grounds and plans. Before searching it refuses, with the reason, contradictory orders
