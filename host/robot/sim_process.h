@@ -4,6 +4,7 @@
 #include <sys/types.h>
 
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace apprentice::robot {
@@ -16,7 +17,8 @@ struct SimProcessOptions {
   std::vector<std::string> extra_args;          ///< passed through (e.g. --schema-hash)
 };
 
-/// One running apprentice-firmware. Destruction stops it (SIGTERM, then SIGKILL).
+/// One running apprentice-firmware. Destruction stops it (SIGTERM, then SIGKILL). Its
+/// stderr is forwarded to ours (after the "sim URL" line has been read from it).
 class SimProcess {
  public:
   /// Starts the firmware and waits for its "sim URL" and "link URL" lines. Throws
@@ -37,8 +39,10 @@ class SimProcess {
   void kill();
 
  private:
+  void closePipes();
   pid_t pid_ = -1;
-  int out_fd_ = -1;
+  int out_fd_ = -1, err_fd_ = -1;
+  std::thread err_forwarder_;
   std::string link_url_, sim_url_;
 };
 

@@ -4,7 +4,7 @@
 //
 //   apprentice-firmware --link tcp://127.0.0.1:0 [--sim tcp://127.0.0.1:0] [--scene S.json]
 //                       [--speedup 1] [--store nv.bin] [--duration-s 0]
-// Prints "sim URL" and then, when ready to serve, "link URL" on stdout.
+// Prints "sim URL" on stderr and then, when ready to serve, the one line "link URL" on stdout.
 #include <signal.h>
 #include <unistd.h>
 
@@ -149,7 +149,10 @@ int run(int argc, char** argv) {
     return resp;
   };
 
-  std::printf("sim %s\n", endpoint.url().c_str());
+  // stdout carries exactly one line, "link URL", once the firmware serves; the sim endpoint
+  // is announced on stderr first.
+  std::fprintf(stderr, "sim %s\n", endpoint.url().c_str());
+  std::fflush(stderr);
   std::printf("link %s\n", link->url().c_str());
   std::fflush(stdout);
 

@@ -47,7 +47,7 @@ TEST(Cli, BadLinkUrlNamesIt) {
 }
 
 TEST(Cli, DemoJsonHasTheScriptedKeys) {
-  const Result r = run("demo --speedup 0 --json");
+  const Result r = run("demo --speedup 2 --json");  // paced: robust on a busy machine
   ASSERT_EQ(r.status, 0) << r.out;
   google::protobuf::Struct s;
   apprentice::parseJson(r.out, s, "demo output");

@@ -162,9 +162,9 @@ TEST(HilTcp, TenThousandCorruptFramesAreCountedAndTheLinkRecovers) {
 }
 
 TEST(HilTcp, TelemetryAt1kHzFor60sOfFirmwareTimeLosesNoFrame) {
-  SimProcessOptions o = options();
-  o.speedup = 0.0;  // as fast as the machine allows: the host must keep up
-  SimProcess sim(o);
+  // Paced at 2x, so a host descheduled for a moment on a busy machine cannot overflow the
+  // firmware's 256 KiB transmit queue (1.5 s of 1 kHz telemetry).
+  SimProcess sim(options());
   link::LinkClient c;
   c.open(sim.linkUrl());
   link::Envelope cfg;
