@@ -53,6 +53,9 @@ void requirePositive(double v, const std::string& field) {
 Pose2 poseFrom(double x, double y, double theta_deg, const std::string& field) {
   requireFinite(x, field + ".x");
   requireFinite(y, field + ".y");
+  if (std::abs(x) > 100 || std::abs(y) > 100)
+    throw Error(field + ": position (" + std::to_string(x) + ", " + std::to_string(y) +
+                ") is more than 100 m from the origin (x, y are metres)");
   requireFinite(theta_deg, field + ".theta_deg");
   return Pose2{x, y, degToRad(wrapAngle_deg(theta_deg))};
 }
@@ -159,7 +162,10 @@ Scene sceneFromSpec(const SceneSpec& spec, const std::string& where) {
   }
   const double cells = (s.workspace.x_max_m - s.workspace.x_min_m) / s.free_space.grid_m *
                        (s.workspace.y_max_m - s.workspace.y_min_m) / s.free_space.grid_m;
-  if (cells > 1e6) throw Error(w + "free_space.grid_m is too fine for the workspace (>1e6 cells)");
+  const double candidates = cells * (2 * M_PI / s.free_space.angle_step_rad);
+  if (candidates > 2e6)
+    throw Error(w + "free_space: grid_m and angle_step_deg are too fine for the workspace (" +
+                std::to_string(static_cast<long long>(candidates)) + " candidates, at most 2e6)");
   return s;
 }
 

@@ -20,6 +20,8 @@ ObservedMove moveFrom(const Move& m, const std::string& field) {
   if (m.object().empty()) throw Error(field + ".object is empty");
   for (auto [v, f] : {std::pair{m.x(), "x"}, {m.y(), "y"}, {m.theta_deg(), "theta_deg"}})
     if (!std::isfinite(v)) throw Error(field + "." + f + " is not a finite number");
+  if (std::abs(m.x()) > 100 || std::abs(m.y()) > 100)
+    throw Error(field + ": position is more than 100 m from the origin (x, y are metres)");
   return ObservedMove{m.object(), m.x(), m.y(), m.theta_deg()};
 }
 

@@ -57,6 +57,13 @@ TEST(TaskBadInput, SceneFieldsAreChecked) {
   EXPECT_THAT(errorOf([] { sceneFrom(replaced(kScene, "\"objects\": [", "\"objects\": [], \"x\": [")); }),
               HasSubstr("scene.json"));  // unknown field refused by the parser
   EXPECT_THAT(errorOf([] { sceneFrom("{\"workspace\": {}}"); }), HasSubstr("workspace"));
+  EXPECT_THAT(errorOf([] { sceneFrom(replaced(kScene, "\"x\": 0,", "\"x\": 1e300,")); }),
+              HasSubstr("more than 100 m"));
+  EXPECT_THAT(errorOf([] {
+                sceneFrom(replaced(kScene, "\"objects\": [",
+                                   "\"free_space\": {\"grid_m\": 0.0001, \"angle_step_deg\": 1}, \"objects\": ["));
+              }),
+              HasSubstr("too fine"));
   EXPECT_THAT(errorOf([] { sceneFrom("not json"); }), HasSubstr("scene.json"));
   EXPECT_THAT(errorOf([] { loadScene("/nonexistent/scene.json"); }), HasSubstr("/nonexistent/scene.json"));
   // Two objects of one name, two grasps of one name.
@@ -102,6 +109,10 @@ TEST(TaskBadInput, DemonstrationsAreChecked) {
               }),
               HasSubstr("demos.json"));
   EXPECT_THAT(errorOf([] { generateStates({}); }), HasSubstr("no demonstrations"));
+  EXPECT_THAT(errorOf([&] {
+                learnFrom(R"({"demonstrations": [{"moves": [{"object": "a", "x": 2e9}]}]})");
+              }),
+              HasSubstr("more than 100 m"));
 }
 
 TEST(TaskBadInput, TaskFilesAndSequencesAreChecked) {
