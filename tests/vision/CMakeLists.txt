@@ -1,15 +1,15 @@
 apprentice_test(vision_histogram_tests
   SOURCES descriptors_test.cc cluster_scheme_test.cc cooccurrence_histogram_test.cc detector_test.cc
-  LIBS apprentice_vision)
+  LIBS apprentice_vision LABELS vision)
 apprentice_test(vision_verification_tests
   SOURCES sift_verifier_test.cc object_model_test.cc image_io_test.cc tracking_test.cc
-  LIBS apprentice_vision)
+  LIBS apprentice_vision LABELS vision)
 apprentice_test(vision_sim_camera_tests
   SOURCES sim_camera_test.cc
-  LIBS apprentice_sim_camera apprentice_vision)
+  LIBS apprentice_sim_camera apprentice_vision LABELS vision)
 apprentice_test(vision_cli_tests
   SOURCES cli_test.cc
-  LIBS apprentice_proto_host opencv_core opencv_imgcodecs)
+  LIBS apprentice_proto_host opencv_core opencv_imgcodecs LABELS vision)
 if(TARGET apprentice)
   add_dependencies(vision_cli_tests apprentice)
 endif()

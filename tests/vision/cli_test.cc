@@ -40,7 +40,7 @@ void expectCleanError(const CliRun& r, const std::string& needle) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
-class VisionCli : public ::testing::Test {
+class vision_cli : public ::testing::Test {
  protected:
   void SetUp() override {
     if (binary().empty()) GTEST_SKIP() << "apprentice binary not built";
@@ -48,7 +48,7 @@ class VisionCli : public ::testing::Test {
   std::string tmp(const std::string& n) { return ::testing::TempDir() + "/" + n; }
 };
 
-TEST_F(VisionCli, TrainDetectVerifyTheBox) {
+TEST_F(vision_cli, TrainDetectVerifyTheBox) {
   const std::string model = tmp("vision_cli_box.pb");
   CliRun t = run("vision train --image " + kData + "box.png --name box --descriptors gray --clusters 40 --out " + model);
   ASSERT_EQ(t.status, 0) << t.err;
@@ -66,7 +66,7 @@ TEST_F(VisionCli, TrainDetectVerifyTheBox) {
   EXPECT_FALSE(cv::imread(tmp("vision_overlay.png")).empty());
 }
 
-TEST_F(VisionCli, BadImagesAndModelsGiveOneLineErrors) {
+TEST_F(vision_cli, BadImagesAndModelsGiveOneLineErrors) {
   const std::string model = tmp("vision_cli_bad.pb");
   expectCleanError(run("vision train --image /nonexistent.png --name x --out " + model), "/nonexistent.png");
   { std::ofstream f(tmp("vision_cli_text.png")); f << "not an image"; }

@@ -21,7 +21,7 @@ cv::Mat threeBlobs() {
   return d;
 }
 
-TEST(ClusterScheme, KMeansFindsTheThreeColoursAndQuantizesByThem) {
+TEST(vision_ClusterScheme, KMeansFindsTheThreeColoursAndQuantizesByThem) {
   cv::Mat d = threeBlobs();
   // alpha = 3: the +-2 jitter reaches 2.83 from the centre, 1.67 times the mean distance
   // 1.2 * sqrt(2) = 1.70.
@@ -40,7 +40,7 @@ TEST(ClusterScheme, KMeansFindsTheThreeColoursAndQuantizesByThem) {
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(s.averageDistance()[k], 1.2f * std::sqrt(2.0f), 0.01f);
 }
 
-TEST(ClusterScheme, PixelsFartherThanAlphaTimesAverageAreBackground) {
+TEST(vision_ClusterScheme, PixelsFartherThanAlphaTimesAverageAreBackground) {
   cv::Mat d = threeBlobs();
   auto s = ClusterScheme::train({d}, {}, 3, 1.5, 7);
   cv::Mat probe(1, 3, CV_32FC2);
@@ -56,7 +56,7 @@ TEST(ClusterScheme, PixelsFartherThanAlphaTimesAverageAreBackground) {
   EXPECT_GE(wide.quantize(probe).at<int16_t>(0, 1), 0);
 }
 
-TEST(ClusterScheme, MaskLimitsTrainingAndSharedSchemeSpansObjects) {
+TEST(vision_ClusterScheme, MaskLimitsTrainingAndSharedSchemeSpansObjects) {
   cv::Mat d = threeBlobs();
   cv::Mat mask(30, 30, CV_8U, cv::Scalar(0));
   mask(cv::Rect(0, 0, 10, 30)).setTo(255);
@@ -73,7 +73,7 @@ TEST(ClusterScheme, MaskLimitsTrainingAndSharedSchemeSpansObjects) {
   EXPECT_GE(qs.at<int16_t>(4, 4), 0);
 }
 
-TEST(ClusterScheme, ProtoRoundTripAndBadInput) {
+TEST(vision_ClusterScheme, ProtoRoundTripAndBadInput) {
   auto s = ClusterScheme::train({threeBlobs()}, {}, 3, 1.5, 7);
   ClusterCentres p;
   s.toProto(&p);

@@ -10,7 +10,7 @@ namespace {
 
 cv::Mat labels2x2() { return (cv::Mat_<int16_t>(2, 2) << 0, 1, 1, 1); }
 
-TEST(Cooccurrence, HandCountedPairsOfATinyImage) {
+TEST(vision_Cooccurrence, HandCountedPairsOfATinyImage) {
   CooccurrenceLayout lay(2, 1);
   ASSERT_EQ(lay.bins(), 3);
   ASSERT_EQ(lay.offsets().size(), 3u);  // (0,0), (1,0), (0,1)
@@ -22,7 +22,7 @@ TEST(Cooccurrence, HandCountedPairsOfATinyImage) {
   EXPECT_FLOAT_EQ(h[lay.bin(1, 1)], 5);
 }
 
-TEST(Cooccurrence, BackgroundIsSkippedAndDMaxZeroIsAPlainHistogram) {
+TEST(vision_Cooccurrence, BackgroundIsSkippedAndDMaxZeroIsAPlainHistogram) {
   cv::Mat l = (cv::Mat_<int16_t>(2, 3) << 0, kBackgroundLabel, 1, 1, 1, kBackgroundLabel);
   auto plain = cooccurrenceCounts(l, CooccurrenceLayout(2, 0));
   CooccurrenceLayout lay0(2, 0);
@@ -37,7 +37,7 @@ TEST(Cooccurrence, BackgroundIsSkippedAndDMaxZeroIsAPlainHistogram) {
   EXPECT_FLOAT_EQ(h[lay1.bin(1, 1)], 4);
 }
 
-TEST(Cooccurrence, HalfDiskOffsetsOfDMax10) {
+TEST(vision_Cooccurrence, HalfDiskOffsetsOfDMax10) {
   // 317 lattice points lie within radius 10; half of the 316 non-zero ones plus (0,0).
   EXPECT_EQ(CooccurrenceLayout(4, 10).offsets().size(), 159u);
   EXPECT_THROW(CooccurrenceLayout(0, 10), Error);
@@ -53,7 +53,7 @@ cv::Mat pattern() {
   return l;
 }
 
-TEST(Cooccurrence, InvariantToTranslationAndQuarterTurns) {
+TEST(vision_Cooccurrence, InvariantToTranslationAndQuarterTurns) {
   CooccurrenceLayout lay(5, 4);
   auto h = cooccurrenceCounts(pattern(), lay);
   cv::Mat shifted(40, 40, CV_16S, cv::Scalar(kBackgroundLabel));
@@ -64,7 +64,7 @@ TEST(Cooccurrence, InvariantToTranslationAndQuarterTurns) {
   EXPECT_EQ(cooccurrenceCounts(rot, lay), h);  // the disk is symmetric, so are the counts
 }
 
-TEST(Cooccurrence, CellHistogramsSumToTheWholeImage) {
+TEST(vision_Cooccurrence, CellHistogramsSumToTheWholeImage) {
   CooccurrenceLayout lay(5, 3);
   auto whole = cooccurrenceCounts(pattern(), lay);
   auto cells = computeCellHistograms(pattern(), lay, 7);  // 40/7: partial last cells
@@ -76,7 +76,7 @@ TEST(Cooccurrence, CellHistogramsSumToTheWholeImage) {
   EXPECT_EQ(sum, whole);
 }
 
-TEST(Similarity, IntersectionAndChiSquareOnKnownHistograms) {
+TEST(vision_Similarity, IntersectionAndChiSquareOnKnownHistograms) {
   std::vector<float> a = {0.5f, 0.5f, 0.0f}, b = {0.5f, 0.0f, 0.5f};
   EXPECT_DOUBLE_EQ(histogramIntersection(a, a), 1.0);
   EXPECT_DOUBLE_EQ(histogramIntersection(a, b), 0.5);   // eq. 3.1

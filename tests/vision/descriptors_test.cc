@@ -7,7 +7,7 @@
 namespace apprentice::vision {
 namespace {
 
-TEST(Descriptors, MethodNamesHaveTheTableDimensions) {
+TEST(vision_Descriptors, MethodNamesHaveTheTableDimensions) {
   EXPECT_EQ(parseDescriptorSpec("color-histogram").channels.size(), 2u);
   EXPECT_EQ(parseDescriptorSpec("color-histogram").default_d_max_px, 0);
   EXPECT_EQ(parseDescriptorSpec("cch").channels.size(), 2u);
@@ -21,7 +21,7 @@ TEST(Descriptors, MethodNamesHaveTheTableDimensions) {
   EXPECT_FALSE(parseDescriptorSpec("gray").needsColor());
 }
 
-TEST(Descriptors, ChannelListParsesAndBadTokensAreNamed) {
+TEST(vision_Descriptors, ChannelListParsesAndBadTokensAreNamed) {
   auto s = parseDescriptorSpec("r,grad-rg@2,lap-i@4");
   ASSERT_EQ(s.channels.size(), 4u);
   EXPECT_EQ(s.channels[1].kind, DescriptorChannel::Kind::kGradientMagnitude);
@@ -38,7 +38,7 @@ TEST(Descriptors, ChannelListParsesAndBadTokensAreNamed) {
   EXPECT_THROW(parseDescriptorSpec(""), Error);
 }
 
-TEST(Descriptors, NormalizedColorIsKnownOnUniformPatches) {
+TEST(vision_Descriptors, NormalizedColorIsKnownOnUniformPatches) {
   // Left half pure red, right half grey: r = 255, g = 0 and r = g = 255/3.
   cv::Mat img(16, 16, CV_8UC3, cv::Scalar(100, 100, 100));
   img(cv::Rect(0, 0, 8, 16)).setTo(cv::Scalar(0, 0, 200));
@@ -54,7 +54,7 @@ TEST(Descriptors, NormalizedColorIsKnownOnUniformPatches) {
   EXPECT_NEAR(dd.at<cv::Vec2f>(5, 2)[0], 255.0f, 1e-3);
 }
 
-TEST(Descriptors, GradientPeaksAtTheEdgeAndLaplacianChangesSign) {
+TEST(vision_Descriptors, GradientPeaksAtTheEdgeAndLaplacianChangesSign) {
   cv::Mat img(32, 32, CV_8UC1, cv::Scalar(50));
   img(cv::Rect(16, 0, 16, 32)).setTo(200);
   cv::Mat d = computeDescriptors(img, parseDescriptorSpec("grad-i@2,lap-i@2"));
@@ -73,7 +73,7 @@ TEST(Descriptors, GradientPeaksAtTheEdgeAndLaplacianChangesSign) {
   EXPECT_LE(mx, 255.0);
 }
 
-TEST(Descriptors, GrayscaleImageRefusedWhereColourIsNeeded) {
+TEST(vision_Descriptors, GrayscaleImageRefusedWhereColourIsNeeded) {
   cv::Mat gray(16, 16, CV_8UC1, cv::Scalar(80));
   EXPECT_THROW(computeDescriptors(gray, parseDescriptorSpec("6d")), Error);
   cv::Mat gray3(16, 16, CV_8UC3, cv::Scalar(80, 80, 80));

@@ -41,7 +41,7 @@ LearnedObject trainPatch() {
   return trainObject(objectPatch(), cv::Mat(), "patch", parseDescriptorSpec("cch"), opt);
 }
 
-TEST(Detector, StrongestHypothesisIsOnTheObject) {
+TEST(vision_Detector, StrongestHypothesisIsOnTheObject) {
   const cv::Rect truth(120, 60, 40, 40);
   auto obj = trainPatch();
   DetectionParams p;
@@ -63,7 +63,7 @@ TEST(Detector, StrongestHypothesisIsOnTheObject) {
   for (size_t i = 1; i < d.hypotheses.size(); ++i) EXPECT_LE(d.hypotheses[i].score, d.hypotheses[i - 1].score);
 }
 
-TEST(Detector, ChiSquareVotesPeakOnTheObjectToo) {
+TEST(vision_Detector, ChiSquareVotesPeakOnTheObjectToo) {
   const cv::Rect truth(120, 60, 40, 40);
   DetectionParams p;
   p.similarity = Similarity::kChiSquare;
@@ -72,7 +72,7 @@ TEST(Detector, ChiSquareVotesPeakOnTheObjectToo) {
   EXPECT_NEAR(d.hypotheses[0].score, 1.0, 0.1);  // 1 - chi^2/2 of near-identical histograms
 }
 
-TEST(Detector, LocalMaximaAreRankedAndPlateausCountOnce) {
+TEST(vision_Detector, LocalMaximaAreRankedAndPlateausCountOnce) {
   cv::Mat v = (cv::Mat_<float>(3, 5) << 0.1f, 0.9f, 0.1f, 0.0f, 0.0f,
                                         0.1f, 0.2f, 0.1f, 0.5f, 0.5f,
                                         0.0f, 0.0f, 0.0f, 0.1f, 0.3f);
@@ -83,7 +83,7 @@ TEST(Detector, LocalMaximaAreRankedAndPlateausCountOnce) {
   EXPECT_EQ(localMaxima(v, 1).size(), 1u);
 }
 
-TEST(Detector, SegmentationGrowsOverTheSupportingCells) {
+TEST(vision_Detector, SegmentationGrowsOverTheSupportingCells) {
   // A 3 x 4 block of strong votes (0.8..1.0) among weak ones (0.1): Phi = 0.45 keeps the block.
   VoteMatrix vm;
   vm.stride_px = 10;
@@ -99,7 +99,7 @@ TEST(Detector, SegmentationGrowsOverTheSupportingCells) {
   EXPECT_EQ(growSegment(vm, {4, 3}, 0.05, cv::Size(200, 200)), cv::Rect(0, 0, 110, 90));
 }
 
-TEST(Detector, IntegralImageBlocksEqualDirectSums) {
+TEST(vision_Detector, IntegralImageBlocksEqualDirectSums) {
   cv::Mat l(30, 30, CV_16S);
   for (int y = 0; y < 30; ++y) for (int x = 0; x < 30; ++x) l.at<int16_t>(y, x) = static_cast<int16_t>((x * x + 3 * y) % 4);
   CooccurrenceLayout lay(4, 2);
@@ -111,7 +111,7 @@ TEST(Detector, IntegralImageBlocksEqualDirectSums) {
   EXPECT_EQ(blk, cooccurrenceCounts(l, lay, cv::Rect(10, 5, 15, 15)));
 }
 
-TEST(Detector, IntegralSearchFindsAScaledObject) {
+TEST(vision_Detector, IntegralSearchFindsAScaledObject) {
   const cv::Rect truth(40, 24, 72, 72);  // the object at 1.8 times its training size
   auto obj = trainPatch();
   cv::Mat s = scene(truth);
@@ -131,7 +131,7 @@ TEST(Detector, IntegralSearchFindsAScaledObject) {
   }
 }
 
-TEST(Detector, BadInputIsRefused) {
+TEST(vision_Detector, BadInputIsRefused) {
   auto obj = trainPatch();
   DetectionParams p;
   p.window_px = 30;  // not a multiple of the 20 px stride

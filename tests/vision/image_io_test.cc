@@ -23,7 +23,7 @@ void expectError(const std::string& path, const std::string& needle) {
   }
 }
 
-TEST(ImageIo, BadImagesAreRefusedWithTheirPath) {
+TEST(vision_ImageIo, BadImagesAreRefusedWithTheirPath) {
   expectError("/nonexistent/x.png", "/nonexistent/x.png");
   { std::ofstream f(tmp("vision_empty.png")); }
   expectError(tmp("vision_empty.png"), "empty");
@@ -39,12 +39,12 @@ TEST(ImageIo, BadImagesAreRefusedWithTheirPath) {
   EXPECT_EQ(ok.channels(), 3);
 }
 
-TEST(ImageIo, WriteImageNamesBadExtensions) {
+TEST(vision_ImageIo, WriteImageNamesBadExtensions) {
   EXPECT_THROW(writeImage(tmp("vision_noext"), cv::Mat(4, 4, CV_8UC1)), Error);
   EXPECT_THROW(writeImage(tmp("vision_x.unknownext"), cv::Mat(4, 4, CV_8UC1)), Error);
 }
 
-TEST(Camera, ImageFolderReplaysImagesInNameOrder) {
+TEST(vision_Camera, ImageFolderReplaysImagesInNameOrder) {
   const std::string dir = tmp("vision_cam_folder");
   std::filesystem::create_directories(dir);
   cv::imwrite(dir + "/b.png", cv::Mat(10, 12, CV_8UC3, cv::Scalar(2, 2, 2)));

@@ -18,7 +18,7 @@ cv::Mat colourful() {
   return m;
 }
 
-TEST(ObjectModel, TrainSaveLoadKeepsEverything) {
+TEST(vision_ObjectModel, TrainSaveLoadKeepsEverything) {
   TrainOptions opt;
   opt.clusters = 12;
   opt.with_sift = false;
@@ -42,7 +42,7 @@ TEST(ObjectModel, TrainSaveLoadKeepsEverything) {
   EXPECT_EQ(cv::countNonZero(back.quantize(colourful()) != o.quantize(colourful())), 0);
 }
 
-TEST(ObjectModel, BadModelsGiveClearErrors) {
+TEST(vision_ObjectModel, BadModelsGiveClearErrors) {
   TrainOptions opt;
   opt.clusters = 6;
   opt.with_sift = false;
@@ -77,7 +77,7 @@ TEST(ObjectModel, BadModelsGiveClearErrors) {
   EXPECT_THROW(loadObject("/nonexistent/model.pb"), Error);
 }
 
-TEST(ObjectModel, TrainingRefusesUnusableInput) {
+TEST(vision_ObjectModel, TrainingRefusesUnusableInput) {
   TrainOptions opt;
   opt.clusters = 6;
   opt.with_sift = false;

@@ -26,7 +26,7 @@ const std::string kData = "/usr/share/doc/opencv-doc/examples/data/";
 // on all three visible edges.
 const std::array<cv::Point2d, 4> kSceneCorners = {{{119, 161}, {285, 175}, {268, 299}, {89, 273}}};
 
-TEST(SiftVerifier, BoxIsFoundVerifiedAndItsCornersMapped) {
+TEST(vision_SiftVerifier, BoxIsFoundVerifiedAndItsCornersMapped) {
   cv::Mat box = readImage(kData + "box.png"), scene = readImage(kData + "box_in_scene.png");
   ASSERT_EQ(box.channels(), 1);
   TrainOptions opt;
@@ -53,7 +53,7 @@ TEST(SiftVerifier, BoxIsFoundVerifiedAndItsCornersMapped) {
   }
 }
 
-TEST(SiftVerifier, AnotherObjectIsNotRecognized) {
+TEST(vision_SiftVerifier, AnotherObjectIsNotRecognized) {
   cv::Mat box = readImage(kData + "box.png");
   cv::Mat other = readImage(kData + "graf1.png");
   cv::Mat small;
@@ -66,7 +66,7 @@ TEST(SiftVerifier, AnotherObjectIsNotRecognized) {
   EXPECT_LT(v.matches, v.required);
 }
 
-TEST(PoseFromHomography, RecoversAKnownPlanarPose) {
+TEST(vision_PoseFromHomography, RecoversAKnownPlanarPose) {
   CameraIntrinsics K{500, 480, 160, 100};
   // Face pose: 30 deg about y, 10 deg about x, 0.6 m ahead.
   Eigen::Matrix3d R = (Eigen::AngleAxisd(0.5236, Eigen::Vector3d::UnitY()) *

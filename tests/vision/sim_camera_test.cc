@@ -9,7 +9,7 @@ namespace {
 
 cv::Mat solid(cv::Scalar c) { return cv::Mat(16, 16, CV_8UC3, c); }
 
-TEST(PinholeRenderer, BoxLandsWhereItProjectsAndOccludes) {
+TEST(vision_PinholeRenderer, BoxLandsWhereItProjectsAndOccludes) {
   PinholeCamera cam = PinholeCamera::lookAt({0, -0.6, 0.3}, {0, 0, 0.05}, 300, 300, 160, 120);
   RenderScene s;
   s.table.cloth = solid({128, 128, 128});
@@ -51,7 +51,7 @@ TEST(PinholeRenderer, BoxLandsWhereItProjectsAndOccludes) {
   EXPECT_GT(table1[2], table1[0] + 5);
 }
 
-TEST(SimulatedCamera, RendersTheMovedObject) {
+TEST(vision_SimulatedCamera, RendersTheMovedObject) {
   PinholeCamera cam = PinholeCamera::lookAt({0, -0.6, 0.3}, {0, 0, 0.05}, 300, 300, 160, 120);
   RenderScene s;
   TexturedObject can;
@@ -70,7 +70,7 @@ TEST(SimulatedCamera, RendersTheMovedObject) {
   EXPECT_EQ(f.size(), cv::Size(160, 120));
 }
 
-TEST(CodidBenchmark, SmallSetHasTheShapeOfCodidAndIsSeedable) {
+TEST(vision_CodidBenchmark, SmallSetHasTheShapeOfCodidAndIsSeedable) {
   CodidOptions o;
   o.arrangements = 1;
   o.seed = 4;

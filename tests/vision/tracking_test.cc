@@ -35,7 +35,7 @@ cv::Mat view(const cv::Mat& pano, double angle_deg) {
   return v;
 }
 
-TEST(RotationEstimator, FindsTheAngleBetweenTrainingViews) {
+TEST(vision_RotationEstimator, FindsTheAngleBetweenTrainingViews) {
   const cv::Mat pano = panorama();
   std::vector<LabelledView> views;
   for (int a = -180; a < 180; a += 10) views.push_back({view(pano, a), cv::Mat(), double(a)});
@@ -53,7 +53,7 @@ TEST(RotationEstimator, FindsTheAngleBetweenTrainingViews) {
   }
 }
 
-TEST(RotationEstimator, OrientedBinsTellMirroredViewsApart) {
+TEST(vision_RotationEstimator, OrientedBinsTellMirroredViewsApart) {
   // Labels of an asymmetric pattern and its mirror image.
   cv::Mat l(20, 20, CV_16S, cv::Scalar(0));
   for (int y = 0; y < 20; ++y)
@@ -75,7 +75,7 @@ TEST(RotationEstimator, OrientedBinsTellMirroredViewsApart) {
   for (float v : h) EXPECT_EQ(v, 0.0f);
 }
 
-TEST(AlphaBetaFilter, TracksAConstantVelocityPoseAndSmoothsNoise) {
+TEST(vision_AlphaBetaFilter, TracksAConstantVelocityPoseAndSmoothsNoise) {
   AlphaBetaFilter f(0.5, 0.2, 1.0 / 30);
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0, 0.01);
@@ -110,7 +110,7 @@ TEST(AlphaBetaFilter, TracksAConstantVelocityPoseAndSmoothsNoise) {
   EXPECT_THROW(AlphaBetaFilter(0.5, 0.1, 0.0), Error);
 }
 
-TEST(ObjectLearning, DifferencingFindsThePlacedObject) {
+TEST(vision_ObjectLearning, DifferencingFindsThePlacedObject) {
   // A textured background; the scene adds a 30x24 object and sensor noise everywhere.
   cv::Mat bg(100, 140, CV_8UC3);
   cv::randu(bg, cv::Scalar(60, 60, 60), cv::Scalar(120, 120, 120));
