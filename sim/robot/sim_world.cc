@@ -386,8 +386,7 @@ struct SimWorld::Model {
   std::unique_ptr<SimTK::Integrator> integrator;
   SimTK::State scratch;  // for kinematics and gravity at arbitrary q
   Scene scene;
-  uint64_t time_us = 0;        // board time: continues across scene loads (monotonic)
-  uint64_t start_us = 0;       // board time at which this model's Simbody time was 0
+  uint64_t time_us = 0;
   uint64_t steps = 0;
   double torque_nm[ur5::kJoints] = {0, 0, 0, 0, 0, 0};
   double grip_force_n = 0.0;
@@ -619,11 +618,6 @@ void SimWorld::loadScene(const Scene& scene_in) {
   integ->setConstraintTolerance(1e-7);
   integ->initialize(s);
   m->integrator = std::move(integ);
-  // Simulated time is the board's clock since power-up: a new scene does not turn it back.
-  if (model_) {
-    m->time_us = model_->time_us;
-    m->start_us = model_->time_us;
-  }
   model_ = std::move(m);
 }
 
@@ -656,7 +650,7 @@ void SimWorld::step() {
   s.invalidateAllCacheAtOrAbove(Stage::Dynamics);
   m.integrator->reinitialize(Stage::Dynamics, false);
   const uint64_t next_us = m.time_us + options_.control_period_us;
-  const double t_next = static_cast<double>(next_us - m.start_us) * 1e-6;
+  const double t_next = static_cast<double>(next_us) * 1e-6;
   const int before = m.integrator->getNumStepsTaken();
   try {
     while (m.integrator->getTime() < t_next - 1e-9) m.integrator->stepTo(t_next);

@@ -55,8 +55,9 @@ class SimWorld {
   SimWorld& operator=(const SimWorld&) = delete;
 
   /// Replaces the world by `scene` (validated, see validateScene) and resets the robot to its
-  /// initial joints (home if none) at rest, commands to zero. Simulated time goes on (it is the
-  /// board's monotonic clock, hal::Clock). Throws apprentice::Error on
+  /// initial joints (home if none) at rest, commands to zero, and time to 0. A firmware that
+  /// runs across scene loads needs a clock that adds the earlier worlds' time (SimClock alone
+  /// goes back to 0 here). Throws apprentice::Error on
   /// a bad scene; the previous world is kept then.
   void loadScene(const Scene& scene);
   /// Reloads the current scene: objects back at their poses, robot at its initial joints.
@@ -73,7 +74,7 @@ class SimWorld {
   /// Simbody fails or the state diverges (not expected for a validated scene).
   void step();
 
-  /// Simulated time since the world was created (us); never decreases, not even on loadScene.
+  /// Simulated time since the last loadScene (us).
   uint64_t time_us() const;
   /// The control period (us).
   uint32_t controlPeriod_us() const;

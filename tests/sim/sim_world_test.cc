@@ -366,13 +366,12 @@ TEST(WorldScene, RejectsBadScenes) {
   s.mutable_objects(0)->set_name("");
   expectError(s, "name is empty");
   // The failed loads kept the previous world; reset() reloads it.
-  const uint64_t t_before = w.time_us();
   for (int k = 0; k < 10; ++k) w.step();
-  EXPECT_EQ(w.time_us(), t_before + 10000u);
+  EXPECT_EQ(w.time_us(), 10000u);
   w.reset();
-  EXPECT_EQ(w.time_us(), t_before + 10000u);  // the board clock never goes back
+  EXPECT_EQ(w.time_us(), 0u);
   w.step();
-  EXPECT_EQ(w.time_us(), t_before + 11000u);
+  EXPECT_EQ(w.time_us(), 1000u);
   EXPECT_EQ(w.objectPoses().size(), 1u);
   EXPECT_THROW(w.objectPose("nope"), Error);
   // Touching is fine: two boxes side by side, exactly in contact.
