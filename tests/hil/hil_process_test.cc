@@ -13,6 +13,8 @@
 #include "host/link/sim_client.h"
 #include "host/link/transport.h"
 #include "host/robot/demo.h"
+#include "host/robot/model_upload.h"
+#include "proto/schema_hash.h"
 #include "host/robot/sim_process.h"
 
 namespace apprentice::hil {
@@ -209,6 +211,58 @@ TEST(HilTcp, GloveSamplesStreamAt30HzWithFourSensors) {
     EXPECT_NEAR(dt, 1.0 / 30.0, 0.0015);
     for (const auto& s : got[i].sensors())
       EXPECT_NEAR(s.qw() * s.qw() + s.qx() * s.qx() + s.qy() * s.qy() + s.qz() * s.qz(), 1.0, 1e-3);
+  }
+}
+
+fixture::FixtureModel twoLines(uint32_t schema_hash) {
+  fixture::FixtureModel m;
+  m.set_schema_hash(schema_hash);
+  m.set_kernel_sigma(2.0f);
+  m.set_sigmoid_sigma(0.5f);
+  m.set_xi(0.8f);
+  m.set_dead_zone_m(0.02f);
+  for (int i = 0; i < 2; ++i) {
+    auto* s = m.add_states();
+    for (int k = 0; k < 3; ++k) s->add_direction(k == i ? 1.0f : 0.0f);
+    for (int j = 0; j < 2; ++j) {
+      s->add_coefficients(j == i ? 8.0f : -8.0f);
+      for (int k = 0; k < 3; ++k) s->add_support_vectors(k == j ? 1.0f : 0.0f);
+    }
+  }
+  for (float a : {0.7f, 0.3f, 0.3f, 0.7f}) m.add_transition(a);
+  m.add_initial(0.5f);
+  m.add_initial(0.5f);
+  return m;
+}
+
+TEST(HilTcp, FixtureModelUploadIsCheckedAndRefusalsAreClear) {
+  SimProcess sim(options());
+  link::LinkClient c;
+  c.open(sim.linkUrl());
+  // A model serialized by libprotobuf on the host, decoded by nanopb in the firmware.
+  robot::uploadFixtureModel(c, twoLines(proto::kFixtureSchemaHash));
+  link::Envelope t;
+  t.mutable_teleop()->set_enable(true);
+  t.mutable_teleop()->set_use_fixture(true);
+  EXPECT_EQ(c.command(t).result(), link::RESULT_OK);  // needs a loaded model
+  const link::Telemetry tel = c.waitTelemetry([](const link::Telemetry& x) { return x.motion() == link::MOTION_TELEOP; },
+                                              10.0, "teleoperation");
+  EXPECT_EQ(tel.state_probability_size(), 2);
+  EXPECT_FLOAT_EQ(tel.fixturing_factor(), 0.5f);
+  t.mutable_teleop()->set_enable(false);
+  EXPECT_EQ(c.command(t).result(), link::RESULT_OK);
+  try {
+    robot::uploadFixtureModel(c, twoLines(proto::kFixtureSchemaHash ^ 0x10));
+    FAIL() << "a model of another schema was stored";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("fixture model refused"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(robot::uploadModel(c, robot::kFixtureModelKind, std::string(70000, 'x')), Error);
+  try {
+    robot::uploadModel(c, robot::kFixtureModelKind, std::string(2000, '\x42'));
+    FAIL() << "garbage was stored as a model";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("refused"), std::string::npos) << e.what();
   }
 }
 
