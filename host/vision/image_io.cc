@@ -14,10 +14,12 @@ void checkImage(const cv::Mat& image, const std::string& what, const ImageLimits
   if (image.cols < lim.min_side_px || image.rows < lim.min_side_px)
     throw Error(what + ": image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
                 " px, at least " + std::to_string(lim.min_side_px) + "x" + std::to_string(lim.min_side_px) + " needed");
-  if (image.cols > lim.max_side_px || image.rows > lim.max_side_px ||
-      static_cast<long long>(image.cols) * image.rows > lim.max_pixels)
+  if (image.cols > lim.max_side_px || image.rows > lim.max_side_px)
     throw Error(what + ": image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
                 " px, larger than the limit of " + std::to_string(lim.max_side_px) + " px a side");
+  if (static_cast<long long>(image.cols) * image.rows > lim.max_pixels)
+    throw Error(what + ": image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                " px, larger than the limit of " + std::to_string(lim.max_pixels) + " pixels");
 }
 
 cv::Mat readImage(const std::string& path, const ImageLimits& lim) {

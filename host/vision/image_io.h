@@ -10,7 +10,7 @@ namespace apprentice::vision {
 struct ImageLimits {
   int min_side_px = 8;             ///< smaller images cannot hold one cooccurrence window
   int max_side_px = 8192;
-  long long max_pixels = 40000000; ///< 40 Mpx
+  long long max_pixels = 16777216; ///< 16 Mpx (4096 x 4096): a 6-D descriptor image is then 400 MB
 };
 
 /// Reads an 8-bit image (colour as BGR, or 1-channel gray when the file is gray). Throws Error
