@@ -136,7 +136,7 @@ void addDetect(CLI::App& vision) {
   c->add_option("--phi", o->phi, "segmentation threshold Phi")->capture_default_str();
   c->add_flag("--json", o->json, "JSON output");
   c->callback([o] {
-    if (o->window < 2 || o->window % 2 || o->window > 1000) throw Error("--window must be an even number of pixels in [2, 1000]");
+    if (o->window < 8 || o->window % 2 || o->window > 1000) throw Error("--window must be an even number of pixels in [8, 1000]");
     if (o->hyps < 1 || o->hyps > 100) throw Error("--hypotheses must be in [1, 100]");
     if (!(o->phi > 0 && o->phi < 1)) throw Error("--phi must be in (0, 1)");
     auto obj = v::loadObject(o->model);
@@ -293,7 +293,7 @@ void addBench(CLI::App& vision) {
   c->callback([o] {
     if (o->arrangements < 1 || o->arrangements > 500) throw Error("--arrangements must be in [1, 500]");
     if (o->reps < 1 || o->reps > 10000) throw Error("--speed-reps must be in [1, 10000]");
-    if (o->window < 4 || o->window % 2 || o->window > 200) throw Error("--window must be an even number of pixels in [4, 200]");
+    if (o->window < 8 || o->window % 2 || o->window > 200) throw Error("--window must be an even number of pixels in [8, 200]");
     std::vector<std::string> methods = o->methods.empty() ? v::benchMethodNames() : o->methods;
     for (const auto& m : methods) {
       const auto& all = v::benchMethodNames();

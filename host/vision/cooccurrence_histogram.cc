@@ -146,6 +146,10 @@ CellHistograms computeCellHistograms(const cv::Mat& labels, const CooccurrenceLa
   c.rows = (labels.rows + cell_px - 1) / cell_px;
   c.cols = (labels.cols + cell_px - 1) / cell_px;
   c.bins = layout.bins();
+  const double floats = static_cast<double>(c.rows) * c.cols * c.bins;
+  if (floats > 1.0e8)
+    throw Error("cell histograms: " + std::to_string(c.rows * c.cols) + " cells of " + std::to_string(c.bins) +
+                " bins exceed 400 MB; use larger cells (window) or fewer clusters");
   c.counts.assign(static_cast<size_t>(c.rows) * c.cols * c.bins, 0.0f);
   std::vector<int32_t> acc(c.bins + 1);
   for (int r = 0; r < c.rows; ++r)
