@@ -19,6 +19,15 @@
 #include "host/grasp/recording.h"
 #include "sim/human_hand/glove_recording.h"
 
+// On-line recognition needs the host's link client (host/link), when this tree has it.
+#if __has_include("host/link/link_client.h")
+#include <condition_variable>
+#include <mutex>
+
+#include "host/link/link_client.h"
+#define APPRENTICE_GRASP_HAVE_LINK 1
+#endif
+
 namespace apprentice::cli {
 namespace {
 
@@ -131,23 +140,80 @@ void runTrain(const TrainArgs& a) {
 
 // ---- grasp recognize -----------------------------------------------------------------------
 struct RecognizeArgs {
-  std::string model, input, link, mapping;
+  std::string model, input, link, mapping, save;
   double fraction = 1.0;
+  int frames = 45;
+  double timeout_s = 10.0;
   bool json = false;
 };
 
+// Records `frames` glove samples (30 Hz) from a running firmware's glove stream. The grasp is
+// assumed to start with the first sample and end with the last (thesis 4.3.3).
+GloveRecording recordFromLink(const RecognizeArgs& a) {
+#ifdef APPRENTICE_GRASP_HAVE_LINK
+  if (a.frames < kMinRecordingFrames)
+    throw Error("--frames must be >= " + std::to_string(kMinRecordingFrames));
+  if (!(a.timeout_s > 0)) throw Error("--timeout-s must be > 0");
+  link::LinkClient client;
+  client.open(a.link);
+  GloveRecording rec;
+  rec.set_rate_hz(30.0);
+  rec.set_user("link:" + a.link);
+  std::mutex mu;
+  std::condition_variable cv;
+  const int id = client.subscribe([&](const link::Envelope& e) {
+    if (!e.has_glove()) return;
+    std::lock_guard<std::mutex> lock(mu);
+    if (rec.frames_size() >= a.frames) return;
+    const link::GloveSample& g = e.glove();
+    GloveFrame* f = rec.add_frames();
+    f->set_time_us(g.time_us());
+    for (const auto& s : g.sensors()) {
+      SensorPose* p = f->add_sensors();
+      p->set_x_m(s.x_m()); p->set_y_m(s.y_m()); p->set_z_m(s.z_m());
+      p->set_qw(s.qw()); p->set_qx(s.qx()); p->set_qy(s.qy()); p->set_qz(s.qz());
+    }
+    cv.notify_all();
+  });
+  link::Envelope cfg;
+  cfg.mutable_telemetry_config()->set_telemetry_hz(10);
+  cfg.mutable_telemetry_config()->set_glove(true);
+  const auto ack = client.command(cfg);
+  if (ack.result() != link::RESULT_OK)
+    throw Error(a.link + ": glove stream refused: " + ack.detail());
+  bool complete;
+  {
+    std::unique_lock<std::mutex> lock(mu);
+    complete = cv.wait_for(lock, std::chrono::duration<double>(a.timeout_s),
+                           [&] { return rec.frames_size() >= a.frames; });
+  }
+  client.unsubscribe(id);
+  link::Envelope off;
+  off.mutable_telemetry_config()->set_telemetry_hz(10);
+  off.mutable_telemetry_config()->set_glove(false);
+  client.send(off);
+  client.close();
+  if (!complete)
+    throw Error(a.link + ": only " + std::to_string(rec.frames_size()) + " of " +
+                std::to_string(a.frames) + " glove samples arrived within " +
+                std::to_string(a.timeout_s) + " s");
+  validateRecording(rec, a.link + " glove stream");
+  return rec;
+#else
+  throw Error("--link: this build has no host link client (host/link); use --input");
+#endif
+}
+
 void runRecognize(const RecognizeArgs& a) {
-  if (!a.link.empty())
-    throw Error("--link: on-line recognition from a running firmware is not available yet "
-                "(the host link client is not part of this build); record with the glove "
-                "stream and use --input");
-  if (a.input.empty()) throw Error("grasp recognize needs --input REC (or --link URL)");
+  if (a.input.empty() == a.link.empty())
+    throw Error("grasp recognize needs exactly one of --input REC and --link URL");
   if (!(a.fraction > 0 && a.fraction <= 1))
     throw Error("--fraction must be in (0, 1], got " + std::to_string(a.fraction));
   GraspRecognizerModel model;
   readProtoFile(a.model, model);
   const auto rec = recognizerFromProto(model, a.model);
-  GloveRecording input = readRecording(a.input);
+  GloveRecording input = a.link.empty() ? readRecording(a.input) : recordFromLink(a);
+  if (!a.save.empty()) writeProtoFile(a.save, input);
   if (a.fraction < 1) input = firstFraction(input, a.fraction);
   const GraspMappingTable table = a.mapping.empty() ? defaultGraspMapping() : loadGraspMapping(a.mapping);
   const std::vector<double> scores = rec->scores(input);
@@ -407,8 +473,11 @@ CommandRegistrar reg([](CLI::App& root) {
   auto* recog = grasp_cmd->add_subcommand("recognize", "recognize the grasp of a recording");
   recog->add_option("--model", ra->model, "model file from grasp train")->required();
   auto* in = recog->add_option("--input", ra->input, "glove recording (.pb)");
-  auto* link = recog->add_option("--link", ra->link, "firmware link URL (not available yet)");
+  auto* link = recog->add_option("--link", ra->link, "firmware link URL: record the glove stream");
   in->excludes(link);
+  recog->add_option("--frames", ra->frames, "with --link: glove samples to record (30 Hz)");
+  recog->add_option("--timeout-s", ra->timeout_s, "with --link: wall time to wait for them");
+  recog->add_option("--save", ra->save, "also write the recognized recording to this file");
   recog->add_option("--fraction", ra->fraction, "use only the first fraction of the grasp");
   recog->add_option("--mapping", ra->mapping, "grasp mapping table JSON (default: built-in Table 4.1)");
   recog->add_flag("--json", ra->json, "print JSON");

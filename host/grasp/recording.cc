@@ -48,6 +48,8 @@ void validateRecording(const GloveRecording& rec, const std::string& where, bool
 }
 
 GloveRecording readRecording(const std::string& path, bool require_label) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw Error(path + ": is a directory, not a glove recording");
   GloveRecording rec;
   readProtoFile(path, rec);
   validateRecording(rec, path, require_label);
