@@ -1,0 +1,115 @@
+// Firmware: teleoperation from the glove's back-of-hand sensor, shaped by the virtual fixture
+// (thesis 2.5, eqs. 2.1-2.7).
+#include <math.h>
+#include <string.h>
+
+#include "firmware/core/firmware.h"
+#include "firmware/link/crc32.h"
+
+namespace apprentice::fw {
+
+namespace {
+constexpr double kDt_s = 1.0 / Scheduler::kTickRateHz;
+bool finite(float v) { return isfinite(v); }
+}  // namespace
+
+// ---- teleoperation (thesis 2.5) ------------------------------------------------------------
+
+void Firmware::onTeleop(uint32_t seq, const apprentice_link_Teleop& t) {
+  if (!t.enable) {
+    if (motion_ == apprentice_link_MotionState_MOTION_TELEOP) {
+      motion_ = apprentice_link_MotionState_MOTION_IDLE;
+      motion_result_ = apprentice_link_Result_RESULT_OK;
+      qd_ref_.setZero();
+    }
+    ack(seq, apprentice_link_Result_RESULT_OK, "");
+    return;
+  }
+  if (!acceptingMotion(seq)) return;
+  if (motion_ != apprentice_link_MotionState_MOTION_IDLE) {
+    ack(seq, apprentice_link_Result_RESULT_REJECTED, "a motion is running: Stop it first");
+    return;
+  }
+  if (!finite(t.scale) || !finite(t.max_speed_m_s) || t.scale < 0.0f || t.scale > 10.0f ||
+      t.max_speed_m_s < 0.0f || t.max_speed_m_s > 1.0f) {
+    ack(seq, apprentice_link_Result_RESULT_INVALID, "scale must be in [0, 10], max speed in [0, 1] m/s");
+    return;
+  }
+  if (t.use_fixture && !fixture_.loaded()) {
+    ack(seq, apprentice_link_Result_RESULT_REJECTED, "no fixture model uploaded");
+    return;
+  }
+  teleop_scale_ = t.scale == 0.0f ? 1.0 : t.scale;
+  teleop_max_speed_ = t.max_speed_m_s == 0.0f ? 0.3 : t.max_speed_m_s;
+  teleop_fixture_ = t.use_fixture;
+  Kinematics k;
+  forwardKinematics(model_, q_ref_, k);
+  teleop_ref_ = k.tool;
+  hand_valid_ = false;
+  v_user_.setZero();
+  fixture_.restart();
+  motion_seq_ = seq;
+  motion_ = apprentice_link_MotionState_MOTION_TELEOP;
+  ack(seq, apprentice_link_Result_RESULT_OK, "");
+}
+
+void Firmware::teleopGlove(const hal::GloveReading& g) {
+  const hal::SensorPose& hand = g.sensor[static_cast<int>(hal::GloveSensor::kBackOfHand)];
+  const Eigen::Vector3d h(hand.position_m[0], hand.position_m[1], hand.position_m[2]);
+  if (!h.allFinite()) return;
+  if (hand_valid_ && g.time_us > hand_prev_us_) {
+    // Hand motion mapped to robot motion: the operator's desired tool velocity.
+    const double dt = (g.time_us - hand_prev_us_) * 1e-6;
+    Eigen::Vector3d v = (h - hand_prev_m_) * (teleop_scale_ / dt);
+    const double speed = v.norm();
+    if (speed > teleop_max_speed_) v *= teleop_max_speed_ / speed;
+    v_user_ = v;
+    v_user_us_ = g.time_us;
+    // Dead zone (section 2.4.1): a new observation once the hand has moved delta.
+    const double delta = fixture_.loaded() ? fixture_.model().dead_zone_m : 0.02;
+    const Eigen::Vector3d moved = h - hand_stored_m_;
+    if (teleop_fixture_ && moved.norm() >= (delta > 0.0 ? delta : 0.02)) {
+      const Eigen::Vector3d d = moved.normalized();
+      const float x[3] = {static_cast<float>(d.x()), static_cast<float>(d.y()), static_cast<float>(d.z())};
+      fixture_.observe(x);
+      hand_stored_m_ = h;
+    }
+  } else {
+    hand_stored_m_ = h;
+  }
+  hand_prev_m_ = h;
+  hand_prev_us_ = g.time_us;
+  hand_valid_ = true;
+}
+
+void Firmware::teleopStep() {
+  // A glove that went quiet (two samples missed) means no motion.
+  Eigen::Vector3d v = hal_.clock.micros() - v_user_us_ > 100000 ? Eigen::Vector3d::Zero() : v_user_;
+  if (teleop_fixture_) {
+    const float in[3] = {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+    float out[3];
+    fixture_.apply(in, out);
+    v = Eigen::Vector3d(out[0], out[1], out[2]);
+  }
+  Eigen::Vector3d p = teleop_ref_.translation() + v * kDt_s;
+  // The reference never leaves the workspace: it slides along its walls.
+  p.x() = fmin(fmax(p.x(), params_.get(Param::kWorkspaceXMin_m)), params_.get(Param::kWorkspaceXMax_m));
+  p.y() = fmin(fmax(p.y(), params_.get(Param::kWorkspaceYMin_m)), params_.get(Param::kWorkspaceYMax_m));
+  p.z() = fmin(fmax(p.z(), params_.get(Param::kWorkspaceZMin_m)), params_.get(Param::kWorkspaceZMax_m));
+  Eigen::Isometry3d target = teleop_ref_;
+  target.translation() = p;
+  Vector6d q = q_ref_;
+  IkOptions opt;
+  opt.max_iterations = 4;
+  const IkResult r = solveIk(model_, target, q_min_, q_max_, q, opt);
+  if (r.position_error_m > 0.002 || r.orientation_error_rad > 0.02) {
+    // Out of reach in that direction: hold and keep listening to the operator.
+    qd_ref_.setZero();
+    return;
+  }
+  qd_ref_ = (q - q_ref_) / kDt_s;
+  q_ref_ = q;
+  teleop_ref_ = target;
+}
+
+}  // namespace apprentice::fw
