@@ -241,7 +241,7 @@ HumanUser HumanUser::fromSeed(uint64_t seed) {
   h.finger_spread_rad = 4.0 * kDeg * n(rng);
   h.four_finger_spread_rad = (-6.0 + 18.0 * u(rng)) * kDeg;  // some spread wide, some don't
   h.mean_duration_s = 0.7 + 0.65 * u(rng);
-  h.preshape_opening = 0.3 + 0.25 * u(rng);
+  h.preshape_opening = 0.35 + 0.15 * u(rng);
   h.prepare_end = 0.3 + 0.15 * u(rng);
   h.approach_end = 0.78 + 0.1 * u(rng);
   h.wrist_offset_rad = Eigen::Vector3d(n(rng), n(rng), n(rng)) * 10.0 * kDeg;
