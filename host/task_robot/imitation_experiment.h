@@ -1,0 +1,50 @@
+// The imitation experiment of thesis section 5.5.2 (Table 5.2) in simulation: the three
+// objects (box, block, tape) in six configurations (as fig. 5.11), each reconfigured into
+// each of the other five, 30 tasks. The "demonstration" is the target configuration.
+#pragma once
+#include <array>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "host/task_robot/task_execution.h"
+
+namespace apprentice::task_robot {
+
+/// Poses of box, block and tape (in that order, the objects of robotSceneSpec()).
+struct Configuration {
+  std::array<task::Pose2, 3> poses;
+};
+
+/// The six configurations, all inside the simulated arm's reach.
+std::vector<Configuration> imitationConfigurations();
+
+/// The planner scene of robotSceneSpec() with the objects at configuration `source` and
+/// targets at configuration `target` (indices from 0).
+task::Scene imitationScene(int source, int target);
+
+/// One task of Table 5.2.
+struct ExperimentTask {
+  int source = 0;  ///< configuration index, from 0
+  int target = 0;
+  RunResult result;
+};
+
+struct ExperimentResult {
+  std::vector<ExperimentTask> tasks;
+  int successes = 0;
+  std::map<std::string, int> outcomes;  ///< outcome name -> count
+  int replans = 0;                      ///< over all tasks
+  double sim_time_s = 0.0;
+};
+
+/// Runs the tasks source -> target for every pair in `pairs` (all 30 ordered pairs of
+/// distinct configurations when empty): loads the source configuration into the simulator,
+/// runs the task, records the outcome. `progress` is called after each task.
+ExperimentResult runImitationExperiment(link::LinkClient& link, link::SimClient& sim,
+                                        const RunOptions& options,
+                                        const std::vector<std::pair<int, int>>& pairs = {},
+                                        const std::function<void(const ExperimentTask&)>& progress = {});
+
+}  // namespace apprentice::task_robot
