@@ -13,6 +13,8 @@
 #include "host/common/error.h"
 #include "host/common/files.h"
 #include "host/common/json_out.h"
+#include "host/vision/alpha_beta_filter.h"
+#include "host/vision/camera.h"
 #include "host/vision/detection_benchmark.h"
 #include "host/vision/detector.h"
 #include "host/vision/image_io.h"
@@ -406,6 +408,83 @@ void addMakeBenchmark(CLI::App& vision) {
   });
 }
 
+
+// Frames from a camera: detect, optionally verify and take the face pose, and track it with
+// the alpha-beta filter (3.6.1.1). Without a pose the filter tracks the best hypothesis's
+// image centre (X, Y in pixels, the other four components zero).
+void addWatch(CLI::App& vision) {
+  auto* c = vision.add_subcommand("watch", "detect and track an object over camera frames (3.6.1.1)");
+  struct Opts { std::string model, camera, intrinsics; int frames = 0; bool verify = false, json = false; double alpha = 0.5, beta = 0.2, fps = 30; };
+  auto o = std::make_shared<Opts>();
+  c->add_option("--model", o->model, "model file from `vision train`")->required();
+  c->add_option("--camera", o->camera, "device index, video file, image pattern or image folder")->required();
+  c->add_option("--frames", o->frames, "stop after this many frames (0 = end of stream)")->capture_default_str();
+  c->add_flag("--verify", o->verify, "SIFT verification per frame");
+  c->add_option("--intrinsics", o->intrinsics, "fx,fy,cx,cy: track the metric face pose (needs --verify)");
+  c->add_option("--alpha", o->alpha, "filter gain alpha")->capture_default_str();
+  c->add_option("--beta", o->beta, "filter gain beta")->capture_default_str();
+  c->add_option("--fps", o->fps, "frame rate, 1/dT")->capture_default_str();
+  c->add_flag("--json", o->json, "JSON output");
+  c->callback([o] {
+    if (o->frames < 0) throw Error("--frames must be >= 0");
+    if (!(o->fps > 0) || o->fps > 10000) throw Error("--fps must be in (0, 10000]");
+    if (!o->intrinsics.empty() && !o->verify) throw Error("--intrinsics needs --verify");
+    auto obj = v::loadObject(o->model);
+    v::CameraIntrinsics K;
+    if (!o->intrinsics.empty()) {
+      K = parseIntrinsics(o->intrinsics);
+      if (obj.metres_per_pixel <= 0) throw Error(o->model + ": model has no metres_per_pixel (train with --metres-per-pixel) for a pose");
+    }
+    v::AlphaBetaFilter filter(o->alpha, o->beta, 1.0 / o->fps);
+    auto cam = v::openCamera(o->camera);
+    std::vector<json::Value> rows;
+    std::string text;
+    cv::Mat frame;
+    for (int k = 0; (o->frames == 0 || k < o->frames) && cam->grab(frame); ++k) {
+      auto d = v::detectObject(frame, obj);
+      const auto& best = d.hypotheses.front();
+      json::Object fj;
+      json::set(fj, "frame", json::number(k));
+      json::set(fj, "best", rectJson(best.window, best.score));
+      v::AlphaBetaFilter::Pose z = v::AlphaBetaFilter::Pose::Zero();
+      z[0] = best.center().x;
+      z[1] = best.center().y;
+      bool metric = false;
+      if (o->verify) {
+        cv::Rect roi = best.segment;
+        roi = cv::Rect(roi.x - roi.width, roi.y - roi.height, 3 * roi.width, 3 * roi.height) & cv::Rect(cv::Point(), frame.size());
+        auto ver = v::verifySift(obj, frame, roi);
+        json::set(fj, "recognized", json::boolean(ver.recognized));
+        if (!o->intrinsics.empty() && ver.recognized) {
+          auto pose = v::poseFromHomography(ver.homography, K, obj.metres_per_pixel,
+                                            {obj.box.x + obj.box.width / 2.0, obj.box.y + obj.box.height / 2.0});
+          const auto& R = pose.R_camera_face;
+          z << pose.t_camera_face_m.x(), pose.t_camera_face_m.y(), pose.t_camera_face_m.z(),
+              std::atan2(R(2, 1), R(2, 2)), -std::asin(std::clamp(R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0));
+          metric = true;
+        }
+      }
+      // Without a metric pose in a metric track, the frame is only predicted.
+      if (!o->intrinsics.empty() && !metric) {
+        if (filter.initialized()) filter.predict();
+      } else {
+        filter.update(z);
+      }
+      json::set(fj, "measurement", metric || o->intrinsics.empty() ? json::numbers(std::vector<double>(z.data(), z.data() + 6)) : json::null());
+      const auto f = filter.pose();
+      json::set(fj, "filtered", filter.initialized() ? json::numbers(std::vector<double>(f.data(), f.data() + 6)) : json::null());
+      rows.push_back(json::object(fj));
+      text += "frame " + std::to_string(k) + ": best " + std::to_string(best.window.x) + "," + std::to_string(best.window.y) + " vote " +
+              fmt("%.3f", best.score) + (filter.initialized() ? ", filtered (" + fmt("%.3f", f[0]) + ", " + fmt("%.3f", f[1]) + ", " + fmt("%.3f", f[2]) + ")" : std::string()) + "\n";
+    }
+    json::Object j;
+    json::set(j, "camera", json::string(cam->describe()));
+    json::set(j, "units", json::string(o->intrinsics.empty() ? "pixels" : "metres, radians"));
+    json::set(j, "frames", json::array(rows));
+    emit(o->json, json::print(j), text.empty() ? "no frames" : text);
+  });
+}
+
 static CommandRegistrar reg([](CLI::App& root) {
   auto* vision = root.add_subcommand("vision", "object detection, verification and pose (thesis ch. 3, 6.3)");
   vision->require_subcommand(1);
@@ -414,6 +493,7 @@ static CommandRegistrar reg([](CLI::App& root) {
   addLearn(*vision);
   addBench(*vision);
   addMakeBenchmark(*vision);
+  addWatch(*vision);
 });
 
 }  // namespace

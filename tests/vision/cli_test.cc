@@ -64,6 +64,20 @@ TEST_F(vision_cli, TrainDetectVerifyTheBox) {
   EXPECT_EQ(f.at("corners").list_value().values_size(), 4);
   EXPECT_FALSE(cv::imread(tmp("vision_votes.png")).empty());
   EXPECT_FALSE(cv::imread(tmp("vision_overlay.png")).empty());
+  // Two frames from an image folder, tracked in pixels.
+  const std::string frames = tmp("vision_cli_frames");
+  std::filesystem::create_directories(frames);
+  std::filesystem::copy_file(kData + "box_in_scene.png", frames + "/0.png", std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(kData + "box_in_scene.png", frames + "/1.png", std::filesystem::copy_options::overwrite_existing);
+  CliRun w = run("vision watch --model " + model + " --camera " + frames + " --json");
+  ASSERT_EQ(w.status, 0) << w.err;
+  google::protobuf::Struct ws;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(w.out, &ws).ok()) << w.out;
+  const auto& fr = ws.fields().at("frames").list_value();
+  ASSERT_EQ(fr.values_size(), 2);
+  // A still object: the filtered position stays at the measured one.
+  const auto& f1 = fr.values(1).struct_value().fields();
+  EXPECT_NEAR(f1.at("filtered").list_value().values(0).number_value(), f1.at("measurement").list_value().values(0).number_value(), 1e-9);
 }
 
 TEST_F(vision_cli, BadImagesAndModelsGiveOneLineErrors) {
@@ -81,6 +95,7 @@ TEST_F(vision_cli, BadImagesAndModelsGiveOneLineErrors) {
   { std::ofstream f(tmp("vision_cli_garbage.pb")); f << "\x08\xff\xff\xff garbage"; }
   expectCleanError(run("vision detect --model " + tmp("vision_cli_garbage.pb") + " --image " + kData + "box.png"), "vision_cli_garbage.pb");
   expectCleanError(run("vision train --image " + kData + "fruits.jpg --name x --descriptors 7q --out " + model), "7q");
+  expectCleanError(run("vision watch --model " + tmp("vision_cli_garbage.pb") + " --camera /nonexistent_dir"), "vision_cli_garbage.pb");
   expectCleanError(run("vision learn-object --background " + kData + "fruits.jpg --scene " + kData + "baboon.jpg --out " +
                        tmp("vision_obj.png")), "size");
 }
