@@ -114,17 +114,27 @@ RunResult runTask(link::LinkClient& link, link::SimClient& sim, task::Scene scen
       bool done = true;
       for (const auto& r : objectResults(scene, opt.tolerance)) done = done && r.within_tolerance;
       if (done) return finish(Outcome::kSuccess, "");
+      std::string off;
+      for (const auto& r : objectResults(scene, opt.tolerance))
+        if (!r.within_tolerance)
+          off += (off.empty() ? "" : "; ") + r.name + " " + mm(r.position_error_m) + ", " + deg(r.yaw_error_deg) + " off";
+      if (plan_index > 0) res.events.push_back("check after plan " + std::to_string(plan_index) + ": " + off);
       if (plan_index > opt.max_replans) {
-        std::string off;
-        for (const auto& r : objectResults(scene, opt.tolerance))
-          if (!r.within_tolerance)
-            off += (off.empty() ? "" : "; ") + r.name + " " + mm(r.position_error_m) + ", " + deg(r.yaw_error_deg) + " off";
         return finish(pending, "after " + std::to_string(opt.max_replans) + " re-plans: " + off +
                                    (pending_reason.empty() ? "" : " (last: " + pending_reason + ")"));
       }
       if (plan_index > 0) ++res.replans;
       ++res.plans;
-      const task::TaskPlan tp = task::planTask(scene, orders, opt.search);
+      // An object within tolerance of its goal is at its target for the planner (otherwise a
+      // few millimetres would make it a source overlapping its own target).
+      task::Scene planning = scene;
+      for (auto& ob : planning.objects) {
+        if (!ob.target) continue;
+        const GoalError e = goalError(ob.pose, *ob.target);
+        if (e.position_error_m <= opt.tolerance.position_m && e.yaw_error_deg <= opt.tolerance.yaw_deg)
+          ob.pose = *ob.target;
+      }
+      const task::TaskPlan tp = task::planTask(planning, orders, opt.search);
       if (!tp.result.found) return finish(Outcome::kNoPlan, "no plan: " + tp.reason);
       const task::PlanningProblem& pr = *tp.problem;
 

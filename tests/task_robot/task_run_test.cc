@@ -59,7 +59,10 @@ TEST(TaskRobotRun, TwoObjectTaskOnTheSimulatedArmReplansAfterAnObjectWasMoved) {
   EXPECT_EQ(calls, 2);
   // First plan: the block leaves before the box takes its place; then the re-plan moves
   // only the block.
-  ASSERT_EQ(r.steps.size(), 6u);
+  std::string listing;
+  for (const auto& s : r.steps) listing += std::to_string(s.plan_index) + " " + s.text + "\n";
+  for (const auto& e : r.events) listing += e + "\n";
+  ASSERT_EQ(r.steps.size(), 6u) << listing;
   EXPECT_EQ(r.steps[0].op, "pickUp");
   EXPECT_EQ(r.steps[0].object, "block");
   EXPECT_EQ(r.steps[3].object, "box");
