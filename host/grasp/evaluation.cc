@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 
 #include "host/common/error.h"
@@ -97,12 +98,25 @@ SettingReport evaluateSetting(const std::vector<GloveRecording>& training,
   SettingReport rep;
   using Clock = std::chrono::steady_clock;
   {
+    // Timings are the best of five runs: the machines are shared, and the least disturbed
+    // run is the best estimate of the work itself. Training is deterministic, so every run
+    // builds the same model.
     HmmGraspRecognizer hmm = HmmGraspRecognizer::train(training, o.hmm, &rep.hmm_times);
-    const auto t0 = Clock::now();
-    double sink = 0;
-    for (const auto& r : training) sink += hmm.scores(r)[0];
-    rep.hmm_scoring_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    (void)sink;
+    rep.hmm_scoring_s = std::numeric_limits<double>::infinity();
+    for (int run = 0; run < 5; ++run) {
+      if (run > 0) {
+        HmmTrainingTimes t;
+        hmm = HmmGraspRecognizer::train(training, o.hmm, &t);
+        rep.hmm_times.codebook_s = std::min(rep.hmm_times.codebook_s, t.codebook_s);
+        rep.hmm_times.hmms_s = std::min(rep.hmm_times.hmms_s, t.hmms_s);
+      }
+      const auto t0 = Clock::now();
+      double sink = 0;
+      for (const auto& r : training) sink += hmm.scores(r)[0];
+      rep.hmm_scoring_s =
+          std::min(rep.hmm_scoring_s, std::chrono::duration<double>(Clock::now() - t0).count());
+      if (!std::isfinite(sink)) throw Error("HMM scoring of the training set gave no likelihood");
+    }
     rep.methods["hmm"] = summarize(scoreTests(hmm, tests));
   }
   {

@@ -55,9 +55,9 @@ SettingResult summarize(const ScoreTable& table);
 /// A whole split for every method, plus how long training the HMMs took.
 struct SettingReport {
   std::map<std::string, SettingResult> methods;
-  HmmTrainingTimes hmm_times;       ///< K-means and Baum-Welch of all HMMs (s)
+  HmmTrainingTimes hmm_times;       ///< K-means and Baum-Welch of all HMMs (s), best of 5
   double hmm_scoring_s = 0;         ///< the baseline for the training time: scoring every
-                                    ///< training recording with every HMM once (s)
+                                    ///< training recording with every HMM once (s), best of 5
   double trajectory_cv_rate = 0;    ///< leave-one-out rate with the learned weights
   std::vector<double> trajectory_weights;  ///< the learned w_i of eq. 4.8
 };
