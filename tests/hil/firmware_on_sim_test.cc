@@ -1,10 +1,35 @@
 // The real firmware core driving the Simbody arm in one process (lockstep, firmware time).
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "tests/hil/sim_harness.h"
 
 namespace apprentice::hil {
 namespace {
+
+// The firmware's own arm model and Simbody's were written separately from the same numbers.
+TEST(FirmwareOnSim, FirmwareModelAgreesWithSimbody) {
+  sim::SimWorld world;
+  const fw::ArmModel m = fw::ArmModel::ur5();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2.5, 2.5);
+  for (int trial = 0; trial < 20; ++trial) {
+    double q[6];
+    fw::Vector6d qv;
+    for (int i = 0; i < 6; ++i) qv[i] = q[i] = u(rng);
+    fw::Kinematics k;
+    fw::forwardKinematics(m, qv, k);
+    const sim::RigidPose tcp = world.toolPoseAt(q);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(k.tool.translation()[i], tcp.position_m[i], 1e-6);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(k.tool.linear()(r, c), tcp.rotation[r][c], 1e-6);
+    double g[6];
+    world.gravityTorques(q, g);
+    const fw::Vector6d gf = fw::gravityTorques(m, qv);
+    for (int i = 0; i < 6; ++i) EXPECT_NEAR(gf[i], g[i], 1e-3) << "joint " << i;
+  }
+}
 
 TEST(FirmwareOnSim, HoldsHomeAgainstSimbodyGravity) {
   SimHarness h;
