@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "host/link/link_client.h"
 #include "host/link/sim_client.h"
 #include "host/robot/pick_place.h"
 #include "host/robot/sim_process.h"
+#include "host/task_robot/imitation_experiment.h"
 #include "host/task_robot/task_execution.h"
 #include "proto/task.pb.h"
 
@@ -80,5 +83,41 @@ TEST(TaskRobotRun, TwoObjectTaskOnTheSimulatedArmReplansAfterAnObjectWasMoved) {
   EXPECT_GT(r.sim_time_s, 1.0);
 }
 
+}  // namespace
+}  // namespace apprentice::task_robot
+
+// The full 30-task experiment is an evaluation, not a test (minutes of simulation): run it
+// with `apprentice task eval-robot`, or here with --gtest_also_run_disabled_tests. It
+// asserts only that every task ran to an outcome.
+namespace apprentice::task_robot {
+namespace {
+TEST(TaskRobotRun, DISABLED_ImitationExperimentUnpaced) {
+  robot::SimProcessOptions po;
+  po.speedup = 0.0;
+  robot::SimProcess proc(po);
+  link::LinkClient client;
+  client.open(proc.linkUrl());
+  link::SimClient sim(proc.simUrl());
+  // TASK_ROBOT_SHARD=k/n runs every n-th task from the k-th (to spread the run over processes).
+  std::vector<std::pair<int, int>> pairs;
+  int k = 0, n = 1;
+  if (const char* shard = std::getenv("TASK_ROBOT_SHARD")) {
+    ASSERT_EQ(std::sscanf(shard, "%d/%d", &k, &n), 2);
+  }
+  int index = 0;
+  for (int s = 0; s < 6; ++s)
+    for (int t = 0; t < 6; ++t)
+      if (s != t && index++ % n == k) pairs.push_back({s, t});
+  const ExperimentResult res = runImitationExperiment(client, sim, RunOptions{}, pairs, [](const ExperimentTask& t) {
+    std::printf("task %d -> %d: %s replans %d sim %.1f s%s%s\n", t.source + 1, t.target + 1,
+                outcomeName(t.result.outcome), t.result.replans, t.result.sim_time_s,
+                t.result.reason.empty() ? "" : ": ", t.result.reason.c_str());
+    for (const auto& e : t.result.events) std::printf("    %s\n", e.c_str());
+    std::fflush(stdout);
+  });
+  EXPECT_EQ(res.tasks.size(), pairs.size());
+  std::printf("%d of %zu succeeded, %d re-plans, %.0f s sim\n", res.successes, res.tasks.size(), res.replans,
+              res.sim_time_s);
+}
 }  // namespace
 }  // namespace apprentice::task_robot
