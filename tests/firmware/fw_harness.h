@@ -11,6 +11,7 @@
 
 #include "firmware/core/firmware.h"
 #include "firmware/link/frame.h"
+#include "tests/firmware/host_peer.h"
 #include "hal/fake/fake_hal.h"
 #include "proto/schema_hash.h"
 
@@ -18,12 +19,9 @@
 
 namespace apprentice::fw::testing {
 
-struct Harness {
+struct Harness : HostPeer {
   hal::fake::FakeBoard board;
   std::unique_ptr<Firmware> fw;
-  FrameDecoder decoder;
-  std::vector<apprentice_link_Envelope> received;
-  uint32_t host_seq = 0;
   bool emulate_gravity = true;
 
   explicit Harness(FirmwareConfig cfg = defaultFirmwareConfig()) {
@@ -41,14 +39,8 @@ struct Harness {
 
   /// Sends one envelope as the host would; returns its seq.
   uint32_t send(apprentice_link_Envelope env) {
-    env.seq = ++host_seq;
-    uint8_t payload[kMaxEnvelopeSize];
-    pb_ostream_t os = pb_ostream_from_buffer(payload, sizeof(payload));
-    EXPECT_TRUE(pb_encode(&os, apprentice_link_Envelope_fields, &env));
-    uint8_t frame[kMaxFrameSize];
-    size_t n = encodeFrame(payload, os.bytes_written, frame, sizeof(frame));
-    EXPECT_GT(n, 0u);
-    board.link.inject(frame, n);
+    const auto f = frame(env);
+    board.link.inject(f.data(), f.size());
     return env.seq;
   }
   void injectRaw(const std::vector<uint8_t>& bytes) { board.link.inject(bytes.data(), bytes.size()); }
@@ -68,44 +60,14 @@ struct Harness {
   void run(int ticks) {
     for (int i = 0; i < ticks; ++i) tick();
   }
-  /// Ticks until pred holds or max_ticks pass; returns whether it held.
   bool runUntil(const std::function<bool()>& pred, int max_ticks) {
-    for (int i = 0; i < max_ticks; ++i) {
-      if (pred()) return true;
-      tick();
-    }
-    return pred();
+    return testing::runUntil(pred, max_ticks, [this] { tick(); });
   }
 
   void drain() {
     uint8_t buf[4096];
     size_t n;
-    while ((n = board.link.drain(buf, sizeof(buf))) > 0) {
-      for (size_t i = 0; i < n; ++i) {
-        if (decoder.push(buf[i]) != FrameEvent::kFrame) continue;
-        apprentice_link_Envelope env = apprentice_link_Envelope_init_zero;
-        pb_istream_t is = pb_istream_from_buffer(decoder.payload(), decoder.size());
-        if (pb_decode(&is, apprentice_link_Envelope_fields, &env)) received.push_back(env);
-      }
-    }
-  }
-
-  /// The CommandAck for seq, if one arrived.
-  const apprentice_link_CommandAck* ackFor(uint32_t seq) const {
-    for (const auto& e : received)
-      if (e.which_body == apprentice_link_Envelope_command_ack_tag && e.body.command_ack.command_seq == seq)
-        return &e.body.command_ack;
-    return nullptr;
-  }
-  const apprentice_link_Envelope* last(pb_size_t tag) const {
-    for (auto it = received.rbegin(); it != received.rend(); ++it)
-      if (it->which_body == tag) return &*it;
-    return nullptr;
-  }
-  size_t count(pb_size_t tag) const {
-    size_t n = 0;
-    for (const auto& e : received) n += e.which_body == tag;
-    return n;
+    while ((n = board.link.drain(buf, sizeof(buf))) > 0) receive(buf, n);
   }
 
   void hello(uint32_t version = proto::kProtocolVersion, uint32_t hash = proto::kSchemaHash) {

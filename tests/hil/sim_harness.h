@@ -17,19 +17,17 @@
 #include "firmware/link/frame.h"
 #include "hal/fake/fake_hal.h"
 #include "proto/schema_hash.h"
+#include "tests/firmware/host_peer.h"
 #include "sim/robot/sim_hal.h"
 
 namespace apprentice::hil {
 
-struct SimHarness {
+struct SimHarness : fw::testing::HostPeer {
   sim::SimWorld world;
   std::string store_path;
   std::unique_ptr<sim::SimBoard> board;
   hal::fake::FakeByteLink link;
   std::unique_ptr<fw::Firmware> fw;
-  fw::FrameDecoder decoder;
-  std::vector<apprentice_link_Envelope> received;
-  uint32_t host_seq = 0;
   uint64_t heartbeat_every_ticks = 50;
 
   explicit SimHarness(const sim::Scene& scene = sim::defaultScene()) {
@@ -45,15 +43,13 @@ struct SimHarness {
     board = std::make_unique<sim::SimBoard>(world, o);
     fw = std::make_unique<fw::Firmware>(board->hal(link), fw::defaultFirmwareConfig());
     EXPECT_EQ(fw->init(), hal::Status::kOk);
+    keep_telemetry = false;
   }
   ~SimHarness() { unlink(store_path.c_str()); }
 
   uint32_t send(apprentice_link_Envelope env) {
-    env.seq = ++host_seq;
-    uint8_t payload[fw::kMaxEnvelopeSize], frame[fw::kMaxFrameSize];
-    pb_ostream_t os = pb_ostream_from_buffer(payload, sizeof(payload));
-    EXPECT_TRUE(pb_encode(&os, apprentice_link_Envelope_fields, &env));
-    link.inject(frame, fw::encodeFrame(payload, os.bytes_written, frame, sizeof(frame)));
+    const auto f = frame(env);
+    link.inject(f.data(), f.size());
     return env.seq;
   }
   void tick() {
@@ -66,31 +62,13 @@ struct SimHarness {
     world.step();
     uint8_t buf[4096];
     size_t n;
-    while ((n = link.drain(buf, sizeof(buf))) > 0)
-      for (size_t i = 0; i < n; ++i)
-        if (decoder.push(buf[i]) == fw::FrameEvent::kFrame) {
-          apprentice_link_Envelope env = apprentice_link_Envelope_init_zero;
-          pb_istream_t is = pb_istream_from_buffer(decoder.payload(), decoder.size());
-          if (pb_decode(&is, apprentice_link_Envelope_fields, &env) &&
-              env.which_body != apprentice_link_Envelope_telemetry_tag)
-            received.push_back(env);
-        }
+    while ((n = link.drain(buf, sizeof(buf))) > 0) receive(buf, n);
   }
   void run(int ticks) {
     for (int i = 0; i < ticks; ++i) tick();
   }
   bool runUntil(const std::function<bool()>& pred, int max_ticks) {
-    for (int i = 0; i < max_ticks; ++i) {
-      if (pred()) return true;
-      tick();
-    }
-    return pred();
-  }
-  const apprentice_link_CommandAck* ackFor(uint32_t seq) const {
-    for (const auto& e : received)
-      if (e.which_body == apprentice_link_Envelope_command_ack_tag && e.body.command_ack.command_seq == seq)
-        return &e.body.command_ack;
-    return nullptr;
+    return fw::testing::runUntil(pred, max_ticks, [this] { tick(); });
   }
   void hello() {
     apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
