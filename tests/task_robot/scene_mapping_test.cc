@@ -15,7 +15,7 @@ constexpr double kDeg = M_PI / 180.0;
 
 task::Scene robotScene() { return task::sceneFromSpec(robotSceneSpec(), "test"); }
 
-TEST(TaskRobotMapping, SimSceneHasEveryObjectAsABoxOfItsTypeStandingOnTheTable) {
+TEST(task_robot_mapping, SimSceneHasEveryObjectAsABoxOfItsTypeStandingOnTheTable) {
   task::Scene scene = robotScene();
   scene.objects[1].pose = {-0.45, 0.02, 30 * kDeg};
   const sim::Scene s = simSceneFor(scene);
@@ -48,7 +48,7 @@ TEST(TaskRobotMapping, SimSceneHasEveryObjectAsABoxOfItsTypeStandingOnTheTable) 
   EXPECT_NEAR(tilt_rad(T), 0.0, 1e-9);
 }
 
-TEST(TaskRobotMapping, RefusesGraspsWiderThanTheJawsAndBadDensity) {
+TEST(task_robot_mapping, RefusesGraspsWiderThanTheJawsAndBadDensity) {
   task::SceneSpec spec = robotSceneSpec();
   spec.mutable_object_types(0)->set_size_y_m(0.09);  // box_side would close across 9 cm
   const task::Scene scene = task::sceneFromSpec(spec, "test");
@@ -65,7 +65,7 @@ TEST(TaskRobotMapping, RefusesGraspsWiderThanTheJawsAndBadDensity) {
   EXPECT_THROW(simSceneFor(robotScene(), o), Error);
 }
 
-TEST(TaskRobotMapping, GraspWidthFollowsTheGraspYaw) {
+TEST(task_robot_mapping, GraspWidthFollowsTheGraspYaw) {
   const task::Scene scene = robotScene();
   const auto& box = scene.types[scene.objects[0].type];
   ASSERT_EQ(box.grasps.size(), 2u);
@@ -73,7 +73,7 @@ TEST(TaskRobotMapping, GraspWidthFollowsTheGraspYaw) {
   EXPECT_NEAR(graspWidth_m(box, box.grasps[1]), 0.07, 1e-12);  // box_side: across y
 }
 
-TEST(TaskRobotMapping, GraspTcpClosesAlongTheGraspAxisBelowTheTop) {
+TEST(task_robot_mapping, GraspTcpClosesAlongTheGraspAxisBelowTheTop) {
   const task::Scene scene = robotScene();
   const auto& box = scene.types[scene.objects[0].type];
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
@@ -102,7 +102,7 @@ TEST(TaskRobotMapping, GraspTcpClosesAlongTheGraspAxisBelowTheTop) {
   EXPECT_NEAR(graspTcp(box, box.grasps[0], pose, 0.5).translation().z(), 0.05, 1e-12);
 }
 
-TEST(TaskRobotMapping, GoalErrorIsHorizontalAndModuloAHalfTurn) {
+TEST(task_robot_mapping, GoalErrorIsHorizontalAndModuloAHalfTurn) {
   const GoalError e = goalError({-0.5, 0.0, 179 * kDeg}, {-0.5 + 0.003, 0.004, 0.0});
   EXPECT_NEAR(e.position_error_m, 0.005, 1e-12);
   EXPECT_NEAR(e.yaw_error_deg, 1.0, 1e-9);
@@ -110,7 +110,7 @@ TEST(TaskRobotMapping, GoalErrorIsHorizontalAndModuloAHalfTurn) {
   EXPECT_NEAR(goalError({0, 0, -175 * kDeg}, {0, 0, 170 * kDeg}).yaw_error_deg, 15.0, 1e-9);
 }
 
-TEST(TaskRobotMapping, ObservesGroundTruthAndNamesMissingObjects) {
+TEST(task_robot_mapping, ObservesGroundTruthAndNamesMissingObjects) {
   task::Scene scene = robotScene();
   std::vector<sim::ObjectPose> poses;
   const sim::Scene world = simSceneFor(scene);
@@ -146,7 +146,7 @@ TEST(TaskRobotMapping, ObservesGroundTruthAndNamesMissingObjects) {
   EXPECT_THROW(observeObjects(scene, poses), Error);
 }
 
-TEST(TaskRobotMapping, EveryImitationTaskHasAValidPlanWithinTheArmsReach) {
+TEST(task_robot_mapping, EveryImitationTaskHasAValidPlanWithinTheArmsReach) {
   const int n = static_cast<int>(imitationConfigurations().size());
   ASSERT_EQ(n, 6);
   int tasks = 0, with_free_location = 0;

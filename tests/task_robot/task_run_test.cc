@@ -21,7 +21,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-TEST(TaskRobotRun, TwoObjectTaskOnTheSimulatedArmReplansAfterAnObjectWasMoved) {
+TEST(task_robot_run, TwoObjectTaskOnTheSimulatedArmReplansAfterAnObjectWasMoved) {
   task::SceneSpec spec = robotSceneSpec();
   spec.mutable_objects()->RemoveLast();  // box and block only
   task::Scene scene = task::sceneFromSpec(spec, "test");
@@ -91,7 +91,7 @@ TEST(TaskRobotRun, TwoObjectTaskOnTheSimulatedArmReplansAfterAnObjectWasMoved) {
 // asserts only that every task ran to an outcome.
 namespace apprentice::task_robot {
 namespace {
-TEST(TaskRobotRun, DISABLED_ImitationExperimentUnpaced) {
+TEST(task_robot_run, DISABLED_ImitationExperimentUnpaced) {
   robot::SimProcessOptions po;
   po.speedup = 0.0;
   robot::SimProcess proc(po);
