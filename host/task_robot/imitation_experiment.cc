@@ -55,6 +55,14 @@ ExperimentResult runImitationExperiment(link::LinkClient& link, link::SimClient&
   for (const auto& [s, t] : pairs) {
     task::Scene scene = imitationScene(s, t);
     sim.loadScene(simSceneFor(scene));
+    // A fault latched by an earlier task (e.g. the link watchdog) must not fail the others:
+    // clear it, as an operator would before the next task.
+    link::Envelope reset;
+    reset.mutable_reset();
+    const link::CommandAck ack = link.command(reset);
+    if (ack.result() != link::RESULT_OK) throw Error("the firmware refused reset before task " +
+                                                     std::to_string(s + 1) + " -> " + std::to_string(t + 1) +
+                                                     ": " + ack.detail());
     ExperimentTask et;
     et.source = s;
     et.target = t;
