@@ -269,7 +269,7 @@ TEST(LinkEndpoint, TenThousandRandomOrCorruptedFramesAllCounted) {
         break;
       }
       case 6: {  // a body tag this firmware does not know
-        uint32_t field = 29 + rng() % 1000;
+        uint32_t field = 1000 + rng() % 1000;  // far above every body tag in link.proto
         Bytes p = {0x08, 0x01};  // seq = 1
         uint32_t key = field << 3;
         while (key >= 0x80) { p.push_back(uint8_t(key | 0x80)); key >>= 7; }
