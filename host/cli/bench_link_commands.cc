@@ -156,13 +156,15 @@ CommandRegistrar reg([](CLI::App& root) {
     link::Envelope cfg;
     cfg.mutable_telemetry_config()->set_telemetry_hz(1000);
     if (client.command(cfg).result() != link::RESULT_OK) throw Error("telemetry configuration refused");
+    client.startRecording();  // before t0 is taken, so no frame of the span is missed
     const uint64_t t0 = client.waitTelemetry([](const link::Telemetry&) { return true; }, 10.0).time_us();
-    client.startRecording();
     const auto w0 = Clock::now();
     client.waitTelemetry([&](const link::Telemetry& x) { return x.time_us() >= t0 + telemetry_s * 1e6; },
                          telemetry_s * 20 + 30, "the telemetry span");
     const double wall = std::chrono::duration<double>(Clock::now() - w0).count();
-    const auto rec = client.stopRecording();
+    std::vector<link::Telemetry> rec;
+    for (auto& t : client.stopRecording())
+      if (t.time_us() >= t0 && t.time_us() <= t0 + static_cast<uint64_t>(telemetry_s * 1e6)) rec.push_back(t);
     uint64_t gaps = 0;
     for (size_t i = 1; i < rec.size(); ++i) gaps += rec[i].time_us() - rec[i - 1].time_us() != 1000;
     const auto st = client.status();

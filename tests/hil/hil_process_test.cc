@@ -172,14 +172,18 @@ TEST(HilTcp, TelemetryAt1kHzFor60sOfFirmwareTimeLosesNoFrame) {
   link::Envelope cfg;
   cfg.mutable_telemetry_config()->set_telemetry_hz(1000);
   ASSERT_EQ(c.command(cfg).result(), link::RESULT_OK);
-  const uint64_t t0 = c.waitTelemetry([](const link::Telemetry&) { return true; }, 10.0).time_us();
+  // Recording starts first, so the frame that fixes t0 and every later one is kept.
   c.startRecording();
+  const uint64_t t0 = c.waitTelemetry([](const link::Telemetry&) { return true; }, 10.0).time_us();
   c.waitTelemetry([&](const link::Telemetry& t) { return t.time_us() >= t0 + 60000000; }, 600.0,
                   "60 s of firmware time");
   const auto rec = c.stopRecording();
-  ASSERT_GE(rec.size(), 60000u);
-  for (size_t i = 1; i < rec.size(); ++i)
-    ASSERT_EQ(rec[i].time_us() - rec[i - 1].time_us(), 1000u) << "gap at sample " << i;
+  std::vector<uint64_t> times;
+  for (const auto& t : rec)
+    if (t.time_us() >= t0 && t.time_us() <= t0 + 60000000) times.push_back(t.time_us());
+  ASSERT_EQ(times.size(), 60001u);  // one frame per millisecond, both ends included
+  for (size_t i = 1; i < times.size(); ++i)
+    ASSERT_EQ(times[i] - times[i - 1], 1000u) << "gap at sample " << i;
   EXPECT_EQ(c.counters().seq_gaps, 0u);
   EXPECT_EQ(c.status().link().tx_dropped(), 0u);
 }

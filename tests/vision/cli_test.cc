@@ -10,6 +10,7 @@
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <opencv2/imgcodecs.hpp>
 
 namespace {
@@ -27,7 +28,9 @@ struct CliRun { int status; std::string out, err; };
 
 CliRun run(const std::string& args) {
   const std::string dir = ::testing::TempDir();
-  const std::string out = dir + "/vision_cli_out.txt", err = dir + "/vision_cli_err.txt";
+  // Per process: ctest runs the tests of this file in parallel processes.
+  const std::string id = std::to_string(::getpid());
+  const std::string out = dir + "/vision_cli_out_" + id + ".txt", err = dir + "/vision_cli_err_" + id + ".txt";
   const int rc = std::system((binary() + " " + args + " > " + out + " 2> " + err).c_str());
   auto slurp = [](const std::string& p) { std::ifstream f(p); std::stringstream s; s << f.rdbuf(); return s.str(); };
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
