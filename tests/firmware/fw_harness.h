@@ -87,15 +87,7 @@ struct Harness : HostPeer {
     return send(e);
   }
   uint32_t cartesianMove(const Eigen::Isometry3d& T, float v = 0.0f) {
-    apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
-    e.which_body = apprentice_link_Envelope_cartesian_move_tag;
-    const Eigen::Quaterniond q(T.linear());
-    e.body.cartesian_move.has_target = true;
-    e.body.cartesian_move.target = {float(T.translation().x()), float(T.translation().y()),
-                                    float(T.translation().z()), float(q.w()), float(q.x()),
-                                    float(q.y()), float(q.z())};
-    e.body.cartesian_move.max_velocity_m_s = v;
-    return send(e);
+    return send(cartesianMoveEnvelope(T, v));
   }
   uint32_t simple(pb_size_t tag) {
     apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;

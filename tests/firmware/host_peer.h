@@ -5,6 +5,7 @@
 #include <pb_decode.h>
 #include <pb_encode.h>
 
+#include <Eigen/Geometry>
 #include <functional>
 #include <vector>
 
@@ -58,6 +59,19 @@ struct HostPeer {
     return n;
   }
 };
+
+/// A CartesianMove to tool pose T at speed v (0 = firmware default).
+inline apprentice_link_Envelope cartesianMoveEnvelope(const Eigen::Isometry3d& T, float v = 0.0f) {
+  apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+  e.which_body = apprentice_link_Envelope_cartesian_move_tag;
+  const Eigen::Quaterniond q(T.linear());
+  e.body.cartesian_move.has_target = true;
+  e.body.cartesian_move.target = {float(T.translation().x()), float(T.translation().y()),
+                                  float(T.translation().z()), float(q.w()), float(q.x()),
+                                  float(q.y()), float(q.z())};
+  e.body.cartesian_move.max_velocity_m_s = v;
+  return e;
+}
 
 /// Runs tick() until pred holds or max_ticks pass; returns whether it held.
 template <typename Tick>

@@ -92,15 +92,7 @@ struct SimHarness : fw::testing::HostPeer {
     ASSERT_EQ(fw->faults(), 0u);
   }
   void moveTool(const Eigen::Isometry3d& T, float v = 0.0f) {
-    apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
-    e.which_body = apprentice_link_Envelope_cartesian_move_tag;
-    const Eigen::Quaterniond q(T.linear());
-    e.body.cartesian_move.has_target = true;
-    e.body.cartesian_move.target = {float(T.translation().x()), float(T.translation().y()),
-                                    float(T.translation().z()), float(q.w()), float(q.x()),
-                                    float(q.y()), float(q.z())};
-    e.body.cartesian_move.max_velocity_m_s = v;
-    command(e);
+    command(fw::testing::cartesianMoveEnvelope(T, v));
   }
   void grip(apprentice_link_GripperCommand_Mode mode, float width = 0.0f, float force = 0.0f) {
     apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
