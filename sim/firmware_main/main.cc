@@ -22,6 +22,7 @@
 #include "proto/schema_hash.h"
 #include "sim/link/open_firmware_link.h"
 #include "sim/link/sim_endpoint_server.h"
+#include "sim/robot/glove_playback.h"
 #include "sim/robot/pacer.h"
 #include "sim/robot/sim_hal.h"
 
@@ -108,12 +109,13 @@ int run(int argc, char** argv) {
 
   sim::SimWorld world;
   world.loadScene(scene);
+  MonotonicSimClock clock(world);
   sim::SimBoardOptions bopt;
   bopt.nv_store_path = store_path;
   bopt.nv_store_size = fw::StoreLayout::kMinimumSize;
   bopt.glove_seed = glove_seed;
+  bopt.glove_clock = &clock;  // glove samples in firmware time, across scene loads
   sim::SimBoard board(world, bopt);
-  MonotonicSimClock clock(world);
 
   uint16_t sim_port = 0;
   const std::string sim_host = parseEndpointHostPort(sim_url, sim_port);
@@ -141,8 +143,20 @@ int run(int argc, char** argv) {
       case sim::SimRequest::kGetPoses:
       case sim::SimRequest::kGetTime:
         break;
-      default:
+      case sim::SimRequest::kPlayGlove:
+        if (req.play_glove().frames_size() == 0)
+          board.glove().load(nullptr);
+        else  // throws on a bad recording: the glove plays on as before
+          board.glove().load(std::make_unique<sim::KeyframeHandMotion>(
+              sim::keyframesFromRecording(req.play_glove())));
+        break;
+      case sim::SimRequest::kGloveNoiseM:
+        board.glove().setNoise(req.glove_noise_m());
+        break;
+      case sim::SimRequest::BODY_NOT_SET:
         throw apprentice::Error("request without a body");
+      default:
+        throw apprentice::Error("request not supported by this simulator");
     }
     for (const auto& p : world.objectPoses()) *resp.add_poses() = p;
     resp.set_time_us(clock.micros());

@@ -4,7 +4,8 @@ add_library(apprentice_sim_robot STATIC
   sim_world.cc
   sim_hal.cc
   pacer.cc
-  sim_endpoint.cc)
+  sim_endpoint.cc
+  glove_playback.cc)
 target_include_directories(apprentice_sim_robot PUBLIC ${APPRENTICE_ROOT})
 target_include_directories(apprentice_sim_robot SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
 target_link_libraries(apprentice_sim_robot

@@ -17,6 +17,8 @@ SimResponse serveSimRequest(SimWorld& world, const SimRequest& request) {
         break;
       case SimRequest::BODY_NOT_SET:
         throw Error("sim request " + std::to_string(request.id()) + ": no body");
+      default:  // the operator and the glove need a board: apprentice-firmware serves them
+        throw Error("sim request " + std::to_string(request.id()) + ": not served without a board");
     }
     r.set_ok(true);
     if (request.body_case() != SimRequest::kGetTime)

@@ -167,12 +167,15 @@ bool BuiltInHandMotion::poseAt(double t, hal::SensorPose out[hal::kGloveSensors]
   return true;
 }
 
-SimGlove::SimGlove(const hal::Clock& clock, uint64_t seed, double noise_m)
-    : clock_(clock), rng_(seed), noise_(0.0, std::isfinite(noise_m) && noise_m > 0 ? noise_m : 1.0) {
+SimGlove::SimGlove(const hal::Clock& clock, uint64_t seed, double noise_m) : clock_(clock), rng_(seed) {
+  setNoise(noise_m);
+  start_us_ = clock_.micros();
+}
+
+void SimGlove::setNoise(double noise_m) {
   if (!std::isfinite(noise_m) || noise_m < 0)
     throw Error("glove: noise_m must be >= 0 (got " + std::to_string(noise_m) + ")");
-  if (noise_m == 0) noise_ = std::normal_distribution<double>(0.0, 0.0);
-  start_us_ = clock_.micros();
+  noise_m_ = noise_m;
 }
 
 void SimGlove::load(std::unique_ptr<HandMotionSource> source) {
@@ -201,7 +204,7 @@ hal::Status SimGlove::read(hal::GloveReading& out) {
   out.time_us = t_us;
   for (int s = 0; s < hal::kGloveSensors; ++s) {
     out.sensor[s] = last_[s];
-    for (double& p : out.sensor[s].position_m) p += noise_(rng_);
+    for (double& p : out.sensor[s].position_m) p += noise_m_ * noise_(rng_);
   }
   return hal::Status::kOk;
 }
@@ -288,7 +291,7 @@ SimBoard::SimBoard(SimWorld& world, const SimBoardOptions& o)
       clock_(world),
       arm_(world),
       gripper_(world),
-      glove_(clock_, o.glove_seed, o.glove_noise_m),
+      glove_(o.glove_clock ? *o.glove_clock : clock_, o.glove_seed, o.glove_noise_m),
       store_(o.nv_store_path, o.nv_store_size, o.nv_sector_size) {}
 
 hal::Hal SimBoard::hal(hal::ByteLink& link) {

@@ -94,6 +94,10 @@ class SimGlove final : public hal::Glove {
   SimGlove(const hal::Clock& clock, uint64_t seed = 1, double noise_m = 0.015);
   /// Plays `source` from the current time on; nullptr returns to the built-in motion.
   void load(std::unique_ptr<HandMotionSource> source);
+  /// The sensor's white position noise std per axis from the next sample on. Throws
+  /// apprentice::Error if negative or not finite.
+  void setNoise(double noise_m);
+  double noise_m() const { return noise_m_; }
   /// The newest sample when a 30 Hz sample instant has passed since the last read; kNoData
   /// otherwise. Samples missed between reads are skipped (the tracker keeps no queue).
   hal::Status read(hal::GloveReading& out) override;
@@ -103,7 +107,8 @@ class SimGlove final : public hal::Glove {
   std::unique_ptr<HandMotionSource> source_;
   BuiltInHandMotion builtin_;
   std::mt19937_64 rng_;
-  std::normal_distribution<double> noise_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+  double noise_m_ = 0.0;
   uint64_t start_us_ = 0;
   uint64_t last_read_us_ = 0;
   uint64_t next_sample_ = 0;  // index of the next 30 Hz sample instant since start_us_
@@ -148,6 +153,10 @@ struct SimBoardOptions {
   size_t nv_sector_size = 4096;
   uint64_t glove_seed = 1;
   double glove_noise_m = 0.015;
+  /// The clock the glove stamps its samples with; nullptr means the world's (SimClock). A
+  /// firmware whose clock is not the world's (apprentice-firmware's monotonic clock across
+  /// scene loads) must give its own, or glove samples look stale to it.
+  const hal::Clock* glove_clock = nullptr;
 };
 
 class SimBoard {

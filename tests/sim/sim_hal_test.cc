@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "host/common/error.h"
+#include "sim/robot/glove_playback.h"
 #include "sim/robot/pacer.h"
 #include "sim/robot/sim_endpoint.h"
 
@@ -205,6 +206,62 @@ TEST(HalGlove, KeyframesAreInterpolatedAndValidated) {
   EXPECT_THROW(KeyframeHandMotion{std::vector<HandKeyframe>{}}, Error);
   ManualClock clock;
   EXPECT_THROW(SimGlove(clock, 1, -0.01), Error);
+}
+
+TEST(HalGlove, NoiseCanBeChangedWhilePlaying) {
+  std::vector<HandKeyframe> still(1);
+  still[0].time_s = 0;
+  for (int s = 0; s < 4; ++s) still[0].sensor[s] = at(-0.4, 0.1 * s, 0.3);
+  ManualClock clock;
+  SimGlove glove(clock, 5, 0.015);
+  glove.load(std::make_unique<KeyframeHandMotion>(still));
+  glove.setNoise(0.0);
+  EXPECT_EQ(glove.noise_m(), 0.0);
+  for (clock.now_us = 0; clock.now_us < 1000000; clock.now_us += 33334) {
+    hal::GloveReading r;
+    if (glove.read(r) == hal::Status::kOk) {
+      EXPECT_EQ(r.sensor[1].position_m[1], 0.1);  // exact
+    }
+  }
+  EXPECT_THROW(glove.setNoise(-1e-3), Error);
+  EXPECT_THROW(glove.setNoise(NAN), Error);
+  EXPECT_EQ(glove.noise_m(), 0.0);  // a refused setting changes nothing
+}
+
+TEST(GlovePlayback, RecordingsBecomeKeyframesRelativeToTheFirstFrame) {
+  grasp::GloveRecording rec;
+  for (int i = 0; i < 3; ++i) {
+    grasp::GloveFrame* f = rec.add_frames();
+    f->set_time_us(5000000 + 33333 * static_cast<uint64_t>(i));
+    for (int s = 0; s < 4; ++s) {
+      grasp::SensorPose* p = f->add_sensors();
+      p->set_x_m(0.01 * i);
+      p->set_y_m(0.1 * s);
+      p->set_qw(1.0);
+    }
+  }
+  const std::vector<HandKeyframe> k = keyframesFromRecording(rec);
+  ASSERT_EQ(k.size(), 3u);
+  EXPECT_EQ(k[0].time_s, 0.0);
+  EXPECT_NEAR(k[2].time_s, 0.066666, 1e-9);
+  EXPECT_EQ(k[2].sensor[0].position_m[0], 0.02);
+  EXPECT_EQ(k[1].sensor[3].position_m[1], 0.1 * 3);
+  EXPECT_EQ(k[1].sensor[3].quaternion[0], 1.0);
+  KeyframeHandMotion motion(k);  // valid for playback
+  hal::SensorPose out[4];
+  EXPECT_TRUE(motion.poseAt(0.05, out));
+
+  grasp::GloveRecording three = rec;
+  three.mutable_frames(1)->mutable_sensors()->RemoveLast();
+  try {
+    keyframesFromRecording(three);
+    FAIL() << "three sensors accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 1 has 3 sensors"), std::string::npos) << e.what();
+  }
+  grasp::GloveRecording back = rec;
+  back.mutable_frames(2)->set_time_us(1);
+  EXPECT_THROW(keyframesFromRecording(back), Error);
 }
 
 TEST(HalNvStore, BehavesLikeNorFlashAndPersists) {
