@@ -9,7 +9,7 @@ target_link_libraries(apprentice_host_common PUBLIC apprentice_proto_host)
 apprentice_warnings(apprentice_host_common)
 
 # Areas, each in its own folder with its own CMakeLists.txt.
-foreach(area learning link task vision grasp fixture robot task_robot)
+foreach(area learning link task vision grasp fixture robot fixture_robot task_robot)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt AND NOT area IN_LIST APPRENTICE_SKIP_AREAS)
     add_subdirectory(${area})
   endif()

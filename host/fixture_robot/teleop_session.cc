@@ -1,0 +1,246 @@
+#include "host/fixture_robot/teleop_session.h"
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "host/common/error.h"
+#include "host/robot/model_upload.h"
+#include "host/robot/robot.h"
+
+namespace apprentice::fixture_robot {
+
+void validateSimRobotOptions(const SimRobotOptions& o) {
+  if (!o.link_url.empty() && o.sim_url.empty())
+    throw Error("--link needs --sim URL too: the run drives the simulated operator on the sim endpoint");
+  if (o.link_url.empty() && !o.sim_url.empty()) throw Error("--sim needs --link URL of the same firmware");
+  if (o.link_url.empty() && (!std::isfinite(o.speedup) || o.speedup <= 0 || o.speedup > 20))
+    throw Error("--speedup must be in (0, 20]: teleoperation needs a paced simulator (host heartbeats are "
+                "wall clock, the firmware watchdog counts firmware time)");
+}
+
+SimRobot::SimRobot(const SimRobotOptions& o) {
+  validateSimRobotOptions(o);
+  std::string link_url = o.link_url, sim_url = o.sim_url;
+  if (link_url.empty()) {
+    robot::SimProcessOptions po;
+    po.speedup = o.speedup;
+    process_ = std::make_unique<robot::SimProcess>(po);
+    link_url = process_->linkUrl();
+    sim_url = process_->simUrl();
+    speedup_ = o.speedup;
+  }
+  link_ = std::make_unique<link::LinkClient>();
+  link_->open(link_url);
+  sim_ = std::make_unique<link::SimClient>(sim_url);
+}
+
+namespace {
+
+float getParam(link::LinkClient& l, const std::string& name, double timeout_s) {
+  std::optional<link::ParamValue> got;
+  std::mutex mu;
+  std::condition_variable cv;
+  const int id = l.subscribe([&](const link::Envelope& e) {
+    if (!e.has_param_value() || e.param_value().name() != name) return;
+    std::lock_guard<std::mutex> g(mu);
+    got = e.param_value();
+    cv.notify_all();
+  });
+  link::Envelope q;
+  q.mutable_get_param()->set_name(name);
+  l.send(q);
+  std::unique_lock<std::mutex> lk(mu);
+  const bool ok = cv.wait_for(lk, std::chrono::duration<double>(timeout_s), [&] { return got.has_value(); });
+  lk.unlock();
+  l.unsubscribe(id);
+  if (!ok) throw Error("firmware parameter " + name + ": no answer from the firmware");
+  if (!got->found()) throw Error("firmware parameter " + name + ": the firmware has no such parameter");
+  return got->value();
+}
+
+void commandOk(link::LinkClient& l, const link::Envelope& env, const std::string& what) {
+  const link::CommandAck a = l.command(env);
+  if (a.result() != link::RESULT_OK)
+    throw Error(what + " refused by the firmware: " + robot::resultName(a.result()) +
+                (a.detail().empty() ? "" : " (" + a.detail() + ")"));
+}
+
+void teleop(link::LinkClient& l, bool enable, bool use_fixture) {
+  link::Envelope env;
+  env.mutable_teleop()->set_enable(enable);
+  env.mutable_teleop()->set_scale(1.0f);
+  env.mutable_teleop()->set_use_fixture(use_fixture);
+  commandOk(l, env, enable ? "Teleop on" : "Teleop off");
+}
+
+sim::SimResponse simRequestOperator(link::SimClient& sim, bool stop) {
+  sim::SimRequest r;
+  if (stop) r.set_stop_operator(true);
+  else r.set_get_operator(true);
+  return sim.request(r, 10.0);
+}
+
+std::string faultText(link::LinkClient& l) {
+  const auto f = l.latestFault();
+  return f ? link::FaultCode_Name(f->code()) + ": " + f->detail() : std::string("no fault message");
+}
+
+}  // namespace
+
+fixture::WorkspaceBox readWorkspace(link::LinkClient& l, double timeout_s) {
+  fixture::WorkspaceBox b;
+  const char* axes[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    b.min_m[i] = getParam(l, std::string("ws.") + axes[i] + "_min_m", timeout_s);
+    b.max_m[i] = getParam(l, std::string("ws.") + axes[i] + "_max_m", timeout_s);
+  }
+  return b;
+}
+
+FixtureRun runTeleoperation(link::LinkClient& l, link::SimClient& sim, const TeleopRunOptions& o) {
+  if (o.telemetry_hz < 50 || o.telemetry_hz > 1000) throw Error("telemetry rate must be in [50, 1000] Hz");
+  if (o.use_fixture && !o.model) throw Error("a run with the fixture needs a fixture model");
+  if (!(o.poll_hz > 0 && o.poll_hz <= 100)) throw Error("operator poll rate must be in (0, 100] Hz");
+  if (!(o.approach_speed_m_s > 0 && o.approach_speed_m_s <= 0.5)) throw Error("approach speed must be in (0, 0.5] m/s");
+  const fixture::WorkspaceBox ws = readWorkspace(l);
+  fixture::validateScenario(o.scenario, "scenario " + o.scenario.name + " on this robot", ws);
+  const auto& followed = o.scenario.followedPath();
+
+  // A clean start: no operator, no teleoperation, no latched fault.
+  simRequestOperator(sim, true);
+  teleop(l, false, false);
+  robot::Robot arm(l, o.telemetry_hz);
+  if (arm.telemetry().faults() != 0) {
+    link::Envelope reset;
+    reset.mutable_reset();
+    commandOk(l, reset, "Reset");
+  }
+  if (o.model) robot::uploadFixtureModel(l, *o.model);
+
+  // Tool down at the start of the followed path, keeping the current heading of the jaws.
+  const Eigen::Isometry3d now = arm.toolPose();
+  Eigen::Vector3d jaw = now.linear().col(1);
+  if (std::hypot(jaw.x(), jaw.y()) < 0.3) jaw = Eigen::Vector3d(0, 1, 0);
+  Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
+  start.linear() = robot::toolDown(jaw);
+  start.translation() = followed.front();
+  robot::MoveOptions mo;
+  mo.speed_m_s = o.approach_speed_m_s;
+  mo.timeout_s = 120;
+  arm.moveTool(start, mo);
+
+  // Telemetry (>= 50 Hz) and the glove stream, recorded from here.
+  {
+    link::Envelope cfg;
+    cfg.mutable_telemetry_config()->set_telemetry_hz(o.telemetry_hz);
+    cfg.mutable_telemetry_config()->set_glove(true);
+    commandOk(l, cfg, "telemetry configuration");
+  }
+  std::mutex mu;
+  std::vector<link::Telemetry> tel;
+  std::vector<link::GloveSample> glove;
+  const int sub = l.subscribe([&](const link::Envelope& e) {
+    std::lock_guard<std::mutex> g(mu);
+    if (e.has_telemetry()) tel.push_back(e.telemetry());
+    else if (e.has_glove()) glove.push_back(e.glove());
+  });
+  struct Unsub {
+    link::LinkClient& l;
+    int id;
+    ~Unsub() { l.unsubscribe(id); }
+  } unsub{l, sub};
+  const size_t faults_before = l.faults().size();
+
+  teleop(l, true, o.use_fixture);
+  sim::OperatorStatus status;
+  try {
+    sim::SimRequest req;
+    auto* so = req.mutable_start_operator();
+    for (const auto& p : followed) {
+      auto* v = so->add_path_m();
+      v->set_x(p.x());
+      v->set_y(p.y());
+      v->set_z(p.z());
+    }
+    so->set_seed(o.seed);
+    *so->mutable_options() = o.operator_options;
+    status = sim.request(req, 10.0).operator_status();
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto period = std::chrono::duration<double>(1.0 / o.poll_hz);
+    while (!status.done()) {
+      std::this_thread::sleep_for(period);
+      if (!l.connected()) throw Error("the firmware link failed during the run");
+      if (const auto t = l.latestTelemetry()) {
+        if (t->motion() == link::MOTION_FAULT || t->motion() == link::MOTION_ESTOP)
+          throw Error("the arm stopped during teleoperation (" + faultText(l) + ")");
+        if (t->motion() != link::MOTION_TELEOP)
+          throw Error("teleoperation ended during the run (motion " + link::MotionState_Name(t->motion()) + ", " +
+                      faultText(l) + ")");
+      }
+      if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o.wall_timeout_s)
+        throw Error("the operator was not done within " + std::to_string(o.wall_timeout_s) + " s of wall time");
+      status = simRequestOperator(sim, false).operator_status();
+    }
+  } catch (...) {
+    try {
+      simRequestOperator(sim, true);
+      teleop(l, false, false);
+    } catch (...) {
+    }
+    throw;
+  }
+  // Telemetry up to the operator's end must have arrived before we stop recording.
+  l.waitTelemetry([&](const link::Telemetry& t) { return t.time_us() >= status.end_us(); }, 10.0,
+                  "telemetry past the operator's end", true);
+  teleop(l, false, false);
+  simRequestOperator(sim, true);
+  if (l.faults().size() > faults_before) throw Error("a fault during the run: " + faultText(l));
+
+  FixtureRun run;
+  run.set_format_version(kFixtureRunFormatVersion);
+  run.set_scenario(o.scenario.name);
+  for (const auto& p : o.scenario.waypoints_m) *run.add_waypoints_m() = toRunPoint(p);
+  for (const auto& p : followed) *run.add_followed_m() = toRunPoint(p);
+  run.set_seed(o.seed);
+  run.set_fixture(o.use_fixture);
+  run.set_start_time_us(status.start_us());
+  run.set_speedup(o.speedup);
+  const uint64_t t0 = status.start_us(), t1 = status.end_us();
+  run.set_duration_s(t1 >= t0 ? (t1 - t0) * 1e-6 : 0.0);
+  run.set_completed(status.done() && !status.timed_out());
+  run.set_timed_out(status.timed_out());
+  for (uint64_t s : status.segment_start_us()) run.add_segment_start_s(s >= t0 ? (s - t0) * 1e-6 : 0.0);
+  std::lock_guard<std::mutex> g(mu);
+  uint64_t last_us = 0;
+  for (const auto& t : tel) {
+    if (t.time_us() < t0 || t.time_us() > t1 || t.time_us() < last_us) continue;
+    last_us = t.time_us();
+    auto* s = run.add_samples();
+    s->set_time_s((t.time_us() - t0) * 1e-6);
+    *s->mutable_tool_m() = toRunPoint({t.tool().x_m(), t.tool().y_m(), t.tool().z_m()});
+    if (o.use_fixture) {
+      s->set_state(static_cast<int32_t>(t.fixture_state()));
+      s->set_k(t.fixturing_factor());
+      for (float p : t.state_probability()) s->add_state_probability(p);
+    } else {
+      s->set_state(-1);
+      s->set_k(0.5);
+    }
+  }
+  last_us = 0;
+  for (const auto& gs : glove) {
+    if (gs.time_us() < t0 || gs.time_us() > t1 || gs.time_us() < last_us || gs.sensors_size() < 1) continue;
+    last_us = gs.time_us();
+    auto* h = run.add_hand();
+    h->set_time_s((gs.time_us() - t0) * 1e-6);
+    *h->mutable_hand_m() = toRunPoint({gs.sensors(0).x_m(), gs.sensors(0).y_m(), gs.sensors(0).z_m()});
+  }
+  validateFixtureRun(run, "recorded run");
+  return run;
+}
+
+}  // namespace apprentice::fixture_robot
