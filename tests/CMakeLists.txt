@@ -14,7 +14,7 @@ function(apprentice_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()
 
-foreach(area common learning link firmware sim task vision grasp fixture robot hil cli task_robot)
+foreach(area common learning link firmware sim task vision grasp fixture robot fixture_robot hil cli task_robot operator)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt AND NOT area IN_LIST APPRENTICE_SKIP_AREAS)
     add_subdirectory(${area})
   endif()

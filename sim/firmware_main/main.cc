@@ -8,10 +8,12 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -22,6 +24,7 @@
 #include "proto/schema_hash.h"
 #include "sim/link/open_firmware_link.h"
 #include "sim/link/sim_endpoint_server.h"
+#include "sim/operator/teleoperator.h"
 #include "sim/robot/glove_playback.h"
 #include "sim/robot/pacer.h"
 #include "sim/robot/sim_hal.h"
@@ -42,6 +45,19 @@ class MonotonicSimClock final : public apprentice::hal::Clock {
  private:
   const apprentice::sim::SimWorld& world_;
   uint64_t offset_us_ = 0;
+};
+
+/// Plays a shared operator on the glove, so the endpoint can still ask the operator for its
+/// status while the glove owns the source.
+class SharedOperatorMotion final : public apprentice::sim::HandMotionSource {
+ public:
+  explicit SharedOperatorMotion(std::shared_ptr<apprentice::sim::Teleoperator> op) : op_(std::move(op)) {}
+  bool poseAt(double t_s, apprentice::hal::SensorPose out[apprentice::hal::kGloveSensors]) override {
+    return op_->poseAt(t_s, out);
+  }
+
+ private:
+  std::shared_ptr<apprentice::sim::Teleoperator> op_;
 };
 
 std::string parseEndpointHostPort(const std::string& url, uint16_t& port) {
@@ -128,6 +144,23 @@ int run(int argc, char** argv) {
   if (firmware.init() != apprentice::hal::Status::kOk) throw apprentice::Error("firmware init failed");
 
   sim::Pacer pacer(speedup);
+  // The simulated operator (thesis ch. 2) on the glove, and when it started (firmware time).
+  std::shared_ptr<sim::Teleoperator> op;
+  uint64_t op_start_us = 0;
+  auto operatorStatus = [&](sim::OperatorStatus& s) {
+    if (!op) return;
+    s.set_active(op->active());
+    s.set_done(op->done());
+    s.set_timed_out(op->timedOut());
+    s.set_stopped(op->stopped());
+    s.set_segment(static_cast<uint32_t>(op->segment()));
+    for (double t : op->segmentStartTimes_s())
+      s.add_segment_start_us(op_start_us + static_cast<uint64_t>(std::llround(t * 1e6)));
+    s.set_start_us(op_start_us);
+    if (op->done()) s.set_end_us(op_start_us + static_cast<uint64_t>(std::llround(op->endTime_s() * 1e6)));
+    s.set_progress_m(op->progress_m());
+    s.set_path_length_m(op->pathLength_m());
+  };
   auto handler = [&](const sim::SimRequest& req) {
     sim::SimResponse resp;
     resp.set_ok(true);
@@ -143,12 +176,44 @@ int run(int argc, char** argv) {
       case sim::SimRequest::kGetPoses:
       case sim::SimRequest::kGetTime:
         break;
+      case sim::SimRequest::kStartOperator: {
+        // Everything is checked before anything changes: a bad request leaves the glove,
+        // its noise and any running operator as they were.
+        const sim::StartOperator& so = req.start_operator();
+        std::vector<Eigen::Vector3d> path;
+        for (const auto& p : so.path_m()) path.emplace_back(p.x(), p.y(), p.z());
+        const sim::TeleoperatorOptions options = sim::TeleoperatorOptions::fromProto(so.options());
+        // The hand starts where the glove last saw it, so the firmware sees no jump.
+        const apprentice::hal::SensorPose& hand = board.glove().lastTruePose(0);
+        auto next = std::make_shared<sim::Teleoperator>(
+            std::move(path), options, so.seed(),
+            [&world] {
+              const sim::RigidPose tcp = world.toolPose();
+              return Eigen::Vector3d(tcp.position_m[0], tcp.position_m[1], tcp.position_m[2]);
+            },
+            Eigen::Vector3d(hand.position_m[0], hand.position_m[1], hand.position_m[2]));
+        if (op) op->stop();
+        board.glove().setNoise(options.glove_noise_m);
+        board.glove().load(std::make_unique<SharedOperatorMotion>(next));
+        op = std::move(next);
+        op_start_us = clock.micros();
+        operatorStatus(*resp.mutable_operator_status());
+        break;
+      }
+      case sim::SimRequest::kGetOperator:
+        operatorStatus(*resp.mutable_operator_status());
+        break;
+      case sim::SimRequest::kStopOperator:
+        if (op) op->stop();
+        operatorStatus(*resp.mutable_operator_status());
+        break;
       case sim::SimRequest::kPlayGlove:
         if (req.play_glove().frames_size() == 0)
           board.glove().load(nullptr);
         else  // throws on a bad recording: the glove plays on as before
           board.glove().load(std::make_unique<sim::KeyframeHandMotion>(
               sim::keyframesFromRecording(req.play_glove())));
+        if (op) op->stop();  // the glove no longer plays the operator
         break;
       case sim::SimRequest::kGloveNoiseM:
         board.glove().setNoise(req.glove_noise_m());

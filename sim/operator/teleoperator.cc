@@ -1,0 +1,225 @@
+#include "sim/operator/teleoperator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "host/common/error.h"
+
+namespace apprentice::sim {
+
+namespace {
+
+constexpr double kDoneRadius_m = 0.015;
+constexpr double kMinSegment_m = 0.001;
+constexpr size_t kMaxPathPoints = 1000;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void checkRange(const char* name, double v, double lo, double hi, bool lo_open) {
+  const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
+  if (!ok)
+    throw Error(std::string("operator options: ") + name + " must be in " + (lo_open ? "(" : "[") +
+                num(lo) + ", " + num(hi) + "] (got " + num(v) + ")");
+}
+
+double orDefault(double proto_value, double default_value) {
+  return proto_value == 0.0 ? default_value : proto_value;
+}
+
+}  // namespace
+
+TeleoperatorOptions TeleoperatorOptions::fromProto(const OperatorOptions& p) {
+  TeleoperatorOptions o;
+  o.speed_m_s = orDefault(p.speed_m_s(), o.speed_m_s);
+  o.speed_variation = orDefault(p.speed_variation(), o.speed_variation);
+  o.reaction_delay_s = orDefault(p.reaction_delay_s(), o.reaction_delay_s);
+  o.correction_gain_per_s = orDefault(p.correction_gain_per_s(), o.correction_gain_per_s);
+  o.lookahead_m = orDefault(p.lookahead_m(), o.lookahead_m);
+  o.drift_m_s = orDefault(p.drift_m_s(), o.drift_m_s);
+  o.drift_time_s = orDefault(p.drift_time_s(), o.drift_time_s);
+  o.tremor_m = orDefault(p.tremor_m(), o.tremor_m);
+  o.glove_noise_m = orDefault(p.glove_noise_m(), o.glove_noise_m);
+  o.timeout_s = p.timeout_s();
+  o.validate();
+  return o;
+}
+
+void TeleoperatorOptions::validate() const {
+  checkRange("speed_m_s", speed_m_s, 0.0, 0.5, true);
+  checkRange("speed_variation", speed_variation, 0.0, 0.5, false);
+  checkRange("reaction_delay_s", reaction_delay_s, 0.0, 1.0, false);
+  checkRange("correction_gain_per_s", correction_gain_per_s, 0.0, 10.0, true);
+  checkRange("lookahead_m", lookahead_m, 0.0, 0.25, true);
+  checkRange("drift_m_s", drift_m_s, 0.0, 0.2, false);
+  checkRange("drift_time_s", drift_time_s, 0.0, 20.0, true);
+  checkRange("tremor_m", tremor_m, 0.0, 0.01, false);
+  checkRange("glove_noise_m", glove_noise_m, 0.0, 0.05, false);
+  checkRange("timeout_s", timeout_s, 0.0, 3600.0, false);
+  checkRange("end_gain_per_s", end_gain_per_s, 0.0, 10.0, true);
+}
+
+void validateOperatorPath(const std::vector<Eigen::Vector3d>& path) {
+  if (path.size() < 2)
+    throw Error("operator path: needs at least 2 points (got " + std::to_string(path.size()) + ")");
+  if (path.size() > kMaxPathPoints)
+    throw Error("operator path: at most " + std::to_string(kMaxPathPoints) + " points (got " +
+                std::to_string(path.size()) + ")");
+  for (size_t i = 0; i < path.size(); ++i) {
+    const Eigen::Vector3d& p = path[i];
+    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 10.0)
+      throw Error("operator path: point " + std::to_string(i) + " (" + num(p.x()) + ", " + num(p.y()) +
+                  ", " + num(p.z()) + ") is not finite or further than 10 m");
+    if (i > 0 && (p - path[i - 1]).norm() < kMinSegment_m)
+      throw Error("operator path: point " + std::to_string(i) + " repeats point " + std::to_string(i - 1) +
+                  " (closer than 1 mm)");
+  }
+}
+
+Eigen::Vector3d defaultHandOrigin() { return {-0.45, -0.05, 0.25}; }
+
+Teleoperator::Teleoperator(std::vector<Eigen::Vector3d> path_m, const TeleoperatorOptions& options,
+                           uint64_t seed, EePosition ee_position, const Eigen::Vector3d& hand_origin_m)
+    : path_(std::move(path_m)), opt_(options), ee_(std::move(ee_position)), rng_(seed), hand_(hand_origin_m) {
+  validateOperatorPath(path_);
+  opt_.validate();
+  if (!ee_) throw Error("operator: no end-effector position source");
+  if (!hand_.allFinite()) throw Error("operator: hand origin is not finite");
+  cum_.assign(1, 0.0);
+  for (size_t i = 1; i < path_.size(); ++i) cum_.push_back(cum_.back() + (path_[i] - path_[i - 1]).norm());
+  for (size_t i = 0; i + 1 < path_.size(); ++i) {
+    const double f = std::clamp(1.0 + opt_.speed_variation * normal_(rng_), 0.5, 1.5);
+    segment_speed_.push_back(opt_.speed_m_s * f);
+  }
+  for (int k = 0; k < 3; ++k) drift_[k] = opt_.drift_m_s * normal_(rng_);  // stationary start
+  timeout_s_ = opt_.timeout_s > 0.0 ? opt_.timeout_s : 3.0 * cum_.back() / opt_.speed_m_s + 10.0;
+  segment_start_s_.push_back(0.0);
+}
+
+Eigen::Vector3d Teleoperator::seenAt(double t) const {
+  if (history_.empty()) return ee_();
+  if (t <= history_.front().t_s) return history_.front().p;
+  for (size_t i = history_.size(); i-- > 0;) {
+    if (history_[i].t_s <= t) {
+      if (i + 1 == history_.size()) return history_[i].p;
+      const Sample& a = history_[i];
+      const Sample& b = history_[i + 1];
+      const double f = (t - a.t_s) / (b.t_s - a.t_s);
+      return a.p + f * (b.p - a.p);
+    }
+  }
+  return history_.front().p;
+}
+
+Eigen::Vector3d Teleoperator::pointAt(double s, int* segment) const {
+  const int n = static_cast<int>(path_.size()) - 1;
+  int i = 0;
+  while (i + 1 < n && s > cum_[i + 1]) ++i;
+  if (segment) *segment = i;
+  const double len = cum_[i + 1] - cum_[i];
+  const double u = std::clamp(s - cum_[i], 0.0, len);
+  return path_[i] + (path_[i + 1] - path_[i]) * (u / len);
+}
+
+void Teleoperator::steer(double t) {
+  const int last = static_cast<int>(path_.size()) - 2;
+  seen_ = seenAt(t - opt_.reaction_delay_s);
+  auto project = [&](int i, double& u) {  // clamped arc parameter on segment i, foot point
+    const Eigen::Vector3d a = path_[i], ab = path_[i + 1] - path_[i];
+    const double len = ab.norm();
+    u = std::clamp((seen_ - a).dot(ab) / len, 0.0, len);
+    return Eigen::Vector3d(a + ab * (u / len));
+  };
+  // Move on to the next segment once past the end of this one, or once near its end and
+  // closer to the next one. Never back.
+  double u = 0.0;
+  Eigen::Vector3d foot = project(segment_, u);
+  while (segment_ < last) {
+    const double len = cum_[segment_ + 1] - cum_[segment_];
+    const Eigen::Vector3d ab = path_[segment_ + 1] - path_[segment_];
+    const double u_free = (seen_ - path_[segment_]).dot(ab) / len;
+    double u_next = 0.0;
+    const Eigen::Vector3d foot_next = project(segment_ + 1, u_next);
+    const bool past_end = u_free >= len;
+    const bool near_end = len - u <= opt_.lookahead_m;
+    if (past_end || (near_end && (seen_ - foot_next).norm() < (seen_ - foot).norm())) {
+      ++segment_;
+      foot = foot_next;
+      u = u_next;
+    } else {
+      break;
+    }
+  }
+  const double s_foot = cum_[segment_] + u;
+  progress_m_ = std::max(progress_m_, s_foot);
+  int carrot_seg = 0;
+  const Eigen::Vector3d carrot = pointAt(std::min(cum_.back(), progress_m_ + opt_.lookahead_m), &carrot_seg);
+  if (carrot_seg > carrot_segment_) carrot_segment_ = carrot_seg;
+  while (static_cast<int>(segment_start_s_.size()) <= carrot_segment_) segment_start_s_.push_back(t);
+
+  if (segment_ == last && (seen_ - path_.back()).norm() < kDoneRadius_m) {
+    done_ = true;
+    end_s_ = t;
+    v_cmd_.setZero();
+    return;
+  }
+  Eigen::Vector3d dir = carrot - foot;
+  if (dir.norm() < 1e-9) dir = path_[segment_ + 1] - path_[segment_];
+  dir.normalize();
+  const double remaining = cum_.back() - s_foot;
+  const double speed = std::min(segment_speed_[segment_], opt_.end_gain_per_s * remaining);
+  v_cmd_ = speed * dir + opt_.correction_gain_per_s * (foot - seen_);
+}
+
+bool Teleoperator::poseAt(double t, hal::SensorPose out[hal::kGloveSensors]) {
+  if (!started_) {
+    started_ = true;
+    t_prev_ = t;
+  }
+  const double dt = std::max(0.0, t - t_prev_);
+  t_prev_ = std::max(t_prev_, t);
+  if (active()) {
+    hand_ += (v_cmd_ + drift_) * dt;  // what the hand did since the last sample
+    const double a = std::exp(-dt / opt_.drift_time_s);
+    const double b = opt_.drift_m_s * std::sqrt(std::max(0.0, 1.0 - a * a));
+    for (int k = 0; k < 3; ++k) drift_[k] = a * drift_[k] + b * normal_(rng_);
+  }
+  history_.push_back({t, ee_()});
+  const double keep_from = t - opt_.reaction_delay_s - 1.0;
+  size_t drop = 0;
+  while (drop + 2 < history_.size() && history_[drop + 1].t_s <= keep_from) ++drop;
+  if (drop > 0) history_.erase(history_.begin(), history_.begin() + static_cast<long>(drop));
+  if (active()) {
+    if (t >= timeout_s_) {
+      done_ = timed_out_ = true;
+      end_s_ = t;
+    } else {
+      steer(t);
+    }
+  }
+  if (!active()) v_cmd_.setZero();
+
+  Eigen::Vector3d back = hand_;
+  for (int k = 0; k < 3; ++k) back[k] += opt_.tremor_m * normal_(rng_);
+  // Palm down: the hand frame is the base frame turned by pi about x (w, x, y, z).
+  const double q[4] = {0.0, 1.0, 0.0, 0.0};
+  // Relaxed, half-open fingertips (thumb, index, little) in the hand frame; Rx(pi) maps
+  // (x, y, z) to (x, -y, -z).
+  static const double kTips[3][3] = {{0.055, 0.06, 0.035}, {0.13, 0.01, 0.035}, {0.105, -0.06, 0.035}};
+  for (int k = 0; k < 3; ++k) out[0].position_m[k] = back[k];
+  std::copy(q, q + 4, out[0].quaternion);
+  for (int f = 0; f < 3; ++f) {
+    out[f + 1].position_m[0] = back[0] + kTips[f][0];
+    out[f + 1].position_m[1] = back[1] - kTips[f][1];
+    out[f + 1].position_m[2] = back[2] - kTips[f][2];
+    std::copy(q, q + 4, out[f + 1].quaternion);
+  }
+  return true;
+}
+
+}  // namespace apprentice::sim

@@ -1,0 +1,156 @@
+// The simulated operator steering the simulated arm through the firmware's teleoperation, in
+// one process and in firmware time (tests/hil/sim_harness.h): Firmware + SimWorld + SimGlove
+// playing a Teleoperator. Shared by the closed-loop tests and the tuning report.
+#pragma once
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "firmware/link/crc32.h"
+#include "host/common/error.h"
+#include "host/fixture/dead_zone_filter.h"
+#include "host/fixture/synthetic_operator.h"
+#include "proto/fixture.pb.h"
+#include "sim/operator/teleoperator.h"
+#include "tests/hil/sim_harness.h"
+
+namespace apprentice::op_test {
+
+/// The obstacle scenario's detour as the lead fixed it: a lift over a box on the first +y line.
+inline std::vector<Eigen::Vector3d> obstacleDetour() {
+  return {{0.40, -0.20, 0.10}, {0.40, -0.10, 0.10}, {0.40, -0.10, 0.18}, {0.40, 0.00, 0.18}, {0.40, 0.00, 0.10},
+          {0.40, 0.10, 0.10},  {0.40, 0.10, 0.30},  {0.65, 0.10, 0.30},  {0.65, 0.10, 0.10}};
+}
+
+struct RunSample {
+  double t_s;             // since the operator started
+  Eigen::Vector3d ee_m;   // the firmware's tool position (as Telemetry reports it)
+  float k;                // fixturing factor
+  int state;              // most probable state
+};
+
+struct RunResult {
+  std::vector<RunSample> samples;  // at 50 Hz from the operator's start to done
+  bool done = false, timed_out = false;
+  double duration_s = 0.0;
+  std::vector<double> segment_start_s;
+  double rms_deviation_m = 0.0;    // from the intended path
+  double max_deviation_m = 0.0;
+  uint32_t faults = 0;
+};
+
+/// A harness with the firmware handshaken and the tool moved (tool down, as at home) to p.
+struct ClosedLoop {
+  hil::SimHarness h;
+  ClosedLoop() { h.hello(); }
+
+  void moveTo(const Eigen::Vector3d& p) {
+    Eigen::Isometry3d goal = h.fw->toolPose();
+    goal.translation() = p;
+    h.moveTool(goal);
+    h.run(300);
+  }
+
+  /// Uploads a serialized FixtureModel in 256-byte chunks; returns the last ack's detail ("" if OK).
+  std::string upload(const fixture::FixtureModel& model) {
+    const std::string image = model.SerializeAsString();
+    const uint32_t crc = fw::crc32(reinterpret_cast<const uint8_t*>(image.data()), image.size());
+    for (size_t off = 0; off < image.size(); off += 256) {
+      apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+      e.which_body = apprentice_link_Envelope_model_chunk_tag;
+      auto& c = e.body.model_chunk;
+      c.kind = 1;
+      c.total_size = static_cast<uint32_t>(image.size());
+      c.total_crc32 = crc;
+      c.offset = static_cast<uint32_t>(off);
+      c.data.size = static_cast<pb_size_t>(std::min<size_t>(256, image.size() - off));
+      std::memcpy(c.data.bytes, image.data() + off, c.data.size);
+      const uint32_t seq = h.send(e);
+      h.tick();
+      if (!h.ackFor(seq)) return "no ack for the chunk at " + std::to_string(off);
+      if (h.ackFor(seq)->result != apprentice_link_Result_RESULT_OK) return h.ackFor(seq)->detail;
+    }
+    return "";
+  }
+
+  /// Teleop on (scale 1), returns "" or the refusal.
+  std::string teleop(bool enable, bool use_fixture) {
+    apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+    e.which_body = apprentice_link_Envelope_teleop_tag;
+    e.body.teleop.enable = enable;
+    e.body.teleop.use_fixture = use_fixture;
+    e.body.teleop.scale = 1.0f;
+    const uint32_t seq = h.send(e);
+    h.tick();
+    if (!h.ackFor(seq)) return "no ack";
+    return h.ackFor(seq)->result == apprentice_link_Result_RESULT_OK ? "" : h.ackFor(seq)->detail;
+  }
+
+  /// One teleoperated run: the operator follows `path` (seed), deviation measured from
+  /// `intended`. The tool must already be at path[0] and Teleop enabled.
+  RunResult run(const std::vector<Eigen::Vector3d>& path, const std::vector<Eigen::Vector3d>& intended,
+                uint64_t seed, const sim::TeleoperatorOptions& options = {}) {
+    const hal::SensorPose& hand = h.board->glove().lastTruePose(0);
+    auto owned = std::make_unique<sim::Teleoperator>(
+        path, options, seed,
+        [this] {
+          const sim::RigidPose tcp = h.world.toolPose();
+          return Eigen::Vector3d(tcp.position_m[0], tcp.position_m[1], tcp.position_m[2]);
+        },
+        Eigen::Vector3d(hand.position_m[0], hand.position_m[1], hand.position_m[2]));
+    sim::Teleoperator* op = owned.get();
+    h.board->glove().setNoise(options.glove_noise_m);
+    h.board->glove().load(std::move(owned));
+    const uint64_t t0 = h.world.time_us();
+    RunResult r;
+    double sum2 = 0.0;
+    const int max_ticks = static_cast<int>((op->timeout_s() + 1.0) * 1000);
+    for (int i = 0; i < max_ticks && !op->done(); ++i) {
+      h.tick();
+      if (i % 20 == 0) {
+        RunSample s{(h.world.time_us() - t0) * 1e-6, h.fw->toolPose().translation(),
+                    h.fw->fixture().fixturingFactor(), h.fw->fixture().state()};
+        const double d = fixture::distanceToPath_m(intended, s.ee_m);
+        sum2 += d * d;
+        r.max_deviation_m = std::max(r.max_deviation_m, d);
+        r.samples.push_back(s);
+      }
+    }
+    r.done = op->done();
+    r.timed_out = op->timedOut();
+    r.duration_s = op->done() ? op->endTime_s() : (h.world.time_us() - t0) * 1e-6;
+    r.segment_start_s = op->segmentStartTimes_s();
+    r.rms_deviation_m = r.samples.empty() ? 0.0 : std::sqrt(sum2 / r.samples.size());
+    r.faults = h.fw->faults();
+    return r;
+  }
+};
+
+inline fixture::Demonstration demonstration(const RunResult& r) {
+  fixture::Demonstration d;
+  for (const RunSample& s : r.samples) d.samples.push_back({s.ee_m, s.t_s});
+  return d;
+}
+
+/// A full teleoperated run on a fresh simulated robot: tool to path[0], optional model, Teleop.
+inline RunResult teleoperatedRun(const std::vector<Eigen::Vector3d>& path,
+                                 const std::vector<Eigen::Vector3d>& intended, uint64_t seed,
+                                 const fixture::FixtureModel* model,
+                                 const sim::TeleoperatorOptions& options = {}) {
+  ClosedLoop c;
+  c.h.board->glove().setNoise(options.glove_noise_m);
+  c.moveTo(path.front());
+  if (model) {
+    const std::string err = c.upload(*model);
+    if (!err.empty()) throw Error("model upload refused: " + err);
+  }
+  const std::string err = c.teleop(true, model != nullptr);
+  if (!err.empty()) throw Error("teleop refused: " + err);
+  return c.run(path, intended, seed, options);
+}
+
+}  // namespace apprentice::op_test

@@ -1,0 +1,300 @@
+// The simulated operator against a kinematic end effector that follows the hand exactly (the
+// Teleop mapping at scale 1 without fixture): convergence to the path, the reaction delay,
+// determinism per seed, the done and timeout flags, segment start times and validation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "host/common/error.h"
+#include "host/fixture/synthetic_operator.h"
+#include "sim/operator/teleoperator.h"
+
+namespace apprentice::sim {
+namespace {
+
+using Eigen::Vector3d;
+using Path = std::vector<Vector3d>;
+
+Path narrow() { return fixture::narrowWorkspaceWaypoints(); }
+
+/// Steps the operator at the glove's 30 Hz; the EE is the hand displacement from its origin
+/// added to ee0, optionally through a `lag_s` pure transport delay (a slow arm).
+struct KinematicLoop {
+  Path path;
+  Vector3d ee, ee0, hand0;
+  std::unique_ptr<Teleoperator> op;
+  std::vector<Vector3d> ee_log, hand_log;
+  std::vector<double> t_log;
+  double t = 0.0;
+
+  KinematicLoop(Path p, const TeleoperatorOptions& o, uint64_t seed, Vector3d start_offset = Vector3d::Zero())
+      : path(std::move(p)) {
+    ee0 = path.front() + start_offset;
+    ee = ee0;
+    op = std::make_unique<Teleoperator>(path, o, seed, [this] { return ee; });
+    hand0 = op->hand_m();
+  }
+  void step() {
+    hal::SensorPose s[hal::kGloveSensors];
+    ASSERT_TRUE(op->poseAt(t, s));
+    const Vector3d hand(s[0].position_m[0], s[0].position_m[1], s[0].position_m[2]);
+    ee = ee0 + (hand - hand0);
+    ee_log.push_back(ee);
+    hand_log.push_back(hand);
+    t_log.push_back(t);
+    t += 1.0 / 30.0;
+  }
+  void runUntilDone(double max_s) {
+    while (!op->done() && t < max_s) step();
+  }
+  double rmsDeviation() const {
+    double s2 = 0;
+    for (const auto& p : ee_log) s2 += std::pow(fixture::distanceToPath_m(path, p), 2);
+    return std::sqrt(s2 / ee_log.size());
+  }
+};
+
+TeleoperatorOptions quiet() {
+  TeleoperatorOptions o;
+  o.drift_m_s = 0.0;
+  o.tremor_m = 0.0;
+  o.speed_variation = 0.0;
+  return o;
+}
+
+TEST(Teleoperator, WithoutDisturbanceFollowsThePathAndStopsAtTheEnd) {
+  KinematicLoop k(narrow(), quiet(), 1);
+  k.runUntilDone(60);
+  ASSERT_TRUE(k.op->done());
+  EXPECT_FALSE(k.op->timedOut());
+  EXPECT_LT((k.ee - narrow().back()).norm(), 0.015);
+  // Corner cutting only (lookahead 4 cm at 90 degree corners): within a couple of cm.
+  double worst = 0;
+  for (const auto& p : k.ee_log) worst = std::max(worst, fixture::distanceToPath_m(k.path, p));
+  EXPECT_LT(worst, 0.02);
+  EXPECT_LT(k.rmsDeviation(), 0.006);
+  // 0.95 m at 0.10 m/s, plus the slowdown at the end.
+  EXPECT_GT(k.op->endTime_s(), 9.5);
+  EXPECT_LT(k.op->endTime_s(), 13.0);
+  EXPECT_NEAR(k.op->progress_m(), k.op->pathLength_m(), 0.016);
+  EXPECT_EQ(k.op->segment(), 3);
+  // Segment starts: increasing, one per segment, about where the carrot passes each corner
+  // (4 cm before it at 0.10 m/s).
+  const auto& starts = k.op->segmentStartTimes_s();
+  ASSERT_EQ(starts.size(), 4u);
+  EXPECT_EQ(starts[0], 0.0);
+  const double corner[3] = {0.30, 0.50, 0.75};  // arc length at the corners
+  for (int j = 1; j < 4; ++j) {
+    EXPECT_GT(starts[j], starts[j - 1]);
+    EXPECT_NEAR(starts[j], (corner[j - 1] - 0.04) / 0.10, 0.6) << "segment " << j;
+  }
+  // When done the hand holds still.
+  const Vector3d hand = k.op->hand_m();
+  for (int i = 0; i < 30; ++i) k.step();
+  EXPECT_LT((k.op->hand_m() - hand).norm(), 1e-12);
+  EXPECT_TRUE(k.op->done());
+}
+
+TEST(Teleoperator, SteersBackToThePathFromAnOffset) {
+  KinematicLoop k(narrow(), quiet(), 1, Vector3d(0.0, 0.0, 0.03));  // starts 3 cm above the line
+  k.runUntilDone(60);
+  ASSERT_TRUE(k.op->done());
+  // Deviation shrinks like exp(-gain t) once the delay has passed: from 2 s on (before the first corner), under 5 mm.
+  for (size_t i = 0; i < k.t_log.size(); ++i) {
+    if (k.t_log[i] > 2.0 && k.t_log[i] < 2.6) {
+      EXPECT_LT(fixture::distanceToPath_m(k.path, k.ee_log[i]), 0.005) << "at " << k.t_log[i];
+    }
+  }
+}
+
+TEST(Teleoperator, ReactionDelayIsVisibleInWhenTheCorrectionStarts) {
+  // Starting off the line, the hand only starts to steer back once the operator has seen
+  // the EE (nothing is seen before the first sample, then it is seen `delay` late); a step in
+  // the EE is reacted to exactly `delay` later.
+  for (double delay : {0.1, 0.3}) {
+    TeleoperatorOptions o = quiet();
+    o.reaction_delay_s = delay;
+    Path p = {{0, 0, 0}, {1, 0, 0}};
+    Vector3d ee(0.2, 0, 0);
+    Teleoperator op(p, o, 1, [&] { return ee; });
+    hal::SensorPose s[hal::kGloveSensors];
+    double t = 0;
+    double reacted_at = -1;
+    for (int i = 0; i < 60; ++i, t += 1.0 / 30) {
+      if (t >= 0.5 - 1e-9) ee = Vector3d(0.2, 0.05, 0);  // the EE jumps 5 cm sideways at 0.5 s
+      op.poseAt(t, s);
+      if (reacted_at < 0 && op.desiredVelocity_m_s().y() < -1e-6) reacted_at = t;
+    }
+    ASSERT_GT(reacted_at, 0) << delay;
+    EXPECT_GE(reacted_at, 0.5 + delay - 1e-9) << delay;
+    EXPECT_LT(reacted_at, 0.5 + delay + 1.0 / 30 + 1e-9) << delay;
+  }
+}
+
+TEST(Teleoperator, SameSeedSameMotionOtherSeedOtherMotion) {
+  TeleoperatorOptions o;
+  KinematicLoop a(narrow(), o, 7), b(narrow(), o, 7), c(narrow(), o, 8);
+  for (int i = 0; i < 200; ++i) {
+    a.step();
+    b.step();
+    c.step();
+  }
+  double same = 0, other = 0;
+  for (size_t i = 0; i < a.hand_log.size(); ++i) {
+    same = std::max(same, (a.hand_log[i] - b.hand_log[i]).norm());
+    other = std::max(other, (a.hand_log[i] - c.hand_log[i]).norm());
+  }
+  EXPECT_EQ(same, 0.0);
+  EXPECT_GT(other, 0.005);
+}
+
+TEST(Teleoperator, DefaultDisturbanceGivesAHumanDeviationAndStillCompletes) {
+  // Without a fixture the default person wanders off the line by a centimetre or two (the
+  // issue's "about 2 cm"), mostly slow drift: the sample-to-sample hand jitter stays at the
+  // millimetre level so the 2 cm dead zone is not fired by noise.
+  double rms_sum = 0;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    KinematicLoop k(narrow(), TeleoperatorOptions{}, seed);
+    k.runUntilDone(60);
+    ASSERT_TRUE(k.op->done()) << seed;
+    EXPECT_FALSE(k.op->timedOut());
+    const double rms = k.rmsDeviation();
+    EXPECT_GT(rms, 0.004) << seed;
+    EXPECT_LT(rms, 0.03) << seed;
+    rms_sum += rms;
+    // Jitter: second difference of the hand position (white part), RMS per axis.
+    double j2 = 0;
+    for (size_t i = 2; i < k.hand_log.size(); ++i)
+      j2 += (k.hand_log[i] - 2 * k.hand_log[i - 1] + k.hand_log[i - 2]).squaredNorm() / 3;
+    EXPECT_LT(std::sqrt(j2 / (k.hand_log.size() - 2)), 0.004) << seed;
+  }
+  EXPECT_GT(rms_sum / 5, 0.006);
+  EXPECT_LT(rms_sum / 5, 0.025);
+}
+
+TEST(Teleoperator, TimesOutWhenTheEndEffectorNeverMoves) {
+  TeleoperatorOptions o = quiet();
+  o.timeout_s = 2.0;
+  Vector3d ee = narrow().front();
+  Teleoperator op(narrow(), o, 1, [&] { return ee; });
+  hal::SensorPose s[hal::kGloveSensors];
+  double t = 0;
+  for (int i = 0; i < 90; ++i, t += 1.0 / 30) op.poseAt(t, s);
+  EXPECT_TRUE(op.done());
+  EXPECT_TRUE(op.timedOut());
+  EXPECT_FALSE(op.active());
+  EXPECT_NEAR(op.endTime_s(), 2.0, 1.0 / 30 + 1e-9);
+  // The default timeout: 3 x nominal (0.95 m at 0.1 m/s) + 10 s.
+  Teleoperator d(narrow(), quiet(), 1, [&] { return ee; });
+  EXPECT_NEAR(d.timeout_s(), 3 * 9.5 + 10, 1e-9);
+}
+
+TEST(Teleoperator, StopHoldsTheHand) {
+  KinematicLoop k(narrow(), quiet(), 1);
+  for (int i = 0; i < 30; ++i) k.step();
+  k.op->stop();
+  const Vector3d hand = k.op->hand_m();
+  for (int i = 0; i < 30; ++i) k.step();
+  EXPECT_EQ((k.op->hand_m() - hand).norm(), 0.0);
+  EXPECT_FALSE(k.op->active());
+  EXPECT_FALSE(k.op->done());
+  EXPECT_TRUE(k.op->stopped());
+}
+
+TEST(Teleoperator, PalmDownAndFingertipsAtFixedOffsets) {
+  KinematicLoop k(narrow(), TeleoperatorOptions{}, 3);
+  hal::SensorPose a[hal::kGloveSensors], b[hal::kGloveSensors];
+  k.op->poseAt(0.0, a);
+  k.op->poseAt(1.0, b);
+  for (int s = 0; s < hal::kGloveSensors; ++s) {
+    EXPECT_EQ(a[s].quaternion[0], 0.0);
+    EXPECT_EQ(a[s].quaternion[1], 1.0);
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(b[s].position_m[i] - b[0].position_m[i], a[s].position_m[i] - a[0].position_m[i], 1e-12);
+  }
+  // Fingertips below the back of the hand (palm down).
+  for (int s = 1; s < hal::kGloveSensors; ++s) EXPECT_LT(a[s].position_m[2], a[0].position_m[2]);
+}
+
+TEST(Teleoperator, FollowsAPathThatFoldsBackOnItselfInOrder) {
+  // The obstacle detour: up, along, down, along; the segment never jumps ahead to a nearby
+  // later segment.
+  const Path detour = {{0.40, -0.20, 0.10}, {0.40, -0.10, 0.10}, {0.40, -0.10, 0.18},
+                       {0.40, 0.00, 0.18},  {0.40, 0.00, 0.10},  {0.40, 0.10, 0.10},
+                       {0.40, 0.10, 0.30},  {0.65, 0.10, 0.30},  {0.65, 0.10, 0.10}};
+  KinematicLoop k(detour, TeleoperatorOptions{}, 2);
+  int last_segment = 0;
+  while (!k.op->done() && k.t < 60) {
+    k.step();
+    EXPECT_GE(k.op->segment(), last_segment);
+    EXPECT_LE(k.op->segment(), last_segment + 1);
+    last_segment = k.op->segment();
+  }
+  ASSERT_TRUE(k.op->done());
+  EXPECT_FALSE(k.op->timedOut());
+  EXPECT_EQ(k.op->segmentStartTimes_s().size(), detour.size() - 1);
+  EXPECT_LT(k.rmsDeviation(), 0.03);
+}
+
+void expectError(const std::function<void()>& f, const std::string& part) {
+  try {
+    f();
+    ADD_FAILURE() << "no error; expected one mentioning '" << part << "'";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
+TEST(Teleoperator, RejectsBadPathsAndOptions) {
+  auto ee = [] { return Vector3d::Zero(); };
+  auto make = [&](Path p, TeleoperatorOptions o = {}) { Teleoperator t(std::move(p), o, 1, ee); };
+  expectError([&] { make({{0, 0, 0}}); }, "at least 2 points");
+  expectError([&] { make({}); }, "at least 2 points");
+  expectError([&] { make({{0, 0, 0}, {NAN, 0, 0}}); }, "point 1");
+  expectError([&] { make({{0, 0, 0}, {0, INFINITY, 0}}); }, "not finite");
+  expectError([&] { make({{0, 0, 0}, {0, 0, 0.1}, {0, 0, 0.1}}); }, "point 2 repeats point 1");
+  expectError([&] { make({{0, 0, 0}, {100, 0, 0}}); }, "10 m");
+  auto bad = [&](auto set, const std::string& field) {
+    TeleoperatorOptions o;
+    set(o);
+    expectError([&] { make(narrow(), o); }, field);
+  };
+  bad([](auto& o) { o.speed_m_s = 0; }, "speed_m_s");
+  bad([](auto& o) { o.speed_m_s = 2; }, "speed_m_s");
+  bad([](auto& o) { o.speed_m_s = NAN; }, "speed_m_s");
+  bad([](auto& o) { o.speed_variation = -0.1; }, "speed_variation");
+  bad([](auto& o) { o.reaction_delay_s = 3; }, "reaction_delay_s");
+  bad([](auto& o) { o.correction_gain_per_s = -1; }, "correction_gain_per_s");
+  bad([](auto& o) { o.lookahead_m = 0; }, "lookahead_m");
+  bad([](auto& o) { o.drift_m_s = INFINITY; }, "drift_m_s");
+  bad([](auto& o) { o.drift_time_s = 0; }, "drift_time_s");
+  bad([](auto& o) { o.tremor_m = 0.5; }, "tremor_m");
+  bad([](auto& o) { o.glove_noise_m = -1e-3; }, "glove_noise_m");
+  bad([](auto& o) { o.timeout_s = -1; }, "timeout_s");
+  expectError([&] { Teleoperator t(narrow(), {}, 1, nullptr); }, "position source");
+}
+
+TEST(Teleoperator, ProtoZerosTakeTheDefaultsAndBadValuesAreRefused) {
+  OperatorOptions p;
+  const TeleoperatorOptions d = TeleoperatorOptions::fromProto(p);
+  const TeleoperatorOptions ref;
+  EXPECT_EQ(d.speed_m_s, ref.speed_m_s);
+  EXPECT_EQ(d.reaction_delay_s, ref.reaction_delay_s);
+  EXPECT_EQ(d.drift_m_s, ref.drift_m_s);
+  EXPECT_EQ(d.glove_noise_m, ref.glove_noise_m);
+  EXPECT_EQ(d.timeout_s, 0.0);
+  p.set_speed_m_s(0.07);
+  p.set_reaction_delay_s(0.25);
+  const TeleoperatorOptions s = TeleoperatorOptions::fromProto(p);
+  EXPECT_EQ(s.speed_m_s, 0.07);
+  EXPECT_EQ(s.reaction_delay_s, 0.25);
+  p.set_lookahead_m(-0.01);
+  expectError([&] { TeleoperatorOptions::fromProto(p); }, "lookahead_m");
+  p.set_lookahead_m(NAN);
+  expectError([&] { TeleoperatorOptions::fromProto(p); }, "lookahead_m");
+}
+
+}  // namespace
+}  // namespace apprentice::sim
