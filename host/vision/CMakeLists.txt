@@ -9,6 +9,9 @@ target_link_libraries(apprentice_vision PUBLIC apprentice_host_common apprentice
   opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d opencv_videoio
   Eigen3::Eigen)
 target_compile_options(apprentice_vision PRIVATE -O3)
+# The nearest-centre kernels of every vector width must round alike (no contracted
+# multiply-adds), so quantization does not depend on the CPU.
+set_source_files_properties(cluster_scheme.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 apprentice_warnings(apprentice_vision)
 # The CLI also links the simulated camera for `vision bench` (benchmark generation only; the
 # vision library itself never depends on the simulator).

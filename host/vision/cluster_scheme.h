@@ -53,4 +53,14 @@ class ClusterScheme {
   double alpha_ = 1.5;
 };
 
+namespace detail {
+/// The widest nearest-centre kernel this CPU runs: 0 = 128-bit (SSE2/NEON), 1 = AVX2,
+/// 2 = AVX-512. All give bit-identical labels and distances.
+int nearestCentreSimdLevel();
+/// Nearest centre (ties to the lower index) and squared distance of each row of x (M x D,
+/// CV_32F) with the kernel of `simd_level` (<= nearestCentreSimdLevel()); for tests.
+void nearestCentres(const cv::Mat& x, const cv::Mat& centers, int simd_level, std::vector<int>& label,
+                    std::vector<float>& dist2);
+}  // namespace detail
+
 }  // namespace apprentice::vision

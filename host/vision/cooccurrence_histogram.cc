@@ -1,6 +1,7 @@
 #include "host/vision/cooccurrence_histogram.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "host/common/error.h"
 #include "host/vision/cluster_scheme.h"
@@ -162,6 +163,75 @@ CellHistograms computeCellHistograms(const cv::Mat& labels, const CooccurrenceLa
       for (int b = 0; b < c.bins; ++b) out[b] = static_cast<float>(acc[b]);
     }
   return c;
+}
+
+CompactPairCounter::CompactPairCounter(const cv::Mat& labels, const CooccurrenceLayout& layout,
+                                       const std::vector<int>& keep)
+    : k_(static_cast<int>(keep.size())), pad_(layout.dMaxPx()), size_(labels.size()) {
+  for (size_t i = 0; i < keep.size(); ++i)
+    if (keep[i] < 0 || keep[i] >= layout.bins() || (i > 0 && keep[i] <= keep[i - 1]))
+      throw Error("compact pair counter: kept bins must be ascending bins of the layout");
+  padded_ = padLabels(labels, layout.clusters(), pad_);
+  rel_ = relativeOffsets(padded_, layout);
+  // Folded bin -> compact bin: kept bins 0..K-1, other pairs K, background partner K + 1.
+  std::vector<int32_t> compact(static_cast<size_t>(layout.bins()) + 1, k_);
+  compact[layout.bins()] = k_ + 1;
+  for (int i = 0; i < k_; ++i) compact[keep[i]] = i;
+  n1_ = layout.clusters() + 1;
+  table_.resize(layout.foldTable().size());
+  for (size_t i = 0; i < table_.size(); ++i) table_[i] = compact[layout.foldTable()[i]];
+  sub_.assign(4 * (static_cast<size_t>(k_) + 2), 0);
+}
+
+double CompactPairCounter::count(cv::Rect rect, float* out) {
+  rect &= cv::Rect(cv::Point(), size_);
+  const int n1 = n1_, bg = n1_ - 1;
+  const size_t stride = static_cast<size_t>(k_) + 2, no = rel_.size();
+  // uint16 counters: each of the four copies gets at most ceil(offsets / 4) pairs per anchor,
+  // so they are flushed into int32 ones every `flush` anchors when a cell could overflow them.
+  const int flush = static_cast<int>(65535 / ((no + 3) / 4 + 1));
+  std::vector<int32_t> wide;
+  if (static_cast<long long>(rect.area()) > flush) wide.assign(stride, 0);
+  int since_flush = 0;
+  uint16_t* s0 = sub_.data();
+  uint16_t* s1 = s0 + stride;
+  uint16_t* s2 = s1 + stride;
+  uint16_t* s3 = s2 + stride;
+  const int32_t* table = table_.data();
+  int anchors = 0;
+  for (int y = rect.y; y < rect.y + rect.height; ++y) {
+    const int16_t* row = padded_.ptr<int16_t>(y + pad_) + pad_;
+    for (int x = rect.x; x < rect.x + rect.width; ++x) {
+      const int a = row[x];
+      if (a == bg) continue;
+      ++anchors;
+      const int32_t* f = table + a * n1;
+      const int16_t* p = row + x;
+      size_t k = 0;
+      for (; k + 4 <= no; k += 4) {
+        ++s0[f[p[rel_[k]]]];
+        ++s1[f[p[rel_[k + 1]]]];
+        ++s2[f[p[rel_[k + 2]]]];
+        ++s3[f[p[rel_[k + 3]]]];
+      }
+      for (; k < no; ++k) ++s0[f[p[rel_[k]]]];
+      if (!wide.empty() && ++since_flush == flush) {
+        since_flush = 0;
+        for (size_t b = 0; b < stride; ++b) {
+          wide[b] += int32_t(s0[b]) + s1[b] + s2[b] + s3[b];
+          s0[b] = s1[b] = s2[b] = s3[b] = 0;
+        }
+      }
+    }
+  }
+  long long total = 0;
+  for (int b = 0; b <= k_; ++b) {
+    const int32_t v = int32_t(s0[b]) + s1[b] + s2[b] + s3[b] + (wide.empty() ? 0 : wide[b]);
+    out[b] = static_cast<float>(v);
+    total += v;
+  }
+  if (anchors > 0) std::fill(sub_.begin(), sub_.end(), uint16_t(0));
+  return static_cast<double>(total);
 }
 
 }  // namespace apprentice::vision

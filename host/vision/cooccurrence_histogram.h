@@ -66,4 +66,30 @@ struct CellHistograms {
 CellHistograms computeCellHistograms(const cv::Mat& labels, const CooccurrenceLayout& layout,
                                      int cell_px);
 
+/// Pair counts restricted to a few bins, for searching one object: only the bins where the
+/// object's histogram is non-zero can add to eq. 3.1 (and for eq. 3.2 the others add just
+/// their window frequency), so a window needs its counts on those bins plus its total. The
+/// counter keeps `keep` bins (ascending folded bin indices) as compact bins 0..K-1 and sums
+/// every other pair of two quantized pixels into compact bin K; pairs with a background
+/// partner are dropped. One instance per image (it pads the labels once); not thread-safe.
+class CompactPairCounter {
+ public:
+  /// Throws Error when the labels are not CV_16S, a label is >= N or `keep` is not an
+  /// ascending list of bins of the layout.
+  CompactPairCounter(const cv::Mat& labels, const CooccurrenceLayout& layout, const std::vector<int>& keep);
+  /// K + 1 values per count.
+  int compactBins() const { return k_ + 1; }
+  /// Counts of the pairs anchored in rect (clipped to the image) into out[0..K]; returns
+  /// their sum, the number of pairs of two quantized pixels anchored in rect.
+  double count(cv::Rect rect, float* out);
+
+ private:
+  int k_, pad_, n1_ = 0;
+  cv::Size size_;
+  cv::Mat padded_;
+  std::vector<ptrdiff_t> rel_;
+  std::vector<int32_t> table_;   // (N + 1) x (N + 1) -> compact bin, K + 1 = dropped
+  std::vector<uint16_t> sub_;    // 4 interleaved copies of K + 2 counters
+};
+
 }  // namespace apprentice::vision

@@ -89,6 +89,104 @@ VoteMatrix computeVoteMatrix(const CellHistograms& cells, const std::vector<floa
   return vm;
 }
 
+namespace {
+
+// Eq. 3.1 on the object's bins: sum_i min(o_i, w_i / total). Four partial sums so the loop
+// vectorizes.
+double intersectionVote(const float* objv, const float* win, size_t m, double total) {
+  if (total <= 0) return 0.0;
+  const float inv = static_cast<float>(1.0 / total);
+  double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+  size_t i = 0;
+  for (; i + 4 <= m; i += 4) {
+    a0 += std::min(objv[i], win[i] * inv);
+    a1 += std::min(objv[i + 1], win[i + 1] * inv);
+    a2 += std::min(objv[i + 2], win[i + 2] * inv);
+    a3 += std::min(objv[i + 3], win[i + 3] * inv);
+  }
+  for (; i < m; ++i) a0 += std::min(objv[i], win[i] * inv);
+  return (a0 + a1) + (a2 + a3);
+}
+
+// Eq. 3.2 as a vote, 1 - chi^2 / 2; bins the object has not add their window frequency.
+double chiSquareVote(const float* objv, const float* win, size_t m, double total) {
+  if (total <= 0) return 0.0;
+  const float inv = static_cast<float>(1.0 / total);
+  double acc = 0, on = 0;
+  for (size_t i = 0; i < m; ++i) {
+    const double w = win[i] * inv, o = objv[i];
+    on += w;
+    acc += (o - w) * (o - w) / (o + w);
+  }
+  acc += std::max(0.0, 1.0 - on);
+  return 1.0 - acc / 2.0;
+}
+
+}  // namespace
+
+VoteMatrix computeObjectVoteMatrix(const cv::Mat& labels, const CooccurrenceLayout& layout,
+                                   const std::vector<float>& obj, const DetectionParams& p) {
+  if (p.window_px < 1 || p.stride_px < 1) throw Error("detection: window and stride must be >= 1 px");
+  if (p.window_px % p.stride_px != 0)
+    throw Error("detection: the window (" + std::to_string(p.window_px) + " px) must be a multiple of the stride (" +
+                std::to_string(p.stride_px) + " px)");
+  if (static_cast<int>(obj.size()) != layout.bins()) throw Error("detection: object histogram has the wrong number of bins");
+  if (labels.type() != CV_16S || labels.empty()) throw Error("detection: labels must be a non-empty CV_16S image");
+  std::vector<int> nz;
+  std::vector<float> objv;
+  for (int b = 0; b < layout.bins(); ++b)
+    if (obj[b] > 0) { nz.push_back(b); objv.push_back(obj[b]); }
+  CompactPairCounter counter(labels, layout, nz);
+  const size_t m = nz.size(), k1 = static_cast<size_t>(counter.compactBins());  // m + 1
+  const int cell = p.stride_px, k = p.window_px / p.stride_px;
+  const int R = (labels.rows + cell - 1) / cell, C = (labels.cols + cell - 1) / cell;
+  const int rows = std::max(1, R - k + 1), cols = std::max(1, C - k + 1);
+  VoteMatrix vm;
+  vm.stride_px = p.stride_px;
+  vm.window_px = p.window_px;
+  vm.votes = cv::Mat(rows, cols, CV_32F, cv::Scalar(0));
+  // A ring of k cell rows; window row wr needs cell rows wr .. min(wr + k, R) - 1.
+  std::vector<float> ring(static_cast<size_t>(k) * C * k1), vsum(static_cast<size_t>(C) * k1), win(k1);
+  std::vector<double> ring_total(static_cast<size_t>(k) * C), vtotal(C);
+  int next_row = 0;
+  for (int wr = 0; wr < rows; ++wr) {
+    const int last = std::min(wr + k, R);
+    for (; next_row < last; ++next_row) {
+      const int slot = next_row % k;
+      for (int c = 0; c < C; ++c) {
+        float* out = ring.data() + (static_cast<size_t>(slot) * C + c) * k1;
+        // The total over the object bins and the other pairs: all pairs anchored in the cell.
+        ring_total[static_cast<size_t>(slot) * C + c] = counter.count(cv::Rect(c * cell, next_row * cell, cell, cell), out);
+      }
+    }
+    // Vertical sums of the window's cell rows, then horizontal sums per window.
+    std::fill(vsum.begin(), vsum.end(), 0.0f);
+    std::fill(vtotal.begin(), vtotal.end(), 0.0);
+    for (int r = wr; r < last; ++r) {
+      const int slot = r % k;
+      for (int c = 0; c < C; ++c) {
+        const float* h = ring.data() + (static_cast<size_t>(slot) * C + c) * k1;
+        float* v = vsum.data() + static_cast<size_t>(c) * k1;
+        for (size_t i = 0; i < k1; ++i) v[i] += h[i];
+        vtotal[c] += ring_total[static_cast<size_t>(slot) * C + c];
+      }
+    }
+    for (int wc = 0; wc < cols; ++wc) {
+      std::fill(win.begin(), win.end(), 0.0f);
+      double total = 0;
+      for (int dc = 0; dc < k && wc + dc < C; ++dc) {
+        const float* v = vsum.data() + static_cast<size_t>(wc + dc) * k1;
+        for (size_t i = 0; i < m; ++i) win[i] += v[i];
+        total += vtotal[wc + dc];
+      }
+      const double vote = p.similarity == Similarity::kIntersection ? intersectionVote(objv.data(), win.data(), m, total)
+                                                                    : chiSquareVote(objv.data(), win.data(), m, total);
+      vm.votes.at<float>(wr, wc) = static_cast<float>(vote);
+    }
+  }
+  return vm;
+}
+
 std::vector<cv::Point> localMaxima(const cv::Mat& votes, int max_count) {
   std::vector<std::pair<float, cv::Point>> found;
   for (int r = 0; r < votes.rows; ++r)
@@ -151,8 +249,7 @@ std::vector<Hypothesis> rankedHypotheses(const VoteMatrix& vm, const DetectionPa
 Detection detectObject(const cv::Mat& image, const LearnedObject& object, const DetectionParams& p) {
   Detection d;
   d.labels = object.quantize(image);
-  CellHistograms cells = computeCellHistograms(d.labels, object.layout(), p.stride_px);
-  d.vote_matrix = computeVoteMatrix(cells, object.histogram, p, image.size());
+  d.vote_matrix = computeObjectVoteMatrix(d.labels, object.layout(), object.histogram, p);
   d.hypotheses = rankedHypotheses(d.vote_matrix, p, image.size());
   return d;
 }

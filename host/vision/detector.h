@@ -47,6 +47,14 @@ struct Hypothesis {
 VoteMatrix computeVoteMatrix(const CellHistograms& cells, const std::vector<float>& object_histogram,
                              const DetectionParams& params, cv::Size image_size);
 
+/// The same vote matrix straight from a label image, for one object: pairs are counted only
+/// into the object's non-zero bins plus one bin for the rest (CompactPairCounter), and cell
+/// rows are streamed through a buffer of window-height rows, so a search touches K + 1
+/// counters per cell instead of N (N + 1) / 2. Equal to computeVoteMatrix on
+/// computeCellHistograms up to rounding of the sums (1e-6). Throws Error like it.
+VoteMatrix computeObjectVoteMatrix(const cv::Mat& labels, const CooccurrenceLayout& layout,
+                                   const std::vector<float>& object_histogram, const DetectionParams& params);
+
 /// Local maxima of the vote matrix (8-neighbourhood), strongest first, at most max_count.
 std::vector<cv::Point> localMaxima(const cv::Mat& votes, int max_count);
 

@@ -1,5 +1,6 @@
 apprentice_test(vision_histogram_tests
   SOURCES descriptors_test.cc cluster_scheme_test.cc cooccurrence_histogram_test.cc detector_test.cc
+    fast_search_test.cc
   LIBS apprentice_vision LABELS vision)
 apprentice_test(vision_verification_tests
   SOURCES sift_verifier_test.cc object_model_test.cc image_io_test.cc tracking_test.cc
