@@ -81,6 +81,7 @@ json::Value figuresJson(const fr::RunFigures& f, bool fixture) {
     json::set(d, "k_drop_within_0_5_s", fixture ? json::boolean(std::isfinite(f.k_drop_s) && f.k_drop_s <= 0.5)
                                                 : json::null());
     json::set(d, "detour_completed", json::boolean(f.detour_completed));
+    json::set(d, "detour_reach_m", numOrNull(f.detour_reach_m));
     json::set(d, "regained", fixture ? json::boolean(f.regained) : json::null());
     json::set(d, "regain_s", fixture ? numOrNull(f.regain_s) : json::null());
     json::set(o, "detour", json::object(d));

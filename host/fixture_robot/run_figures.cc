@@ -158,26 +158,43 @@ RunFigures computeRunFigures(const FixtureRun& run, const std::vector<Eigen::Vec
         }
       }
     }
+    // The fixture holds again when k >= 0.7 with the state of the line the operator is back
+    // on (not, say, the descent's state on the way back down).
+    const Eigen::Vector3d return_dir =
+        f.return_segment >= 0 ? (followed[f.return_segment + 1] - followed[f.return_segment]).normalized()
+                              : Eigen::Vector3d::Zero();
+    auto holdsAlong = [&](int state, const Eigen::Vector3d& d) {
+      if (!directions || directions->empty()) return true;
+      return state >= 0 && state < static_cast<int>(directions->size()) &&
+             (*directions)[state].dot(d) >= std::cos(30.0 * M_PI / 180.0);
+    };
     if (run.fixture() && std::isfinite(f.return_time_s)) {
       for (int i : used) {
         const auto& s = run.samples(i);
-        if (s.time_s() >= f.return_time_s && s.k() >= kHoldingK) {
+        if (s.time_s() >= f.return_time_s && s.k() >= kHoldingK && holdsAlong(s.state(), return_dir)) {
           f.regained = true;
           f.regain_s = s.time_s() - f.return_time_s;
           break;
         }
       }
     }
-    // The corners of the detour off the intended path: ends of the leaving segment up to the
-    // start of the return segment (or the end of the path).
+    // The detour is done when the operator completed the path and the EE really went round:
+    // between leaving and returning it got as far from the intended path as the detour's
+    // farthest corner, less kDetourReach_m (a fixture that held the EE on the line fails).
     const int last_corner = f.return_segment >= 0 ? f.return_segment : segments;
-    bool reached_all = true;
-    for (int c = f.leave_segment + 1; c <= last_corner; ++c) {
-      double best = INFINITY;
-      for (int i : used) best = std::min(best, (toPoint(run.samples(i).tool_m()) - followed[c]).norm());
-      if (best > kDetourReach_m) reached_all = false;
+    double detour_offset = 0;
+    for (int c = f.leave_segment + 1; c <= last_corner; ++c)
+      detour_offset = std::max(detour_offset, fixture::distanceToPath_m(intended, followed[c]));
+    const double t_leave = std::isfinite(f.leave_time_s) ? f.leave_time_s : 0.0;
+    const double t_back = std::isfinite(f.return_time_s) ? f.return_time_s : run.duration_s();
+    double reached = 0;
+    for (int i : used) {
+      const auto& s = run.samples(i);
+      if (s.time_s() < t_leave || s.time_s() > t_back) continue;
+      reached = std::max(reached, fixture::distanceToPath_m(intended, toPoint(s.tool_m())));
     }
-    f.detour_completed = f.completed && reached_all;
+    f.detour_reach_m = reached;
+    f.detour_completed = f.completed && reached >= detour_offset - kDetourReach_m;
   }
 
   if (directions && !directions->empty() && !f.has_detour && run.segment_start_s_size() == segments) {

@@ -66,9 +66,12 @@ struct RunFigures {
   double leave_time_s = NAN;        ///< operator turned onto leave_segment
   double return_time_s = NAN;       ///< operator turned onto return_segment
   double k_drop_s = NAN;            ///< leave to the first k <= 0.6 (NaN: never)
-  bool detour_completed = false;    ///< completed and the EE passed within
-                                    ///< kDetourReach_m of every detour corner
-  bool regained = false;            ///< k >= 0.7 at some sample after return_time_s
+  double detour_reach_m = NAN;      ///< farthest the EE got from the intended path between
+                                    ///< leaving and returning
+  bool detour_completed = false;    ///< completed, and detour_reach_m is at least the detour's
+                                    ///< farthest corner's distance less kDetourReach_m
+  bool regained = false;            ///< k >= 0.7 at some sample after return_time_s, with the
+                                    ///< state of the return line (when directions are given)
   double regain_s = NAN;            ///< return to the first such sample
 
   /// Per intended segment (no detour), the share of its samples whose most probable state's
@@ -78,7 +81,7 @@ struct RunFigures {
   bool right_states = false;
 };
 
-/// How close the EE must come to each detour corner for the detour to count as done (m).
+/// How much of the detour's offset from the intended path the EE may fall short of (m).
 constexpr double kDetourReach_m = 0.03;
 /// k at or below this counts as the fixture letting go (issue 3: 0.6).
 constexpr double kReleasedK = 0.6;

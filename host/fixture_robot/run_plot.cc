@@ -42,10 +42,12 @@ struct Panel {
   void frame(cv::Mat& img, const std::string& title, const std::string& xl, const std::string& yl) const {
     cv::rectangle(img, r, kBlack, 1);
     text(img, title, {r.x, r.y - 8}, 0.5);
-    text(img, xl + " " + num("%.2f", x0), {r.x, r.y + r.height + 16}, 0.4);
-    text(img, num("%.2f", x1), {r.x + r.width - 34, r.y + r.height + 16}, 0.4);
-    text(img, yl + " " + num("%.2f", y0), {r.x - 2, r.y + r.height + 32}, 0.4, kGrey);
-    text(img, num("%.2f", y1), {r.x + 3, r.y + 14}, 0.4, kGrey);
+    if (!xl.empty()) {
+      text(img, xl + " " + num("%.2f", x0), {r.x, r.y + r.height + 16}, 0.4);
+      text(img, num("%.2f", x1), {r.x + r.width - 34, r.y + r.height + 16}, 0.4);
+    }
+    text(img, yl + " " + num("%.2f", y0), {r.x + 3, r.y + r.height - 5}, 0.4, kGrey);
+    text(img, yl + " " + num("%.2f", y1), {r.x + 3, r.y + 14}, 0.4, kGrey);
   }
 };
 
@@ -96,24 +98,25 @@ cv::Mat drawRunPlot(const RunPlotInput& in) {
     cv::circle(img, p.at(ee.front()[a], ee.front()[b]), 5, kBlack, 1, cv::LINE_AA);
   }
   // Legend.
-  int ly = 510;
+  int ly = 515;
   text(img, "thick light grey: intended path, thin grey: followed path, circle: start; path colour: most probable state" +
                 std::string(in.hmm_from_firmware ? " (firmware)" : " (host replay)"),
        {70, ly}, 0.45);
   for (size_t s = 0; s < in.directions.size(); ++s) {
-    const int x = 70 + static_cast<int>(s) * 170;
-    cv::rectangle(img, cv::Rect(x, ly + 12, 14, 14), stateColour(static_cast<int>(s)), cv::FILLED);
+    const int x = 70 + static_cast<int>(s % 5) * 260, y = ly + static_cast<int>(s / 5) * 20;
+    cv::rectangle(img, cv::Rect(x, y + 12, 14, 14), stateColour(static_cast<int>(s)), cv::FILLED);
     const auto& d = in.directions[s];
     text(img, "state " + std::to_string(s) + num(" (%+.2f", d.x()) + num(" %+.2f", d.y()) + num(" %+.2f)", d.z()),
-         {x + 18, ly + 24}, 0.4);
+         {x + 18, y + 24}, 0.4);
   }
 
   // Time series: SVM, HMM, k.
   const double t_end = std::max(1e-3, run.samples(run.samples_size() - 1).time_s());
   const int n_states = static_cast<int>(in.directions.size());
   auto series = [&](int row, const std::string& title, double ymax, auto value, int curves, bool dashed_lines) {
-    Panel p{{70, 580 + row * 175, 1380, 135}, 0.0, t_end, 0.0, ymax};
-    p.frame(img, title, "t (s)", "");
+    Panel p{{70, 590 + row * 170, 1360, 130}, 0.0, t_end, 0.0, ymax};
+    p.frame(img, title, "", "");
+    text(img, "t (s)", {p.r.x + p.r.width + 8, p.r.y + p.r.height + 4}, 0.4);
     for (double t = 0; t <= t_end; t += 5) {
       cv::line(img, p.at(t, 0), p.at(t, ymax), kLight, 1);
       text(img, num("%.0f", t), {p.at(t, 0).x - 5, p.r.y + p.r.height + 14}, 0.35, kGrey);

@@ -69,6 +69,14 @@ void commandOk(link::LinkClient& l, const link::Envelope& env, const std::string
                 (a.detail().empty() ? "" : " (" + a.detail() + ")"));
 }
 
+void setParam(link::LinkClient& l, const std::string& name, float value) {
+  link::Envelope env;
+  env.mutable_set_param()->set_name(name);
+  env.mutable_set_param()->set_value(value);
+  env.mutable_set_param()->set_persist(false);
+  commandOk(l, env, "setting " + name);
+}
+
 void teleop(link::LinkClient& l, bool enable, bool use_fixture) {
   link::Envelope env;
   env.mutable_teleop()->set_enable(enable);
@@ -106,6 +114,8 @@ FixtureRun runTeleoperation(link::LinkClient& l, link::SimClient& sim, const Tel
   if (o.use_fixture && !o.model) throw Error("a run with the fixture needs a fixture model");
   if (!(o.poll_hz > 0 && o.poll_hz <= 100)) throw Error("operator poll rate must be in (0, 100] Hz");
   if (!(o.approach_speed_m_s > 0 && o.approach_speed_m_s <= 0.5)) throw Error("approach speed must be in (0, 0.5] m/s");
+  if (!(o.watchdog_ms == 0 || (o.watchdog_ms >= 20 && o.watchdog_ms <= 5000)))
+    throw Error("watchdog must be 0 (leave) or in [20, 5000] ms");
   const fixture::WorkspaceBox ws = readWorkspace(l);
   fixture::validateScenario(o.scenario, "scenario " + o.scenario.name + " on this robot", ws);
   const auto& followed = o.scenario.followedPath();
@@ -113,6 +123,23 @@ FixtureRun runTeleoperation(link::LinkClient& l, link::SimClient& sim, const Tel
   // A clean start: no operator, no teleoperation, no latched fault.
   simRequestOperator(sim, true);
   teleop(l, false, false);
+  struct WatchdogGuard {
+    link::LinkClient& l;
+    float old_ms = 0;
+    bool set = false;
+    ~WatchdogGuard() {
+      if (!set) return;
+      try {
+        setParam(l, "watchdog_ms", old_ms);
+      } catch (...) {
+      }
+    }
+  } watchdog{l};
+  if (o.watchdog_ms > 0) {
+    watchdog.old_ms = getParam(l, "watchdog_ms", 3.0);
+    setParam(l, "watchdog_ms", static_cast<float>(o.watchdog_ms));
+    watchdog.set = true;
+  }
   robot::Robot arm(l, o.telemetry_hz);
   if (arm.telemetry().faults() != 0) {
     link::Envelope reset;

@@ -61,6 +61,10 @@ struct TeleopRunOptions {
   double wall_timeout_s = 900;          ///< host safety net (wall); the operator's own timeout
                                         ///< is in firmware time
   double speedup = 0;                   ///< recorded in the run (informational)
+  /// Firmware link watchdog (firmware ms of host silence that stops a motion) during the
+  /// run, restored afterwards; 0 leaves it. The default 250 ms is 83 ms of wall time at
+  /// speedup 3, which a loaded 2-core machine can stall the host's heartbeat thread for.
+  double watchdog_ms = 1000;
 };
 
 /// The firmware's workspace box (its ws.* parameters), read over the link.
