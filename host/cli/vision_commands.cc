@@ -283,9 +283,12 @@ void toBench(const sc::CodidBenchmark& b, std::vector<v::BenchObject>& objs, std
 
 void addBench(CLI::App& vision) {
   auto* c = vision.add_subcommand("bench", "Table 3.1 on a generated CODID-like benchmark");
-  struct Opts { uint64_t seed = 1; int arrangements = 20, reps = 21, window = 30; bool json = false; std::vector<std::string> methods; std::string textures = "/usr/share/doc/opencv-doc/examples/data"; };
+  struct Opts { uint64_t seed = 1; int arrangements = 20, reps = 21, window = 30; bool json = false; std::vector<std::string> methods; std::string textures = "/usr/share/doc/opencv-doc/examples/data", simd = "auto"; };
   auto o = std::make_shared<Opts>();
   c->add_option("--seed", o->seed, "benchmark seed (arrangements, poses, noise)")->capture_default_str();
+  c->add_option("--simd", o->simd,
+                "vector width of the search kernels: auto (the widest this CPU runs), sse2, avx2 or avx512 (same results)")
+      ->capture_default_str();
   c->add_option("--arrangements", o->arrangements, "arrangements (two images each)")->capture_default_str();
   c->add_option("--methods", o->methods, "subset of methods")->delimiter(',');
   c->add_option("--textures", o->textures, "folder of OpenCV sample photographs")->capture_default_str();
@@ -296,6 +299,14 @@ void addBench(CLI::App& vision) {
     if (o->arrangements < 1 || o->arrangements > 500) throw Error("--arrangements must be in [1, 500]");
     if (o->reps < 1 || o->reps > 10000) throw Error("--speed-reps must be in [1, 10000]");
     if (o->window < 8 || o->window % 2 || o->window > 200) throw Error("--window must be an even number of pixels in [8, 200]");
+    {
+      int level = -1;
+      if (o->simd == "sse2") level = 0;
+      else if (o->simd == "avx2") level = 1;
+      else if (o->simd == "avx512") level = 2;
+      else if (o->simd != "auto") throw Error("--simd must be auto, sse2, avx2 or avx512, not '" + o->simd + "'");
+      v::detail::setSearchSimdLevel(level);
+    }
     std::vector<std::string> methods = o->methods.empty() ? v::benchMethodNames() : o->methods;
     for (const auto& m : methods) {
       const auto& all = v::benchMethodNames();
@@ -343,12 +354,16 @@ void addBench(CLI::App& vision) {
       json::set(sj, "config", json::string(cfg.name));
       json::set(sj, "rfch_ms", json::number(sp.rfch_ms));
       json::set(sj, "quantize_ms", json::number(sp.quantize_ms));
+      json::set(sj, "descriptors_ms", json::number(sp.descriptors_ms));
+      json::set(sj, "votes_ms", json::number(sp.votes_ms));
+      json::set(sj, "simd", json::string(sp.simd));
       json::set(sj, "baseline_match_template_ms", json::number(sp.baseline_ms));
       json::set(sj, "ratio_to_baseline", json::number(sp.baseline_ms > 0 ? sp.rfch_ms / sp.baseline_ms : 0));
       json::set(sj, "repetitions", json::number(sp.repetitions));
       speeds.push_back(json::object(sj));
       text += "one search of a " + std::to_string(b.camera.width) + "x" + std::to_string(b.camera.height) + " image, " + cfg.name + ": " +
-              fmt("%.2f", sp.rfch_ms) + " ms (quantization " + fmt("%.2f", sp.quantize_ms) + " ms); baseline matchTemplate " +
+              fmt("%.2f", sp.rfch_ms) + " ms (" + sp.simd + "; descriptors " + fmt("%.2f", sp.descriptors_ms) + ", with quantization " +
+              fmt("%.2f", sp.quantize_ms) + ", pair counts + votes " + fmt("%.2f", sp.votes_ms) + " ms); baseline matchTemplate " +
               fmt("%.2f", sp.baseline_ms) + " ms; ratio " + fmt("%.2f", sp.baseline_ms > 0 ? sp.rfch_ms / sp.baseline_ms : 0) + "\n";
     }
     json::Object j;

@@ -214,6 +214,27 @@ int nearestCentreSimdLevel() {
 #endif
 }
 
+namespace {
+int g_search_level = -1;  // -1 = the widest
+}  // namespace
+
+void setSearchSimdLevel(int level) {
+  if (level < -1 || level > nearestCentreSimdLevel())
+    throw Error(std::string("SIMD level ") + std::to_string(level) + " is not supported by this CPU (widest: " +
+                simdLevelName(nearestCentreSimdLevel()) + ")");
+  g_search_level = level;
+}
+
+int searchSimdLevel() { return g_search_level < 0 ? nearestCentreSimdLevel() : g_search_level; }
+
+const char* simdLevelName(int level) {
+#ifdef APPRENTICE_VISION_X86_KERNELS
+  return level >= 2 ? "avx512" : level == 1 ? "avx2" : "sse2";
+#else
+  return level > 0 ? "unknown" : "128-bit";
+#endif
+}
+
 void nearestCentres(const cv::Mat& x, const cv::Mat& centers, int simd_level, std::vector<int>& label,
                     std::vector<float>& dist2) {
   if (x.type() != CV_32F || centers.type() != CV_32F || x.cols != centers.cols || centers.empty())
@@ -279,7 +300,7 @@ ClusterScheme ClusterScheme::train(const std::vector<cv::Mat>& descriptors,
   centers.convertTo(centers, CV_32F);
   std::vector<int> lab;
   std::vector<float> d2;
-  nearest(all.data(), m, centers, detail::nearestCentreSimdLevel(), lab, d2);
+  nearest(all.data(), m, centers, detail::searchSimdLevel(), lab, d2);
   std::vector<double> sum(clusters, 0.0);
   std::vector<int> count(clusters, 0);
   for (int i = 0; i < m; ++i) { sum[lab[i]] += std::sqrt(d2[i]); ++count[lab[i]]; }
@@ -301,7 +322,7 @@ cv::Mat ClusterScheme::quantize(const cv::Mat& descriptors, const cv::Mat& mask)
   const int m = cont.rows * cont.cols;
   std::vector<int> lab;
   std::vector<float> d2;
-  nearest(cont.ptr<float>(), m, centers_, detail::nearestCentreSimdLevel(), lab, d2);
+  nearest(cont.ptr<float>(), m, centers_, detail::searchSimdLevel(), lab, d2);
   cv::Mat out(cont.size(), CV_16S);
   std::vector<float> r2(avg_.size());
   for (size_t k = 0; k < avg_.size(); ++k) r2[k] = static_cast<float>(alpha_ * avg_[k] * alpha_ * avg_[k]);

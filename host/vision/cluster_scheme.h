@@ -57,6 +57,15 @@ namespace detail {
 /// The widest nearest-centre kernel this CPU runs: 0 = 128-bit (SSE2/NEON), 1 = AVX2,
 /// 2 = AVX-512. All give bit-identical labels and distances.
 int nearestCentreSimdLevel();
+/// The vector width the search kernels use (quantize() and train(), and the vote kernels of
+/// computeObjectVoteMatrix): the widest by default (-1); a lower level may be chosen to
+/// measure what a CPU without the wider kernels would take (vision bench --simd). Results
+/// do not depend on it. Not thread-safe against a concurrent search. Throws Error on a level
+/// above nearestCentreSimdLevel().
+void setSearchSimdLevel(int level);
+int searchSimdLevel();
+/// "sse2", "avx2" or "avx512" (on non-x86, level 0 is "128-bit").
+const char* simdLevelName(int level);
 /// Nearest centre (ties to the lower index) and squared distance of each row of x (M x D,
 /// CV_32F) with the kernel of `simd_level` (<= nearestCentreSimdLevel()); for tests.
 void nearestCentres(const cv::Mat& x, const cv::Mat& centers, int simd_level, std::vector<int>& label,

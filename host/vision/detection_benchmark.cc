@@ -201,7 +201,7 @@ SpeedFigures measureSearchSpeed(const BenchObject& object, const cv::Mat& scene,
   opt.with_sift = false;
   opt.clusters = clusters;
   LearnedObject o = trainObject(object.bgr, object.mask, object.name, parseDescriptorSpec(method), opt);
-  std::vector<double> full, quant, base;
+  std::vector<double> full, quant, base, desc, votes;
   DetectionParams p;
   p.window_px = window;
   p.stride_px = window / 2;
@@ -210,6 +210,12 @@ SpeedFigures measureSearchSpeed(const BenchObject& object, const cv::Mat& scene,
     auto t0 = Clock::now();
     cv::Mat labels = o.quantize(scene);
     quant.push_back(msSince(t0));
+    t0 = Clock::now();
+    computeDescriptors(scene, o.spec);
+    desc.push_back(msSince(t0));
+    t0 = Clock::now();
+    rankedHypotheses(computeObjectVoteMatrix(labels, o.layout(), o.histogram, p), p, scene.size());
+    votes.push_back(msSince(t0));
     t0 = Clock::now();
     detectObject(scene, o, p);
     full.push_back(msSince(t0));
@@ -224,6 +230,9 @@ SpeedFigures measureSearchSpeed(const BenchObject& object, const cv::Mat& scene,
   SpeedFigures s;
   s.rfch_ms = median(full);
   s.quantize_ms = median(quant);
+  s.descriptors_ms = median(desc);
+  s.votes_ms = median(votes);
+  s.simd = detail::simdLevelName(detail::searchSimdLevel());
   s.baseline_ms = median(base);
   s.repetitions = reps;
   return s;

@@ -47,6 +47,9 @@ BenchRow runDetectionBenchmark(const std::string& method, const std::vector<Benc
 struct SpeedFigures {
   double rfch_ms = 0;        ///< median of the repetitions, thread CPU time
   double quantize_ms = 0;    ///< descriptors + quantization part of it
+  double descriptors_ms = 0; ///< descriptors alone (median, measured separately)
+  double votes_ms = 0;       ///< pair counts, vote matrix and ranked hypotheses from labels
+  std::string simd;          ///< vector width of the search kernels (sse2, avx2, avx512)
   double baseline_ms = 0;    ///< cv::matchTemplate TM_CCOEFF_NORMED, median
   int repetitions = 0;
 };

@@ -3,7 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 #include "host/common/error.h"
+#include "host/vision/cluster_scheme.h"
 
 namespace apprentice::vision {
 namespace {
@@ -122,6 +127,82 @@ double chiSquareVote(const float* objv, const float* win, size_t m, double total
   return 1.0 - acc / 2.0;
 }
 
+// Eq. 3.1 for a window of four cells (the 50 % overlap case): w_i = a_i + b_i + c_i + d_i,
+// summed on the fly. The cell counts are integers, so w_i and w_i / total are exactly those
+// of intersectionVote; only the order of the double sum differs.
+double intersectionVote4Generic(const float* objv, const float* const* q, size_t m, double total) {
+  if (total <= 0) return 0.0;
+  const float inv = static_cast<float>(1.0 / total);
+  const float *a = q[0], *b = q[1], *c = q[2], *d = q[3];
+  double a0 = 0, a1 = 0;
+  size_t i = 0;
+  for (; i + 2 <= m; i += 2) {
+    a0 += std::min(objv[i], ((a[i] + b[i]) + (c[i] + d[i])) * inv);
+    a1 += std::min(objv[i + 1], ((a[i + 1] + b[i + 1]) + (c[i + 1] + d[i + 1])) * inv);
+  }
+  for (; i < m; ++i) a0 += std::min(objv[i], ((a[i] + b[i]) + (c[i] + d[i])) * inv);
+  return a0 + a1;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx2"))) double intersectionVote4Avx2(const float* objv, const float* const* q, size_t m,
+                                                             double total) {
+  if (total <= 0) return 0.0;
+  const float inv = static_cast<float>(1.0 / total);
+  const float *a = q[0], *b = q[1], *c = q[2], *d = q[3];
+  const __m256 vinv = _mm256_set1_ps(inv);
+  __m256d s0 = _mm256_setzero_pd(), s1 = _mm256_setzero_pd();
+  size_t i = 0;
+  for (; i + 8 <= m; i += 8) {
+    const __m256 w = _mm256_add_ps(_mm256_add_ps(_mm256_loadu_ps(a + i), _mm256_loadu_ps(b + i)),
+                                   _mm256_add_ps(_mm256_loadu_ps(c + i), _mm256_loadu_ps(d + i)));
+    const __m256 t = _mm256_min_ps(_mm256_loadu_ps(objv + i), _mm256_mul_ps(w, vinv));
+    s0 = _mm256_add_pd(s0, _mm256_cvtps_pd(_mm256_castps256_ps128(t)));
+    s1 = _mm256_add_pd(s1, _mm256_cvtps_pd(_mm256_extractf128_ps(t, 1)));
+  }
+  alignas(32) double lanes[4];
+  _mm256_store_pd(lanes, _mm256_add_pd(s0, s1));
+  double acc = (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
+  for (; i < m; ++i) acc += std::min(objv[i], ((a[i] + b[i]) + (c[i] + d[i])) * inv);
+  return acc;
+}
+
+// GCC 12 warns falsely about the undefined pass-through operand inside its AVX-512
+// intrinsics (GCC bug 105593).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+__attribute__((target("avx512f"))) double intersectionVote4Avx512(const float* objv, const float* const* q, size_t m,
+                                                                  double total) {
+  if (total <= 0) return 0.0;
+  const float inv = static_cast<float>(1.0 / total);
+  const float *a = q[0], *b = q[1], *c = q[2], *d = q[3];
+  const __m512 vinv = _mm512_set1_ps(inv);
+  __m512d s0 = _mm512_setzero_pd(), s1 = _mm512_setzero_pd();
+  size_t i = 0;
+  for (; i + 16 <= m; i += 16) {
+    const __m512 w = _mm512_add_ps(_mm512_add_ps(_mm512_loadu_ps(a + i), _mm512_loadu_ps(b + i)),
+                                   _mm512_add_ps(_mm512_loadu_ps(c + i), _mm512_loadu_ps(d + i)));
+    const __m512 t = _mm512_min_ps(_mm512_loadu_ps(objv + i), _mm512_mul_ps(w, vinv));
+    s0 = _mm512_add_pd(s0, _mm512_cvtps_pd(_mm512_castps512_ps256(t)));
+    s1 = _mm512_add_pd(s1, _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(t), 1))));
+  }
+  alignas(64) double lanes[8];
+  _mm512_store_pd(lanes, _mm512_add_pd(s0, s1));
+  double acc = ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]));
+  for (; i < m; ++i) acc += std::min(objv[i], ((a[i] + b[i]) + (c[i] + d[i])) * inv);
+  return acc;
+}
+#pragma GCC diagnostic pop
+#endif
+
+double intersectionVote4(const float* objv, const float* const* q, size_t m, double total, int level) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (level >= 2) return intersectionVote4Avx512(objv, q, m, total);
+  if (level >= 1) return intersectionVote4Avx2(objv, q, m, total);
+#endif
+  return intersectionVote4Generic(objv, q, m, total);
+}
+
 }  // namespace
 
 VoteMatrix computeObjectVoteMatrix(const cv::Mat& labels, const CooccurrenceLayout& layout,
@@ -148,6 +229,10 @@ VoteMatrix computeObjectVoteMatrix(const cv::Mat& labels, const CooccurrenceLayo
   // A ring of k cell rows; window row wr needs cell rows wr .. min(wr + k, R) - 1.
   std::vector<float> ring(static_cast<size_t>(k) * C * k1), vsum(static_cast<size_t>(C) * k1), win(k1);
   std::vector<double> ring_total(static_cast<size_t>(k) * C), vtotal(C);
+  const int level = detail::searchSimdLevel();
+  // Windows of 2 x 2 whole cells (the 50 % overlap default) sum their four cells inside the
+  // vote; other shapes sum the window's cells first.
+  const bool four_cells = k == 2 && R >= 2 && C >= 2 && p.similarity == Similarity::kIntersection;
   int next_row = 0;
   for (int wr = 0; wr < rows; ++wr) {
     const int last = std::min(wr + k, R);
@@ -158,6 +243,18 @@ VoteMatrix computeObjectVoteMatrix(const cv::Mat& labels, const CooccurrenceLayo
         // The total over the object bins and the other pairs: all pairs anchored in the cell.
         ring_total[static_cast<size_t>(slot) * C + c] = counter.count(cv::Rect(c * cell, next_row * cell, cell, cell), out);
       }
+    }
+    if (four_cells) {
+      const float* r0 = ring.data() + static_cast<size_t>(wr % 2) * C * k1;
+      const float* r1 = ring.data() + static_cast<size_t>((wr + 1) % 2) * C * k1;
+      const double* t0 = ring_total.data() + static_cast<size_t>(wr % 2) * C;
+      const double* t1 = ring_total.data() + static_cast<size_t>((wr + 1) % 2) * C;
+      for (int wc = 0; wc < cols; ++wc) {
+        const float* q[4] = {r0 + wc * k1, r0 + (wc + 1) * k1, r1 + wc * k1, r1 + (wc + 1) * k1};
+        const double total = (t0[wc] + t0[wc + 1]) + (t1[wc] + t1[wc + 1]);
+        vm.votes.at<float>(wr, wc) = static_cast<float>(intersectionVote4(objv.data(), q, m, total, level));
+      }
+      continue;
     }
     // Vertical sums of the window's cell rows, then horizontal sums per window.
     std::fill(vsum.begin(), vsum.end(), 0.0f);

@@ -138,17 +138,24 @@ TEST(vision_FastSearch, StreamedObjectVotesEqualTheCellHistogramVotes) {
           p.stride_px = stride;
           p.similarity = sim;
           const VoteMatrix ref = computeVoteMatrix(computeCellHistograms(l, lay, stride), obj, p, size);
-          const VoteMatrix fast = computeObjectVoteMatrix(l, lay, obj, p);
-          ASSERT_EQ(fast.votes.size(), ref.votes.size());
-          EXPECT_EQ(fast.window_px, window);
-          EXPECT_EQ(fast.stride_px, stride);
-          EXPECT_LE(cv::norm(fast.votes, ref.votes, cv::NORM_INF), 1e-6)
-              << "size " << size << " window " << window << " stride " << stride << " d_max " << d_max;
           EXPECT_GT(cv::norm(ref.votes, cv::NORM_INF), 0.01);  // not trivially zero
+          // Every vector width of the vote kernels.
+          for (int level = 0; level <= detail::nearestCentreSimdLevel(); ++level) {
+            detail::setSearchSimdLevel(level);
+            const VoteMatrix fast = computeObjectVoteMatrix(l, lay, obj, p);
+            ASSERT_EQ(fast.votes.size(), ref.votes.size());
+            EXPECT_EQ(fast.window_px, window);
+            EXPECT_EQ(fast.stride_px, stride);
+            EXPECT_LE(cv::norm(fast.votes, ref.votes, cv::NORM_INF), 1e-6) << "size " << size << " window " << window
+                                                                             << " stride " << stride << " d_max " << d_max
+                                                                             << " simd " << level;
+          }
+          detail::setSearchSimdLevel(-1);
         }
       }
     }
   }
+  EXPECT_THROW(detail::setSearchSimdLevel(detail::nearestCentreSimdLevel() + 1), Error);
   CooccurrenceLayout lay(n, 2);
   std::vector<float> obj(lay.bins(), 1.0f / lay.bins());
   DetectionParams bad;
