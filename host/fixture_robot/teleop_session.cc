@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -94,7 +95,13 @@ sim::SimResponse simRequestOperator(link::SimClient& sim, bool stop) {
 
 std::string faultText(link::LinkClient& l) {
   const auto f = l.latestFault();
-  return f ? link::FaultCode_Name(f->code()) + ": " + f->detail() : std::string("no fault message");
+  std::string s = f ? link::FaultCode_Name(f->code()) + ": " + f->detail() : std::string("no fault message");
+  if (const auto t = l.latestTelemetry()) {
+    char b[96];
+    std::snprintf(b, sizeof(b), ", tool at (%.3f, %.3f, %.3f) m", t->tool().x_m(), t->tool().y_m(), t->tool().z_m());
+    s += b;
+  }
+  return s;
 }
 
 }  // namespace
