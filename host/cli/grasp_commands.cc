@@ -17,6 +17,7 @@
 #include "host/grasp/grasp_type.h"
 #include "host/grasp/plot.h"
 #include "host/grasp/recording.h"
+#include "host/grasp/segmentation.h"
 #include "sim/human_hand/glove_recording.h"
 
 // On-line recognition needs the host's link client (host/link), when this tree has it.
@@ -98,14 +99,18 @@ struct TrainArgs {
   double fraction = 1.0;
   uint64_t seed = 1;
   int clusters = 50, states = 5;
+  double emission_smoothing_m = -1;
   bool json = false;
 };
 
-MethodOptions methodOptions(uint64_t seed, int clusters, int states) {
+MethodOptions methodOptions(uint64_t seed, int clusters, int states, double smoothing_m) {
+  if (!std::isfinite(smoothing_m))
+    throw Error("--emission-smoothing-m must be a number (< 0: chosen by cross-validation)");
   MethodOptions o;
   o.hmm.seed = seed;
   o.hmm.clusters = clusters;
   o.hmm.states = states;
+  o.hmm.emission_smoothing_m = smoothing_m < 0 ? -1.0 : smoothing_m;
   o.trajectory.seed = seed;
   return o;
 }
@@ -119,7 +124,8 @@ void runTrain(const TrainArgs& a) {
   if (a.fraction < 1)
     for (auto& r : recs) r = firstFraction(r, a.fraction);
   const auto t0 = std::chrono::steady_clock::now();
-  const auto rec = trainRecognizer(a.method, recs, methodOptions(a.seed, a.clusters, a.states));
+  const auto rec = trainRecognizer(a.method, recs,
+                                   methodOptions(a.seed, a.clusters, a.states, a.emission_smoothing_m));
   const double train_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   GraspRecognizerModel model = rec->toProto();
   model.set_fraction(a.fraction);
@@ -142,18 +148,25 @@ void runTrain(const TrainArgs& a) {
 struct RecognizeArgs {
   std::string model, input, link, mapping, save;
   double fraction = 1.0;
-  int frames = 45;
-  double timeout_s = 10.0;
+  int frames = 0;  // 0: still-hand segmentation
+  StillHandOptions still;
+  double timeout_s = 30.0;
   bool json = false;
 };
 
-// Records `frames` glove samples (30 Hz) from a running firmware's glove stream. The grasp is
-// assumed to start with the first sample and end with the last (thesis 4.3.3).
+// Records a grasp from a running firmware's glove stream (30 Hz). With --frames N the grasp
+// is the next N samples. Otherwise the still-hand segmenter finds it: the hand rests, moves,
+// and rests again (host/grasp/segmentation.h); progress goes to stderr.
 GloveRecording recordFromLink(const RecognizeArgs& a) {
 #ifdef APPRENTICE_GRASP_HAVE_LINK
-  if (a.frames < kMinRecordingFrames)
-    throw Error("--frames must be >= " + std::to_string(kMinRecordingFrames));
+  if (a.frames != 0 && a.frames < kMinRecordingFrames)
+    throw Error("--frames must be >= " + std::to_string(kMinRecordingFrames) +
+                " (or 0 for still-hand segmentation)");
   if (!(a.timeout_s > 0)) throw Error("--timeout-s must be > 0");
+  const bool segment = a.frames == 0;
+  StillHandSegmenter segmenter(a.still, 30.0);  // validates the still-hand options
+  StillHandSegmenter::Phase shown = segmenter.phase();
+  std::string failure;
   link::LinkClient client;
   client.open(a.link);
   GloveRecording rec;
@@ -161,19 +174,36 @@ GloveRecording recordFromLink(const RecognizeArgs& a) {
   rec.set_user("link:" + a.link);
   std::mutex mu;
   std::condition_variable cv;
+  bool complete = false;
   const int id = client.subscribe([&](const link::Envelope& e) {
     if (!e.has_glove()) return;
     std::lock_guard<std::mutex> lock(mu);
-    if (rec.frames_size() >= a.frames) return;
+    if (complete || !failure.empty()) return;
     const link::GloveSample& g = e.glove();
-    GloveFrame* f = rec.add_frames();
-    f->set_time_us(g.time_us());
+    GloveFrame frame;
+    frame.set_time_us(g.time_us());
     for (const auto& s : g.sensors()) {
-      SensorPose* p = f->add_sensors();
+      SensorPose* p = frame.add_sensors();
       p->set_x_m(s.x_m()); p->set_y_m(s.y_m()); p->set_z_m(s.z_m());
       p->set_qw(s.qw()); p->set_qx(s.qx()); p->set_qy(s.qy()); p->set_qz(s.qz());
     }
-    cv.notify_all();
+    if (!segment) {
+      *rec.add_frames() = frame;
+      complete = rec.frames_size() >= a.frames;
+    } else {
+      try {
+        const StillHandSegmenter::Phase p = segmenter.add(frame);
+        if (p != shown) {
+          shown = p;
+          std::fprintf(stderr, "grasp recognize: %s\n", phaseName(p));
+          std::fflush(stderr);
+        }
+        complete = p == StillHandSegmenter::Phase::kDone;
+      } catch (const Error& err) {
+        failure = err.what();
+      }
+    }
+    if (complete || !failure.empty()) cv.notify_all();
   });
   link::Envelope cfg;
   cfg.mutable_telemetry_config()->set_telemetry_hz(10);
@@ -181,11 +211,14 @@ GloveRecording recordFromLink(const RecognizeArgs& a) {
   const auto ack = client.command(cfg);
   if (ack.result() != link::RESULT_OK)
     throw Error(a.link + ": glove stream refused: " + ack.detail());
-  bool complete;
+  if (segment) {
+    std::fprintf(stderr, "grasp recognize: %s\n", phaseName(shown));
+    std::fflush(stderr);
+  }
   {
     std::unique_lock<std::mutex> lock(mu);
-    complete = cv.wait_for(lock, std::chrono::duration<double>(a.timeout_s),
-                           [&] { return rec.frames_size() >= a.frames; });
+    cv.wait_for(lock, std::chrono::duration<double>(a.timeout_s),
+                [&] { return complete || !failure.empty(); });
   }
   client.unsubscribe(id);
   link::Envelope off;
@@ -193,10 +226,17 @@ GloveRecording recordFromLink(const RecognizeArgs& a) {
   off.mutable_telemetry_config()->set_glove(false);
   client.send(off);
   client.close();
-  if (!complete)
-    throw Error(a.link + ": only " + std::to_string(rec.frames_size()) + " of " +
-                std::to_string(a.frames) + " glove samples arrived within " +
-                std::to_string(a.timeout_s) + " s");
+  std::lock_guard<std::mutex> lock(mu);  // the reader thread is gone; for the analyser
+  if (!failure.empty()) throw Error(a.link + " glove stream: " + failure);
+  if (!complete) {
+    if (!segment)
+      throw Error(a.link + ": only " + std::to_string(rec.frames_size()) + " of " +
+                  std::to_string(a.frames) + " glove samples arrived within " +
+                  std::to_string(a.timeout_s) + " s");
+    throw Error(a.link + ": no complete grasp within " + std::to_string(a.timeout_s) +
+                " s (" + phaseName(segmenter.phase()) + ")");
+  }
+  if (segment) rec.mutable_frames()->CopyFrom(segmenter.grasp().frames());
   validateRecording(rec, a.link + " glove stream");
   return rec;
 #else
@@ -255,7 +295,7 @@ struct EvalArgs {
   std::string plots;
   int restarts = 6, iterations = 250;
   int clusters = 50, states = 5;
-  double emission_floor = 1e-3;
+  double emission_floor = 1e-3, emission_smoothing_m = -1;
   int baum_welch_iterations = 15;
   bool json = false;
 };
@@ -280,7 +320,7 @@ void runEval(const EvalArgs& a) {
   if (a.clusters < 2 || a.states < 1) throw Error("--clusters must be >= 2 and --states >= 1");
   if (!(a.emission_floor >= 0 && a.emission_floor * a.clusters < 1))
     throw Error("--emission-floor must be >= 0 and below 1/clusters");
-  MethodOptions opt = methodOptions(a.seed, a.clusters, a.states);
+  MethodOptions opt = methodOptions(a.seed, a.clusters, a.states, a.emission_smoothing_m);
   opt.hmm.baum_welch.emission_floor = a.emission_floor;
   if (a.baum_welch_iterations < 1) throw Error("--baum-welch-iterations must be >= 1");
   opt.hmm.baum_welch.max_iterations = a.baum_welch_iterations;
@@ -377,6 +417,26 @@ void runEval(const EvalArgs& a) {
                 single_train.size(), hmm_s, single.hmm_times.codebook_s, score_s,
                 score_s > 0 ? hmm_s / score_s : 0.0);
   text << tline;
+  json::Object selection;
+  for (const auto& [name, rep] : std::vector<std::pair<std::string, const SettingReport*>>{
+           {"single_user", &single}, {"multi_user", &multi}}) {
+    const HmmModelSelection& hs = rep->hmm_selection;
+    json::Object so;
+    json::set(so, "emission_smoothing_m", json::number(hs.smoothing_m));
+    json::set(so, "folds", json::string(hs.folds.empty() ? "none" : hs.folds));
+    json::set(so, "fold_count", json::number(hs.fold_count));
+    json::set(so, "cv_rate", json::number(hs.cv_rate));
+    json::set(so, "cv_posterior", json::number(hs.cv_posterior));
+    json::set(selection, name, json::object(so));
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "HMM emission smoothing, %s: h = %.3f m (%s cross-validation on the training "
+                  "set, %d folds: %.1f%% held out right)\n",
+                  name.c_str(), hs.smoothing_m, hs.folds.empty() ? "no" : hs.folds.c_str(),
+                  hs.fold_count, 100 * hs.cv_rate);
+    text << b;
+  }
+  json::set(root, "hmm_model_selection", json::object(selection));
   text << "trajectory weights (single user, x y z az el roll, then rates):";
   for (double w : single.trajectory_weights) {
     char b[16];
@@ -466,6 +526,8 @@ CommandRegistrar reg([](CLI::App& root) {
   train->add_option("--seed", ta->seed, "K-means / weight search seed");
   train->add_option("--clusters", ta->clusters, "posture clusters K (hmm)");
   train->add_option("--states", ta->states, "HMM states (hmm)");
+  train->add_option("--emission-smoothing-m", ta->emission_smoothing_m,
+                    "HMM emission smoothing width h (m); < 0: chosen by cross-validation");
   train->add_flag("--json", ta->json, "print JSON");
   train->callback([ta] { runTrain(*ta); });
 
@@ -475,8 +537,15 @@ CommandRegistrar reg([](CLI::App& root) {
   auto* in = recog->add_option("--input", ra->input, "glove recording (.pb)");
   auto* link = recog->add_option("--link", ra->link, "firmware link URL: record the glove stream");
   in->excludes(link);
-  recog->add_option("--frames", ra->frames, "with --link: glove samples to record (30 Hz)");
-  recog->add_option("--timeout-s", ra->timeout_s, "with --link: wall time to wait for them");
+  recog->add_option("--frames", ra->frames,
+                    "with --link: record this many glove samples (30 Hz) as the grasp; "
+                    "0 (default): find the grasp by still-hand segmentation");
+  recog->add_option("--still-s", ra->still.window_s,
+                    "with --link: how long the hand rests before and after a grasp (s)");
+  recog->add_option("--still-radius-m", ra->still.radius_m,
+                    "with --link: how far a resting sensor may stray (m)");
+  recog->add_option("--max-grasp-s", ra->still.max_grasp_s, "with --link: longest grasp (s)");
+  recog->add_option("--timeout-s", ra->timeout_s, "with --link: wall time to wait for the grasp");
   recog->add_option("--save", ra->save, "also write the recognized recording to this file");
   recog->add_option("--fraction", ra->fraction, "use only the first fraction of the grasp");
   recog->add_option("--mapping", ra->mapping, "grasp mapping table JSON (default: built-in Table 4.1)");
@@ -495,6 +564,8 @@ CommandRegistrar reg([](CLI::App& root) {
   eval->add_option("--clusters", ea->clusters, "posture clusters K of the HMM recognizer");
   eval->add_option("--states", ea->states, "states per grasp HMM");
   eval->add_option("--emission-floor", ea->emission_floor, "Baum-Welch emission floor");
+  eval->add_option("--emission-smoothing-m", ea->emission_smoothing_m,
+                   "HMM emission smoothing width h (m); < 0: chosen by cross-validation");
   eval->add_option("--baum-welch-iterations", ea->baum_welch_iterations, "most Baum-Welch iterations");
   eval->add_option("--plots", ea->plots, "write PNG figures into this folder");
   eval->add_flag("--json", ea->json, "print JSON");

@@ -101,7 +101,7 @@ SettingReport evaluateSetting(const std::vector<GloveRecording>& training,
     // Timings are the best of five runs: the machines are shared, and the least disturbed
     // run is the best estimate of the work itself. Training is deterministic, so every run
     // builds the same model.
-    HmmGraspRecognizer hmm = HmmGraspRecognizer::train(training, o.hmm, &rep.hmm_times);
+    HmmGraspRecognizer hmm = HmmGraspRecognizer::train(training, o.hmm, &rep.hmm_times, &rep.hmm_selection);
     rep.hmm_scoring_s = std::numeric_limits<double>::infinity();
     for (int run = 0; run < 5; ++run) {
       if (run > 0) {

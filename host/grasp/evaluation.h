@@ -58,6 +58,7 @@ struct SettingReport {
   HmmTrainingTimes hmm_times;       ///< K-means and Baum-Welch of all HMMs (s), best of 5
   double hmm_scoring_s = 0;         ///< the baseline for the training time: scoring every
                                     ///< training recording with every HMM once (s), best of 5
+  HmmModelSelection hmm_selection;  ///< merging and smoothing chosen on the training set
   double trajectory_cv_rate = 0;    ///< leave-one-out rate with the learned weights
   std::vector<double> trajectory_weights;  ///< the learned w_i of eq. 4.8
 };

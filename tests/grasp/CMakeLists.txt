@@ -2,10 +2,21 @@
 # `ctest -R grasp_` selects this area's tests.
 add_executable(grasp_tests
   features_test.cc recording_test.cc mapping_test.cc human_hand_test.cc
-  recognizer_test.cc evaluation_test.cc)
+  recognizer_test.cc evaluation_test.cc segmentation_test.cc)
 target_link_libraries(grasp_tests PRIVATE apprentice_grasp apprentice_sim_human_hand
   GTest::gtest GTest::gmock GTest::gtest_main)
 target_include_directories(grasp_tests PRIVATE ${APPRENTICE_ROOT})
 apprentice_warnings(grasp_tests)
 gtest_discover_tests(grasp_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "grasp_tests."
+  PROPERTIES ENVIRONMENT "APPRENTICE_BUILD_DIR=${CMAKE_BINARY_DIR}")
+
+# `grasp recognize --link` as a process against apprentice-firmware playing emulated grasps
+# on its glove (ctest names grasp_link_tests.*).
+add_executable(grasp_link_tests link_recognize_test.cc)
+target_link_libraries(grasp_link_tests PRIVATE apprentice_grasp apprentice_sim_human_hand
+  apprentice_robot apprentice_link_host GTest::gtest GTest::gtest_main)
+target_include_directories(grasp_link_tests PRIVATE ${APPRENTICE_ROOT})
+apprentice_warnings(grasp_link_tests)
+add_dependencies(grasp_link_tests apprentice apprentice-firmware)
+gtest_discover_tests(grasp_link_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "grasp_link_tests."
   PROPERTIES ENVIRONMENT "APPRENTICE_BUILD_DIR=${CMAKE_BINARY_DIR}")

@@ -1,0 +1,146 @@
+// `apprentice grasp recognize --link` end to end: apprentice-firmware (paced, speedup 2) plays
+// emulated grasps on its simulated glove (sim endpoint play_glove, glove noise 0 since the
+// emulated recordings carry their own tracker noise), and the CLI, run as a process, finds
+// each grasp in the glove stream by still-hand segmentation and recognizes it.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include <google/protobuf/struct.pb.h>
+#include <gtest/gtest.h>
+
+#include "host/common/files.h"
+#include "host/grasp/grasp_type.h"
+#include "host/grasp/hmm_recognizer.h"
+#include "host/link/sim_client.h"
+#include "host/robot/sim_process.h"
+#include "sim/human_hand/glove_recording.h"
+
+namespace apprentice::grasp {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string apprenticeExe() {
+  const char* dir = std::getenv("APPRENTICE_BUILD_DIR");
+  return std::string(dir ? dir : ".") + "/bin/apprentice";
+}
+
+std::string readAll(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (!f) return "";
+  std::string s;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) s.append(buf, n);
+  std::fclose(f);
+  return s;
+}
+
+// The hand resting at the grasp's first pose: two identical frames (the glove holds the last).
+GloveRecording restAt(const GloveFrame& f) {
+  GloveRecording r;
+  r.set_rate_hz(30);
+  for (int i = 0; i < 2; ++i) {
+    GloveFrame* g = r.add_frames();
+    *g = f;
+    g->set_time_us(static_cast<uint64_t>(i) * 33333u);
+  }
+  return r;
+}
+
+void play(link::SimClient& sim, const GloveRecording& r) {
+  sim::SimRequest q;
+  *q.mutable_play_glove() = r;
+  sim.request(q);
+}
+
+TEST(GraspLinkTest, RecognizeFindsAndRecognizesGraspsPlayedOnTheSimulatedGlove) {
+  char tmpl[] = "/tmp/grasp_link_XXXXXX";
+  ASSERT_NE(mkdtemp(tmpl), nullptr);
+  const std::string dir = tmpl;
+
+  // A single-user model (user 1), as `grasp train` would write it.
+  const auto training = sim::synthesizeRecordings(1, graspTypeNames(), 0, 8);
+  const HmmGraspRecognizer model = HmmGraspRecognizer::train(training, HmmRecognizerOptions{});
+  const std::string model_path = dir + "/model.pb";
+  writeProtoFile(model_path, model.toProto());
+
+  robot::SimProcessOptions o;
+  o.speedup = 2.0;
+  robot::SimProcess proc(o);
+  link::SimClient sim(proc.simUrl());
+  {
+    sim::SimRequest q;
+    q.set_glove_noise_m(0.0);  // the emulated recordings carry their own sensor noise
+    sim.request(q);
+  }
+
+  int runs = 0;
+  for (const std::string g : {"large_diameter", "three_finger_thumb", "platform"}) {
+    // The user's next grasp of this type that the model gets right from the file: the test is
+    // that the link path gives the same answer, from a grasp it has to find in the stream.
+    GloveRecording grasp;
+    bool found = false;
+    for (int n = 8; n < 16 && !found; ++n) {
+      grasp = sim::synthesizeRecordings(1, {g}, n, 1).at(0);
+      found = model.grasps()[static_cast<size_t>(model.classify(grasp))] == g;
+    }
+    ASSERT_TRUE(found) << "no trial of " << g << " recognized from its file";
+
+    play(sim, restAt(grasp.frames(0)));
+    const std::string err = dir + "/" + g + ".err", saved = dir + "/" + g + ".pb";
+    const std::string cmd = apprenticeExe() + " grasp recognize --model " + model_path +
+                            " --link " + proc.linkUrl() + " --json --timeout-s 60 --save " +
+                            saved + " 2> " + err;
+    std::FILE* p = popen(cmd.c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    // Play the grasp once the CLI has seen the hand at rest (generous wall-time limit).
+    const auto t0 = std::chrono::steady_clock::now();
+    bool ready = false;
+    while (!ready && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+      ready = readAll(err).find("waiting for the grasp") != std::string::npos;
+      if (!ready) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (ready) play(sim, grasp);
+    std::string out;
+    char buf[4096];
+    size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+    const int st = pclose(p);
+    ASSERT_TRUE(ready) << g << ": the CLI never saw the hand at rest; stderr: " << readAll(err);
+    ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << g << ": " << out << readAll(err);
+
+    google::protobuf::Struct s;
+    parseJson(out, s, "grasp recognize output");
+    EXPECT_EQ(s.fields().at("grasp").string_value(), g) << out;
+    EXPECT_EQ(s.fields().at("method").string_value(), "hmm");
+    EXPECT_EQ(s.fields().at("scores").struct_value().fields().size(), 10u);
+    EXPECT_FALSE(s.fields().at("robot_grasp").string_value().empty());
+    // The segmented grasp is the played one: as many frames, within a few at either end.
+    const double frames = s.fields().at("frames").number_value();
+    EXPECT_GE(frames, grasp.frames_size() - 4) << g;
+    EXPECT_LE(frames, grasp.frames_size() + 4) << g;
+    GloveRecording got;
+    readProtoFile(saved, got);
+    EXPECT_EQ(got.frames_size(), static_cast<int>(frames));
+    ++runs;
+  }
+  EXPECT_EQ(runs, 3);
+  {
+    sim::SimRequest q;
+    *q.mutable_play_glove() = GloveRecording();  // back to the built-in motion
+    sim.request(q);
+  }
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+}
+
+}  // namespace
+}  // namespace apprentice::grasp
