@@ -69,6 +69,77 @@ TEST(HmmRecognizerTest, CorruptModelsAreRejected) {
   EXPECT_THROW(recognizerFromProto(GraspRecognizerModel{}, "m.pb"), Error);
 }
 
+TEST(HmmRecognizerTest, EmissionSmoothingIsBTimesTheCodebookKernel) {
+  HmmRecognizerOptions o;
+  o.emission_smoothing_m = 0;
+  const HmmGraspRecognizer plain = HmmGraspRecognizer::train(data().train, o);
+  o.emission_smoothing_m = 0.02;
+  const HmmGraspRecognizer smooth = HmmGraspRecognizer::train(data().train, o);
+  EXPECT_DOUBLE_EQ(smooth.emissionSmoothing(), 0.02);
+  // Same seed, same codebook; the smoothed B is B S with S from the centres, then the floor.
+  const Eigen::MatrixXd& c = plain.codebook().centres();
+  ASSERT_EQ((c - smooth.codebook().centres()).norm(), 0.0);
+  Eigen::MatrixXd kernel(c.rows(), c.rows());
+  for (Eigen::Index a = 0; a < c.rows(); ++a)
+    for (Eigen::Index b = 0; b < c.rows(); ++b)
+      kernel(a, b) = std::exp(-(c.row(a) - c.row(b)).squaredNorm() / (2 * 0.02 * 0.02));
+  for (Eigen::Index a = 0; a < c.rows(); ++a) kernel.row(a) /= kernel.row(a).sum();
+  for (int i = 0; i < 10; ++i) {
+    Eigen::MatrixXd expected = plain.hmm(i).emission() * kernel;
+    learning::applyFloor(expected, o.baum_welch.emission_floor);
+    EXPECT_LT((smooth.hmm(i).emission() - expected).cwiseAbs().maxCoeff(), 1e-12) << i;
+    EXPECT_EQ(smooth.hmm(i).transition(), plain.hmm(i).transition());
+    // Probability spreads to more postures.
+    EXPECT_GT((smooth.hmm(i).emission().array() > 0.01).count(),
+              (plain.hmm(i).emission().array() > 0.01).count());
+  }
+  // The model file holds the smoothed emissions: same scores after the round trip.
+  const auto back = recognizerFromProto(smooth.toProto(), "model");
+  const auto a = smooth.scores(data().test[1]), b = back->scores(data().test[1]);
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_DOUBLE_EQ(a[i], b[i]);
+}
+
+TEST(HmmRecognizerTest, SmoothingIsChosenByCrossValidationOnTheTrainingUsers) {
+  HmmRecognizerOptions o;  // h chosen
+  HmmModelSelection one;
+  HmmGraspRecognizer::train(data().train, o, nullptr, &one);
+  EXPECT_EQ(one.folds, "trials");  // a single user: trials dealt into 5 folds
+  EXPECT_EQ(one.fold_count, 5);
+  // Two users: leave one user out.
+  std::vector<GloveRecording> two = sim::synthesizeRecordings(2, graspTypeNames(), 0, 3);
+  const auto more = sim::synthesizeRecordings(3, graspTypeNames(), 0, 3);
+  two.insert(two.end(), more.begin(), more.end());
+  HmmModelSelection sel;
+  const HmmGraspRecognizer r = HmmGraspRecognizer::train(two, o, nullptr, &sel);
+  EXPECT_EQ(sel.folds, "users");
+  EXPECT_EQ(sel.fold_count, 2);
+  ASSERT_EQ(sel.candidates.size(), o.smoothing_candidates_m.size());
+  // The chosen width has the best held-out rate (ties: best posterior, then the first).
+  double best = 0;
+  for (const auto& c : sel.candidates) best = std::max(best, c.rate);
+  EXPECT_DOUBLE_EQ(sel.cv_rate, best);
+  bool listed = false;
+  for (const auto& c : sel.candidates) {
+    listed = listed || (c.smoothing_m == sel.smoothing_m && c.rate == sel.cv_rate);
+    EXPECT_GE(c.posterior, 0.0);
+    EXPECT_LE(c.posterior, 1.0);
+    if (c.rate == best) EXPECT_LE(c.posterior, sel.cv_posterior + 1e-12);
+  }
+  EXPECT_TRUE(listed);
+  EXPECT_DOUBLE_EQ(r.emissionSmoothing(), sel.smoothing_m);
+  // A fixed width is no choice at all; bad widths are refused.
+  o.emission_smoothing_m = 0.01;
+  HmmModelSelection none;
+  HmmGraspRecognizer::train(two, o, nullptr, &none);
+  EXPECT_TRUE(none.candidates.empty());
+  EXPECT_DOUBLE_EQ(none.smoothing_m, 0.01);
+  o.emission_smoothing_m = NAN;
+  EXPECT_THROW(HmmGraspRecognizer::train(two, o), Error);
+  o.emission_smoothing_m = -1;
+  o.smoothing_candidates_m = {0.01, -0.02};
+  EXPECT_THROW(HmmGraspRecognizer::train(two, o), Error);
+}
+
 TEST(TrajectoryRecognizerTest, LearnsWeightsAndVotes) {
   TrajectoryRecognizerOptions o;
   o.restarts = 2;
