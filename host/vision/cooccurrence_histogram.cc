@@ -152,6 +152,7 @@ CellHistograms computeCellHistograms(const cv::Mat& labels, const CooccurrenceLa
     throw Error("cell histograms: " + std::to_string(c.rows * c.cols) + " cells of " + std::to_string(c.bins) +
                 " bins exceed 400 MB; use larger cells (window) or fewer clusters");
   c.counts.assign(static_cast<size_t>(c.rows) * c.cols * c.bins, 0.0f);
+  c.totals.assign(static_cast<size_t>(c.rows) * c.cols, 0.0);
   std::vector<int32_t> acc(c.bins + 1);
   for (int r = 0; r < c.rows; ++r)
     for (int q = 0; q < c.cols; ++q) {
@@ -160,7 +161,12 @@ CellHistograms computeCellHistograms(const cv::Mat& labels, const CooccurrenceLa
       rect &= cv::Rect(0, 0, labels.cols, labels.rows);
       accumulate(padded, pad, layout, rect, rel, acc.data());
       float* out = c.counts.data() + (static_cast<size_t>(r) * c.cols + q) * c.bins;
-      for (int b = 0; b < c.bins; ++b) out[b] = static_cast<float>(acc[b]);
+      long long total = 0;
+      for (int b = 0; b < c.bins; ++b) {
+        out[b] = static_cast<float>(acc[b]);
+        total += acc[b];
+      }
+      c.totals[static_cast<size_t>(r) * c.cols + q] = static_cast<double>(total);
     }
   return c;
 }

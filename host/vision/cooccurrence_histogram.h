@@ -59,6 +59,7 @@ struct CellHistograms {
   int cell_px = 0;
   int bins = 0;
   std::vector<float> counts;  ///< rows * cols * bins, cell-major
+  std::vector<double> totals; ///< rows * cols: each cell's pair count (sum of its bins)
   const float* cell(int r, int c) const { return counts.data() + (static_cast<size_t>(r) * cols + c) * bins; }
 };
 

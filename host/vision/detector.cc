@@ -49,14 +49,18 @@ VoteMatrix computeVoteMatrix(const CellHistograms& cells, const std::vector<floa
   std::vector<float> objv;
   for (int b = 0; b < cells.bins; ++b)
     if (obj[b] > 0) { nz.push_back(b); objv.push_back(obj[b]); }
-  std::vector<double> cell_total(static_cast<size_t>(cells.rows) * cells.cols, 0.0);
-  for (int r = 0; r < cells.rows; ++r)
-    for (int c = 0; c < cells.cols; ++c) {
-      const float* h = cells.cell(r, c);
-      double t = 0;
-      for (int b = 0; b < cells.bins; ++b) t += h[b];
-      cell_total[static_cast<size_t>(r) * cells.cols + c] = t;
-    }
+  // Cell totals: kept by computeCellHistograms, else summed here.
+  std::vector<double> cell_total = cells.totals;
+  if (cell_total.size() != static_cast<size_t>(cells.rows) * cells.cols) {
+    cell_total.assign(static_cast<size_t>(cells.rows) * cells.cols, 0.0);
+    for (int r = 0; r < cells.rows; ++r)
+      for (int c = 0; c < cells.cols; ++c) {
+        const float* h = cells.cell(r, c);
+        double t = 0;
+        for (int b = 0; b < cells.bins; ++b) t += h[b];
+        cell_total[static_cast<size_t>(r) * cells.cols + c] = t;
+      }
+  }
   // Windows that fit the image; an image smaller than one window gets a single window.
   const int rows = std::max(1, cells.rows - k + 1), cols = std::max(1, cells.cols - k + 1);
   vm.votes = cv::Mat(rows, cols, CV_32F, cv::Scalar(0));

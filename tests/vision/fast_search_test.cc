@@ -166,5 +166,39 @@ TEST(vision_FastSearch, StreamedObjectVotesEqualTheCellHistogramVotes) {
   EXPECT_THROW(computeObjectVoteMatrix(cv::Mat(), lay, obj, DetectionParams{}), Error);
 }
 
+// Two objects of two colours each on a scene of three other colours.
+cv::Mat twoColourPatch(cv::Vec3b a, cv::Vec3b b) {
+  cv::Mat o(30, 30, CV_8UC3, cv::Scalar(a));
+  o(cv::Rect(0, 15, 30, 15)).setTo(cv::Scalar(b));
+  return o;
+}
+
+TEST(vision_FastSearch, SharedSchemeSearchFindsEachObjectWithTheReferenceVotes) {
+  const cv::Mat o1 = twoColourPatch({20, 20, 200}, {20, 200, 20}), o2 = twoColourPatch({200, 30, 30}, {30, 30, 30});
+  cv::Mat s(100, 160, CV_8UC3);
+  std::mt19937 rng(3);
+  const cv::Vec3b others[3] = {{20, 200, 200}, {200, 20, 200}, {200, 200, 20}};
+  for (int y = 0; y < s.rows; y += 5)
+    for (int x = 0; x < s.cols; x += 5) s(cv::Rect(x, y, 5, 5)).setTo(cv::Scalar(others[rng() % 3]));
+  const cv::Rect at1(20, 40, 30, 30), at2(110, 10, 30, 30);
+  o1.copyTo(s(at1));
+  o2.copyTo(s(at2));
+  TrainOptions opt;
+  opt.clusters = 8;
+  opt.d_max_px = 4;
+  opt.with_sift = false;
+  auto objs = trainObjectsShared({o1, o2}, {}, {"one", "two"}, parseDescriptorSpec("cch"), opt);
+  DetectionParams p;
+  p.window_px = 20;
+  p.stride_px = 10;
+  auto ds = detectObjectsShared(s, objs, p);
+  ASSERT_EQ(ds.size(), 2u);
+  EXPECT_TRUE(at1.contains(cv::Point(ds[0].hypotheses.at(0).center())));
+  EXPECT_TRUE(at2.contains(cv::Point(ds[1].hypotheses.at(0).center())));
+  const CellHistograms cells = computeCellHistograms(ds[0].labels, objs[0].layout(), p.stride_px);
+  for (size_t i = 0; i < 2; ++i)
+    EXPECT_LE(cv::norm(ds[i].vote_matrix.votes, computeVoteMatrix(cells, objs[i].histogram, p, s.size()).votes, cv::NORM_INF), 1e-6);
+}
+
 }  // namespace
 }  // namespace apprentice::vision
