@@ -316,6 +316,7 @@ void runRun(const RunArgs& a) {
 // ---- eval --------------------------------------------------------------------------------
 struct EvalArgs {
   int seeds = 20, demos = 5, workers = 2;
+  std::vector<std::string> experiments = {"following", "changed", "obstacle"};
   bool json = false;
   RobotArgs robot;
 };
@@ -325,6 +326,7 @@ void runEval(const EvalArgs& a) {
   o.seeds = a.seeds;
   o.demos = a.demos;
   o.workers = a.workers;
+  o.experiments = a.experiments;
   o.robot = a.robot.o;
   o.progress = [](const std::string& line) { std::cerr << line << "\n"; };
   const fr::Evaluation ev = fr::evaluateFixture(o);
@@ -453,6 +455,9 @@ void addFixture(CLI::App& root) {
   ev->add_option("--seeds", ea->seeds, "seeds 1..N")->capture_default_str();
   ev->add_option("--demos", ea->demos, "following demonstrations per seed for its model")->capture_default_str();
   ev->add_option("--workers", ea->workers, "simulators at once")->capture_default_str();
+  ev->add_option("--experiments", ea->experiments, "scenarios to run (built-in names or files), comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
   ev->add_flag("--json", ea->json, "print the table, per-seed runs and the comparison as JSON");
   ea->robot.add(ev);
   ev->callback([ea] { runEval(*ea); });

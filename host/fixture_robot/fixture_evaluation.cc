@@ -25,7 +25,7 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
-SeedResult runSeed(SimRobot& robot, int seed, const EvaluationOptions& o,
+SeedResult runSeed(SimRobot& robot, int seed, const EvaluationOptions& o, const std::vector<fixture::Scenario>& scenarios,
                    const std::function<void(const std::string&)>& say) {
   SeedResult r;
   r.seed = seed;
@@ -56,12 +56,12 @@ SeedResult runSeed(SimRobot& robot, int seed, const EvaluationOptions& o,
     for (bool fix : {false, true}) {
       ExperimentRun x;
       x.seed = seed;
-      x.experiment = o.experiments[e];
+      x.experiment = scenarios[e].name;
       x.fixture = fix;
       x.operator_seed = static_cast<uint64_t>(seed) * 1000 + 500 + e;
       try {
         TeleopRunOptions t;
-        t.scenario = fixture::resolveScenario(x.experiment);
+        t.scenario = scenarios[e];
         t.seed = x.operator_seed;
         t.model = fix ? &model : nullptr;
         t.use_fixture = fix;
@@ -164,8 +164,15 @@ Evaluation evaluateFixture(const EvaluationOptions& o) {
   if (o.demos < 1 || o.demos > 50) throw Error("--demos must be in [1, 50]");
   if (o.workers < 1 || o.workers > 8) throw Error("--workers must be in [1, 8]");
   validateSimRobotOptions(o.robot);
-  for (const auto& e : o.experiments)
-    if (!fixture::isBuiltinScenario(e)) throw Error("unknown experiment '" + e + "'");
+  if (o.experiments.empty()) throw Error("--experiments: give at least one scenario");
+  std::vector<fixture::Scenario> scenarios;
+  std::vector<std::string> names;
+  for (const auto& e : o.experiments) {
+    scenarios.push_back(fixture::resolveScenario(e));
+    for (const auto& n : names)
+      if (n == scenarios.back().name) throw Error("--experiments: scenario '" + n + "' given twice");
+    names.push_back(scenarios.back().name);
+  }
   const int workers = o.robot.link_url.empty() ? std::min(o.workers, o.seeds) : 1;
   const auto t0 = std::chrono::steady_clock::now();
   std::mutex mu;
@@ -182,7 +189,7 @@ Evaluation evaluateFixture(const EvaluationOptions& o) {
     threads.emplace_back([&, w] {
       try {
         SimRobot robot(o.robot);
-        for (int s; (s = next.fetch_add(1)) <= o.seeds;) results[s - 1] = runSeed(robot, s, o, say);
+        for (int s; (s = next.fetch_add(1)) <= o.seeds;) results[s - 1] = runSeed(robot, s, o, scenarios, say);
       } catch (const std::exception& e) {
         worker_errors[w] = e.what();
       }
@@ -202,7 +209,7 @@ Evaluation evaluateFixture(const EvaluationOptions& o) {
     throw Error("evaluation stopped after " + std::to_string(ev.seeds.size()) + " of " + std::to_string(o.seeds) +
                 " seeds: " + (why.empty() ? "a simulator failed" : why));
   }
-  ev.rows = summarizeEvaluation(ev.seeds, o.experiments);
+  ev.rows = summarizeEvaluation(ev.seeds, names);
   ev.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return ev;
 }

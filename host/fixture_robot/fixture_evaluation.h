@@ -18,6 +18,8 @@ struct EvaluationOptions {
   int workers = 2;                ///< simulators run at once (1 when attached by URL)
   SimRobotOptions robot;          ///< where to run
   unsigned telemetry_hz = 100;
+  /// The experiments: built-in scenario names or scenario files (the models are always
+  /// trained on `following`).
   std::vector<std::string> experiments = {"following", "changed", "obstacle"};
   /// Called (from worker threads, serialized) with one line per finished run.
   std::function<void(const std::string&)> progress;

@@ -104,6 +104,8 @@ TEST(fixture_robot_cli, BadArgumentsAndFilesGiveOneLineErrors) {
   expectOneLineError("fixture eval --seeds 0", "--seeds");
   expectOneLineError("fixture eval --workers 9", "--workers");
   expectOneLineError("fixture eval --demos 0", "--demos");
+  expectOneLineError("fixture eval --experiments following,nowhere.json", "nowhere.json");
+  expectOneLineError("fixture eval --experiments following,obstacle,following", "given twice");
   // Missing required arguments are CLI11's errors, also non-zero.
   EXPECT_NE(run("fixture record --demos 2 --out " + dir + "/d").status, 0);
   EXPECT_NE(run("fixture run --scenario following").status, 0);
