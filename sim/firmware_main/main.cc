@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -58,6 +59,21 @@ class SharedOperatorMotion final : public apprentice::sim::HandMotionSource {
 
  private:
   std::shared_ptr<apprentice::sim::Teleoperator> op_;
+};
+
+/// A hand resting where the glove last saw it (stop_operator without a running operator).
+class RestingHand final : public apprentice::sim::HandMotionSource {
+ public:
+  explicit RestingHand(const apprentice::sim::SimGlove& glove) {
+    for (int s = 0; s < apprentice::hal::kGloveSensors; ++s) pose_[s] = glove.lastTruePose(s);
+  }
+  bool poseAt(double, apprentice::hal::SensorPose out[apprentice::hal::kGloveSensors]) override {
+    std::copy(pose_, pose_ + apprentice::hal::kGloveSensors, out);
+    return true;
+  }
+
+ private:
+  apprentice::hal::SensorPose pose_[apprentice::hal::kGloveSensors];
 };
 
 std::string parseEndpointHostPort(const std::string& url, uint16_t& port) {
@@ -204,7 +220,9 @@ int run(int argc, char** argv) {
         operatorStatus(*resp.mutable_operator_status());
         break;
       case sim::SimRequest::kStopOperator:
+        // The hand rests where it is, whether an operator was playing or not.
         if (op) op->stop();
+        else board.glove().load(std::make_unique<RestingHand>(board.glove()));
         operatorStatus(*resp.mutable_operator_status());
         break;
       case sim::SimRequest::kPlayGlove:

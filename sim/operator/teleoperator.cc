@@ -46,6 +46,7 @@ TeleoperatorOptions TeleoperatorOptions::fromProto(const OperatorOptions& p) {
   o.tremor_m = orDefault(p.tremor_m(), o.tremor_m);
   o.glove_noise_m = orDefault(p.glove_noise_m(), o.glove_noise_m);
   o.timeout_s = p.timeout_s();
+  o.prediction = orDefault(p.prediction(), o.prediction);
   o.validate();
   return o;
 }
@@ -62,6 +63,7 @@ void TeleoperatorOptions::validate() const {
   checkRange("glove_noise_m", glove_noise_m, 0.0, 0.05, false);
   checkRange("timeout_s", timeout_s, 0.0, 3600.0, false);
   checkRange("end_gain_per_s", end_gain_per_s, 0.0, 10.0, true);
+  checkRange("prediction", prediction, 0.0, 1.0, false);
 }
 
 void validateOperatorPath(const std::vector<Eigen::Vector3d>& path) {
@@ -129,6 +131,10 @@ Eigen::Vector3d Teleoperator::pointAt(double s, int* segment) const {
 void Teleoperator::steer(double t) {
   const int last = static_cast<int>(path_.size()) - 2;
   seen_ = seenAt(t - opt_.reaction_delay_s);
+  if (opt_.prediction > 0.0 && opt_.reaction_delay_s > 0.0) {
+    const Eigen::Vector3d before = seenAt(t - opt_.reaction_delay_s - 0.1);
+    seen_ += (seen_ - before) * (opt_.prediction * opt_.reaction_delay_s / 0.1);
+  }
   auto project = [&](int i, double& u) {  // clamped arc parameter on segment i, foot point
     const Eigen::Vector3d a = path_[i], ab = path_[i + 1] - path_[i];
     const double len = ab.norm();

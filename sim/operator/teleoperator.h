@@ -36,11 +36,11 @@ namespace apprentice::sim {
 /// The operator's parameters (see proto/sim.proto OperatorOptions). Unlike the proto, zero is
 /// a real value here (e.g. no drift); fromProto() fills proto zeros with the defaults.
 struct TeleoperatorOptions {
-  double speed_m_s = 0.10;             ///< (0, 0.5]
+  double speed_m_s = 0.12;             ///< (0, 0.5]
   double speed_variation = 0.15;       ///< [0, 0.5]
   double reaction_delay_s = 0.2;       ///< [0, 1]
   double correction_gain_per_s = 1.0;  ///< (0, 10]
-  double lookahead_m = 0.04;           ///< (0, 0.25]
+  double lookahead_m = 0.015;          ///< (0, 0.25]
   double drift_m_s = 0.03;             ///< [0, 0.2]
   double drift_time_s = 0.3;           ///< (0, 20]
   double tremor_m = 0.001;             ///< [0, 0.01]
@@ -49,6 +49,10 @@ struct TeleoperatorOptions {
   /// How the operator slows down approaching the last waypoint (1/s): speed <= end_gain x
   /// remaining path length. Not in the proto; (0, 10].
   double end_gain_per_s = 1.5;
+  /// How much of its own delay the person predicts away (an internal model): the seen EE is
+  /// extrapolated by prediction x reaction_delay_s at its seen velocity (over the 0.1 s before
+  /// the seen instant). [0, 1].
+  double prediction = 0.5;
 
   /// Proto zeros take the defaults above. Throws apprentice::Error (naming the field) when a
   /// value is not finite or out of range.

@@ -14,6 +14,7 @@
 #include "host/common/error.h"
 #include "host/fixture/dead_zone_filter.h"
 #include "host/fixture/synthetic_operator.h"
+#include "host/fixture/virtual_fixture.h"
 #include "proto/fixture.pb.h"
 #include "sim/operator/teleoperator.h"
 #include "tests/hil/sim_harness.h"
@@ -31,6 +32,7 @@ struct RunSample {
   Eigen::Vector3d ee_m;   // the firmware's tool position (as Telemetry reports it)
   float k;                // fixturing factor
   int state;              // most probable state
+  Eigen::Vector3d hand_m, seen_m, v_cmd;  // the operator's hand, what it saw, what it wanted
 };
 
 struct RunResult {
@@ -113,7 +115,8 @@ struct ClosedLoop {
       h.tick();
       if (i % 20 == 0) {
         RunSample s{(h.world.time_us() - t0) * 1e-6, h.fw->toolPose().translation(),
-                    h.fw->fixture().fixturingFactor(), h.fw->fixture().state()};
+                    h.fw->fixture().fixturingFactor(), h.fw->fixture().state(), op->hand_m(),
+                    op->seenEe_m(), op->desiredVelocity_m_s()};
         const double d = fixture::distanceToPath_m(intended, s.ee_m);
         sum2 += d * d;
         r.max_deviation_m = std::max(r.max_deviation_m, d);
@@ -151,6 +154,56 @@ inline RunResult teleoperatedRun(const std::vector<Eigen::Vector3d>& path,
   const std::string err = c.teleop(true, model != nullptr);
   if (!err.empty()) throw Error("teleop refused: " + err);
   return c.run(path, intended, seed, options);
+}
+
+/// The same run without the arm, for fast sweeps: the glove at 30 Hz with its white noise,
+/// the firmware's mapping (velocity from successive hand samples, capped at 0.3 m/s), the
+/// host reference fixture (dead zone on the hand, as the firmware does), and an end effector
+/// that integrates the output velocity exactly.
+inline RunResult kinematicRun(const std::vector<Eigen::Vector3d>& path,
+                              const std::vector<Eigen::Vector3d>& intended, uint64_t seed,
+                              const fixture::FixtureModel* model,
+                              const sim::TeleoperatorOptions& options = {}) {
+  Eigen::Vector3d ee = path.front();
+  sim::Teleoperator op(path, options, seed, [&] { return ee; });
+  std::unique_ptr<fixture::VirtualFixture> vf;
+  if (model) vf = std::make_unique<fixture::VirtualFixture>(*model);
+  std::mt19937_64 rng(seed * 7919 + 17);
+  std::normal_distribution<double> n01;
+  RunResult r;
+  double sum2 = 0;
+  Eigen::Vector3d prev = Eigen::Vector3d::Zero();
+  const double dt = 1.0 / hal::kGloveRateHz;
+  for (int i = 0; !op.done() && i * dt < op.timeout_s() + 1.0; ++i) {
+    const double t = i * dt;
+    hal::SensorPose s[hal::kGloveSensors];
+    op.poseAt(t, s);
+    Eigen::Vector3d h(s[0].position_m[0], s[0].position_m[1], s[0].position_m[2]);
+    for (int k = 0; k < 3; ++k) h[k] += options.glove_noise_m * n01(rng);
+    if (i > 0) {
+      Eigen::Vector3d v = (h - prev) / dt;
+      if (v.norm() > 0.3) v *= 0.3 / v.norm();
+      if (vf) {
+        vf->observe({h, t});
+        v = vf->outputVelocity(v);
+      }
+      ee += v * dt;
+    }
+    prev = h;
+    const fixture::FixtureEstimate* e = vf ? &vf->estimate() : nullptr;
+    RunSample x{t, ee, e ? static_cast<float>(e->k) : 0.5f, e ? e->state : 0, op.hand_m(), op.seenEe_m(),
+                op.desiredVelocity_m_s()};
+    const double d = fixture::distanceToPath_m(intended, ee);
+    sum2 += d * d;
+    r.max_deviation_m = std::max(r.max_deviation_m, d);
+    r.samples.push_back(x);
+  }
+  r.done = op.done();
+  r.timed_out = op.timedOut();
+  r.duration_s = op.done() ? op.endTime_s() : r.samples.back().t_s;
+  r.segment_start_s = op.segmentStartTimes_s();
+  r.rms_deviation_m = std::sqrt(sum2 / r.samples.size());
+  return r;
 }
 
 }  // namespace apprentice::op_test

@@ -54,6 +54,10 @@ TEST(OperatorEndpoint, StartGetStopAndRefusals) {
   sim::SimResponse none = c.request(simple(0));
   EXPECT_FALSE(none.operator_status().active());
   EXPECT_EQ(none.operator_status().start_us(), 0u);
+  // Stopping without an operator only lets the hand rest.
+  const sim::SimResponse rest = c.request(simple(1));
+  EXPECT_TRUE(rest.ok());
+  EXPECT_FALSE(rest.operator_status().active());
 
   // Refusals, each with a clear reason; none of them starts an operator.
   EXPECT_NE(refusal(c, start({{0.4, -0.2, 0.1}})).find("at least 2 points"), std::string::npos);

@@ -3,10 +3,11 @@
 //
 //   operator_report [--seeds N] [--first-seed S] [--demos N] [--speed X] [--delay X]
 //                   [--gain X] [--lookahead X] [--drift X] [--drift-time X] [--tremor X]
-//                   [--glove-noise X] [--no-obstacle]
+//                   [--glove-noise X] [--no-obstacle] [--trace SEED]
 //
 // Trains one model on --demos narrow-workspace demonstrations (operator seeds 1000 + d), then
 // per seed runs the narrow path without and with the fixture, and the obstacle detour with it.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -53,11 +54,37 @@ double maxKOn(const op_test::RunResult& r, int seg) {
   return k;
 }
 
+/// Mean squared deviation from `path` split into phases: within 1 s after turning onto a
+/// segment (corner), within 4 cm of the end (end) and the rest (straight); as RMS over each
+/// phase and its share of the total squared deviation.
+std::string phases(const op_test::RunResult& r, const std::vector<Eigen::Vector3d>& path) {
+  double sum[3] = {0, 0, 0};
+  int n[3] = {0, 0, 0};
+  for (const auto& x : r.samples) {
+    int ph = 2;
+    if ((x.ee_m - path.back()).norm() < 0.04) ph = 1;
+    else
+      for (size_t j = 1; j < r.segment_start_s.size(); ++j)
+        if (x.t_s >= r.segment_start_s[j] && x.t_s < r.segment_start_s[j] + 1.0) ph = 0;
+    const double d = fixture::distanceToPath_m(path, x.ee_m);
+    sum[ph] += d * d;
+    ++n[ph];
+  }
+  const double total = sum[0] + sum[1] + sum[2];
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "corner %.4f (%.0f%%) end %.4f (%.0f%%) straight %.4f (%.0f%%)",
+                n[0] ? std::sqrt(sum[0] / n[0]) : 0.0, 100 * sum[0] / total, n[1] ? std::sqrt(sum[1] / n[1]) : 0.0,
+                100 * sum[1] / total, n[2] ? std::sqrt(sum[2] / n[2]) : 0.0, 100 * sum[2] / total);
+  return buf;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int seeds = 3, first = 1, demos = 5;
   bool obstacle = true;
+  int trace = -1;
+  bool line = false, show_phases = false, kinematic = false, exact = false;
   sim::TeleoperatorOptions o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -73,6 +100,13 @@ int main(int argc, char** argv) {
     else if (a == "--tremor") o.tremor_m = arg(i, argc, argv);
     else if (a == "--glove-noise") o.glove_noise_m = arg(i, argc, argv);
     else if (a == "--no-obstacle") obstacle = false;
+    else if (a == "--prediction") o.prediction = arg(i, argc, argv);
+    else if (a == "--end-gain") o.end_gain_per_s = arg(i, argc, argv);
+    else if (a == "--line") line = true;
+    else if (a == "--kinematic") kinematic = true;
+    else if (a == "--exact-directions") exact = true;
+    else if (a == "--phases") show_phases = true;
+    else if (a == "--trace") trace = static_cast<int>(arg(i, argc, argv));
     else {
       std::fprintf(stderr, "operator_report: unknown argument %s\n", a.c_str());
       return 1;
@@ -85,24 +119,49 @@ int main(int argc, char** argv) {
   try {
     o.validate();
     const auto narrow = fixture::narrowWorkspaceWaypoints();
+    auto runner = kinematic ? op_test::kinematicRun : op_test::teleoperatedRun;
     std::vector<fixture::Demonstration> demo;
     for (int d = 0; d < demos; ++d) {
-      const auto r = op_test::teleoperatedRun(narrow, narrow, 1000 + d, nullptr, o);
+      const auto r = runner(narrow, narrow, 1000 + d, nullptr, o);
       std::printf("demo %d: done %d rms %.4f m max %.4f m duration %.2f s faults %u\n", d, r.done,
                   r.rms_deviation_m, r.max_deviation_m, r.duration_s, r.faults);
       demo.push_back(op_test::demonstration(r));
     }
     fixture::FixtureTrainingReport rep;
-    const fixture::FixtureModel model = fixture::trainFixtureModel(demo, {}, &rep);
+    fixture::FixtureModel model = fixture::trainFixtureModel(demo, {}, &rep);
+    if (exact) {  // diagnosis: the learned states with their directions snapped to the axes
+      for (auto& st : *model.mutable_states()) {
+        int best = 0;
+        for (int k = 1; k < 3; ++k)
+          if (std::abs(st.direction(k)) > std::abs(st.direction(best))) best = k;
+        for (int k = 0; k < 3; ++k) st.set_direction(k, k == best ? (st.direction(k) > 0 ? 1.0f : -1.0f) : 0.0f);
+      }
+    }
     std::printf("model: %d states:", model.states_size());
     for (const auto& s : model.states())
       std::printf(" (%.2f %.2f %.2f)", s.direction(0), s.direction(1), s.direction(2));
     std::printf("\n");
     double sum_free = 0, sum_fix = 0, dur_free = 0, dur_fix = 0;
+    const std::vector<Eigen::Vector3d> path =
+        line ? std::vector<Eigen::Vector3d>{{0.40, -0.30, 0.10}, {0.40, 0.30, 0.10}} : narrow;
     int drops = 0, regained = 0, detours = 0;
     for (int s = first; s < first + seeds; ++s) {
-      const auto free = op_test::teleoperatedRun(narrow, narrow, s, nullptr, o);
-      const auto fix = op_test::teleoperatedRun(narrow, narrow, s, &model, o);
+      const auto free = runner(path, path, s, nullptr, o);
+      const auto fix = runner(path, path, s, &model, o);
+      if (s == trace) {
+        for (const auto* r : {&free, &fix}) {
+          std::printf("trace seed %d %s; segment starts:", s, r == &free ? "free" : "fixture");
+          for (double t : r->segment_start_s) std::printf(" %.2f", t);
+          std::printf("\n");
+          for (size_t i = 0; i < r->samples.size(); i += 5) {
+            const auto& x = r->samples[i];
+            std::printf("  t %.2f ee %.3f %.3f %.3f dev %.4f k %.2f state %d hand %.3f %.3f %.3f seen %.3f %.3f %.3f v %.3f %.3f %.3f\n", x.t_s, x.ee_m.x(), x.ee_m.y(),
+                        x.ee_m.z(), fixture::distanceToPath_m(path, x.ee_m), x.k, x.state, x.hand_m.x(), x.hand_m.y(), x.hand_m.z(), x.seen_m.x(), x.seen_m.y(), x.seen_m.z(), x.v_cmd.x(), x.v_cmd.y(), x.v_cmd.z());
+          }
+        }
+      }
+      if (show_phases)
+        std::printf("  phases free: %s\n  phases fixture: %s\n", phases(free, path).c_str(), phases(fix, path).c_str());
       sum_free += free.rms_deviation_m;
       sum_fix += fix.rms_deviation_m;
       dur_free += free.duration_s;
@@ -111,7 +170,7 @@ int main(int argc, char** argv) {
                   free.rms_deviation_m, free.duration_s, free.done, fix.rms_deviation_m, fix.duration_s, fix.done,
                   100 * (1 - fix.rms_deviation_m / free.rms_deviation_m));
       if (obstacle) {
-        const auto det = op_test::teleoperatedRun(op_test::obstacleDetour(), narrow, s, &model, o);
+        const auto det = runner(op_test::obstacleDetour(), narrow, s, &model, o);
         const double drop = kDropTime(det, 1);
         const double kback = maxKOn(det, 4);
         drops += drop >= 0 && drop <= 0.5;

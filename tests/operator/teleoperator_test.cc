@@ -65,30 +65,32 @@ TeleoperatorOptions quiet() {
 }
 
 TEST(Teleoperator, WithoutDisturbanceFollowsThePathAndStopsAtTheEnd) {
-  KinematicLoop k(narrow(), quiet(), 1);
+  const TeleoperatorOptions o = quiet();
+  KinematicLoop k(narrow(), o, 1);
   k.runUntilDone(60);
   ASSERT_TRUE(k.op->done());
   EXPECT_FALSE(k.op->timedOut());
   EXPECT_LT((k.ee - narrow().back()).norm(), 0.015);
-  // Corner cutting only (lookahead 4 cm at 90 degree corners): within a couple of cm.
+  // Corner cutting and the reaction delay's overshoot only: within a couple of cm.
   double worst = 0;
   for (const auto& p : k.ee_log) worst = std::max(worst, fixture::distanceToPath_m(k.path, p));
   EXPECT_LT(worst, 0.02);
   EXPECT_LT(k.rmsDeviation(), 0.006);
-  // 0.95 m at 0.10 m/s, plus the slowdown at the end.
-  EXPECT_GT(k.op->endTime_s(), 9.5);
-  EXPECT_LT(k.op->endTime_s(), 13.0);
+  // 0.95 m at the default speed, plus the slowdown at the end.
+  const double nominal = 0.95 / o.speed_m_s;
+  EXPECT_GT(k.op->endTime_s(), nominal);
+  EXPECT_LT(k.op->endTime_s(), nominal + 3.0);
   EXPECT_NEAR(k.op->progress_m(), k.op->pathLength_m(), 0.016);
   EXPECT_EQ(k.op->segment(), 3);
-  // Segment starts: increasing, one per segment, about where the carrot passes each corner
-  // (4 cm before it at 0.10 m/s).
+  // Segment starts: increasing, one per segment, about when the carrot passes each corner
+  // (lookahead before the seen EE reaches it).
   const auto& starts = k.op->segmentStartTimes_s();
   ASSERT_EQ(starts.size(), 4u);
   EXPECT_EQ(starts[0], 0.0);
   const double corner[3] = {0.30, 0.50, 0.75};  // arc length at the corners
   for (int j = 1; j < 4; ++j) {
     EXPECT_GT(starts[j], starts[j - 1]);
-    EXPECT_NEAR(starts[j], (corner[j - 1] - 0.04) / 0.10, 0.6) << "segment " << j;
+    EXPECT_NEAR(starts[j], (corner[j - 1] - o.lookahead_m) / o.speed_m_s, 0.6) << "segment " << j;
   }
   // When done the hand holds still.
   const Vector3d hand = k.op->hand_m();
@@ -101,9 +103,10 @@ TEST(Teleoperator, SteersBackToThePathFromAnOffset) {
   KinematicLoop k(narrow(), quiet(), 1, Vector3d(0.0, 0.0, 0.03));  // starts 3 cm above the line
   k.runUntilDone(60);
   ASSERT_TRUE(k.op->done());
-  // Deviation shrinks like exp(-gain t) once the delay has passed: from 2 s on (before the first corner), under 5 mm.
+  // Deviation shrinks like exp(-gain t) once the delay has passed: from 2 s on (before the
+  // first corner), under 5 mm.
   for (size_t i = 0; i < k.t_log.size(); ++i) {
-    if (k.t_log[i] > 2.0 && k.t_log[i] < 2.6) {
+    if (k.t_log[i] > 2.0 && k.t_log[i] < 2.3) {
       EXPECT_LT(fixture::distanceToPath_m(k.path, k.ee_log[i]), 0.005) << "at " << k.t_log[i];
     }
   }
@@ -130,6 +133,26 @@ TEST(Teleoperator, ReactionDelayIsVisibleInWhenTheCorrectionStarts) {
     ASSERT_GT(reacted_at, 0) << delay;
     EXPECT_GE(reacted_at, 0.5 + delay - 1e-9) << delay;
     EXPECT_LT(reacted_at, 0.5 + delay + 1.0 / 30 + 1e-9) << delay;
+  }
+}
+
+TEST(Teleoperator, PredictionExtrapolatesTheSeenEndEffector) {
+  // An EE gliding along the line at 0.1 m/s: without prediction the operator sees it where it
+  // was `delay` ago; with full prediction where it is now.
+  for (double prediction : {0.0, 1.0}) {
+    TeleoperatorOptions o = quiet();
+    o.prediction = prediction;
+    Vector3d ee(0, 0, 0);
+    Teleoperator op({{0, 0, 0}, {1, 0, 0}}, o, 1, [&] { return ee; });
+    hal::SensorPose s[hal::kGloveSensors];
+    double t = 0;
+    for (int i = 0; i < 30; ++i, t += 1.0 / 30) {
+      ee = Vector3d(0.1 * t, 0, 0);
+      op.poseAt(t, s);
+    }
+    const double now = 0.1 * (t - 1.0 / 30);
+    const double expected = prediction == 0.0 ? now - 0.1 * o.reaction_delay_s : now;
+    EXPECT_NEAR(op.seenEe_m().x(), expected, 1e-9) << prediction;
   }
 }
 
@@ -186,9 +209,9 @@ TEST(Teleoperator, TimesOutWhenTheEndEffectorNeverMoves) {
   EXPECT_TRUE(op.timedOut());
   EXPECT_FALSE(op.active());
   EXPECT_NEAR(op.endTime_s(), 2.0, 1.0 / 30 + 1e-9);
-  // The default timeout: 3 x nominal (0.95 m at 0.1 m/s) + 10 s.
+  // The default timeout: 3 x nominal (0.95 m at the default speed) + 10 s.
   Teleoperator d(narrow(), quiet(), 1, [&] { return ee; });
-  EXPECT_NEAR(d.timeout_s(), 3 * 9.5 + 10, 1e-9);
+  EXPECT_NEAR(d.timeout_s(), 3 * 0.95 / TeleoperatorOptions{}.speed_m_s + 10, 1e-9);
 }
 
 TEST(Teleoperator, StopHoldsTheHand) {
@@ -273,6 +296,7 @@ TEST(Teleoperator, RejectsBadPathsAndOptions) {
   bad([](auto& o) { o.tremor_m = 0.5; }, "tremor_m");
   bad([](auto& o) { o.glove_noise_m = -1e-3; }, "glove_noise_m");
   bad([](auto& o) { o.timeout_s = -1; }, "timeout_s");
+  bad([](auto& o) { o.prediction = 1.5; }, "prediction");
   expectError([&] { Teleoperator t(narrow(), {}, 1, nullptr); }, "position source");
 }
 
