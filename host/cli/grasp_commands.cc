@@ -141,6 +141,10 @@ void runTrain(const TrainArgs& a) {
   std::ostringstream text;
   text << "trained " << a.method << " on " << recs.size() << " recordings of "
        << rec->grasps().size() << " grasp types in " << train_s << " s -> " << a.out;
+  if (const auto* h = dynamic_cast<const HmmGraspRecognizer*>(rec.get())) {
+    json::set(o, "emission_smoothing_m", json::number(h->emissionSmoothing()));
+    text << " (emission smoothing h = " << h->emissionSmoothing() << " m)";
+  }
   emit(a.json, json::print(o), text.str());
 }
 
