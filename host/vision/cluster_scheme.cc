@@ -86,8 +86,6 @@ void nearestSse(const float* x, int m, const cv::Mat& centers, int* label, float
   }
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#define APPRENTICE_VISION_X86_KERNELS 1
 // The x86 kernels run across pixels instead of centres: a vector holds one descriptor
 // dimension of 8 (AVX2) or 16 (AVX-512) pixels, and the loop goes over the centres in order,
 // keeping per pixel the first smallest partial distance. Every partial distance is the same
@@ -115,6 +113,8 @@ inline void transposeBlock(const float* x, int count, int d, float* planes) {
     for (int l = 0; l < kLanes; ++l) planes[j * kLanes + l] = l < count ? x[static_cast<size_t>(l) * d + j] : 0.0f;
 }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#define APPRENTICE_VISION_X86_KERNELS 1
 template <int kD>
 __attribute__((target("avx2"))) void nearestAvx2(const float* x, int m, const cv::Mat& centers, int* label,
                                                  float* dist2) {
@@ -183,6 +183,7 @@ void nearestAt(const float* x, int m, const cv::Mat& centers, int level, int* la
   if (level >= 2) return nearestAvx512<kD>(x, m, centers, label, dist2);
   if (level >= 1) return nearestAvx2<kD>(x, m, centers, label, dist2);
 #endif
+  // 128-bit: across centres (across pixels was slower here: SSE2 has no blend instruction).
   nearestSse<kD>(x, m, centers, label, dist2);
 }
 
