@@ -20,6 +20,7 @@
 #include "host/vision/image_io.h"
 #include "host/vision/object_learning.h"
 #include "host/vision/object_model.h"
+#include "host/vision/rotation_estimator.h"
 #include "host/vision/sift_verifier.h"
 #include "sim/camera/codid_benchmark.h"
 
@@ -500,6 +501,85 @@ void addWatch(CLI::App& vision) {
   });
 }
 
+// Rotation about the vertical axis from labelled training views (3.6). No model file: the
+// views are learned on each call (one shared cluster scheme, a few hundred ms).
+void addRotation(CLI::App& vision) {
+  auto* c = vision.add_subcommand("rotation", "estimate an object's rotation from labelled training views (3.6)");
+  struct Opts { std::vector<std::string> views; std::string image, mask, spec = "6d"; int clusters = 50, dmax = 10; double sigma = 5, step = 1; uint64_t seed = 1; bool json = false; };
+  auto o = std::make_shared<Opts>();
+  c->add_option("--view", o->views, "training view IMG@DEG (the whole image is the object), at least two")->required();
+  c->add_option("--image", o->image, "segmented object whose rotation is wanted")->required();
+  c->add_option("--mask", o->mask, "object mask of --image (non-zero = object)");
+  c->add_option("--descriptors", o->spec, "method name or channel list, as for train")->capture_default_str();
+  c->add_option("--clusters", o->clusters, "N cluster centres (3.6.3: 50)")->capture_default_str();
+  c->add_option("--dmax", o->dmax, "max pixel-pair distance")->capture_default_str();
+  c->add_option("--sigma", o->sigma, "Gaussian width of eq. 3.5, degrees (0 = winner takes all)")->capture_default_str();
+  c->add_option("--step", o->step, "resolution of P(beta), degrees")->capture_default_str();
+  c->add_option("--seed", o->seed, "K-means seed")->capture_default_str();
+  c->add_flag("--json", o->json, "JSON output");
+  c->callback([o] {
+    if (o->views.size() < 2) throw Error("--view: at least two training views needed");
+    if (o->clusters < 1 || o->clusters > 1000) throw Error("--clusters must be in [1, 1000]");
+    if (o->dmax < 1 || o->dmax > 64) throw Error("--dmax must be in [1, 64]");
+    if (!(o->sigma >= 0) || o->sigma > 180) throw Error("--sigma must be in [0, 180] degrees");
+    if (!(o->step > 0) || o->step > 90) throw Error("--step must be in (0, 90] degrees");
+    std::vector<v::LabelledView> views;
+    for (const auto& arg : o->views) {
+      const auto at = arg.rfind('@');
+      if (at == std::string::npos || at == 0 || at + 1 == arg.size())
+        throw Error("--view '" + arg + "' must be IMG@DEG, e.g. view_030.png@30");
+      const std::string angle = arg.substr(at + 1);
+      double deg = 0;
+      try {
+        size_t used = 0;
+        deg = std::stod(angle, &used);
+        if (used != angle.size()) throw std::invalid_argument("trailing");
+      } catch (const std::exception&) {
+        throw Error("--view '" + arg + "': angle '" + angle + "' is not a number");
+      }
+      if (!std::isfinite(deg) || std::abs(deg) > 360) throw Error("--view '" + arg + "': angle must be in [-360, 360] degrees");
+      views.push_back({v::readImage(arg.substr(0, at)), cv::Mat(), deg});
+    }
+    cv::Mat img = v::readImage(o->image), mask;
+    if (!o->mask.empty()) {
+      mask = v::readImage(o->mask);
+      if (mask.size() != img.size()) throw Error(o->mask + ": mask size differs from " + o->image);
+      if (mask.channels() != 1) cv::cvtColor(mask, mask, mask.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+      mask = mask > 0;
+      if (cv::countNonZero(mask) == 0) throw Error(o->mask + ": mask is empty");
+    }
+    v::RotationParams p;
+    p.clusters = o->clusters;
+    p.d_max_px = o->dmax;
+    p.sigma_deg = o->sigma;
+    p.step_deg = o->step;
+    p.seed = o->seed;
+    const auto t0 = Clock::now();
+    const auto est = v::RotationEstimator::train(views, v::parseDescriptorSpec(o->spec), p);
+    const auto t1 = Clock::now();
+    const auto e = est.estimate(img, mask);
+    const auto t2 = Clock::now();
+    json::Object j;
+    json::set(j, "angle_deg", json::number(e.angle_deg));
+    // Eq. 3.10 is unbounded when the second-best view matches no better than the average.
+    json::set(j, "confidence", std::isfinite(e.confidence) ? json::number(e.confidence) : json::null());
+    std::vector<json::Value> vs;
+    for (size_t i = 0; i < views.size(); ++i) {
+      json::Object vj;
+      json::set(vj, "angle_deg", json::number(views[i].angle_deg));
+      json::set(vj, "match", json::number(e.match[i]));
+      vs.push_back(json::object(vj));
+    }
+    json::set(j, "views", json::array(vs));
+    json::set(j, "train_ms", json::number(std::chrono::duration<double, std::milli>(t1 - t0).count()));
+    json::set(j, "time_ms", json::number(std::chrono::duration<double, std::milli>(t2 - t1).count()));
+    emit(o->json, json::print(j),
+         "rotation " + fmt("%.1f", e.angle_deg) + " deg, confidence " +
+             (std::isfinite(e.confidence) ? fmt("%.2f", e.confidence) : std::string("unbounded")) + " (eq. 3.10), from " +
+             std::to_string(views.size()) + " views");
+  });
+}
+
 static CommandRegistrar reg([](CLI::App& root) {
   auto* vision = root.add_subcommand("vision", "object detection, verification and pose (thesis ch. 3, 6.3)");
   vision->require_subcommand(1);
@@ -509,6 +589,7 @@ static CommandRegistrar reg([](CLI::App& root) {
   addBench(*vision);
   addMakeBenchmark(*vision);
   addWatch(*vision);
+  addRotation(*vision);
 });
 
 }  // namespace

@@ -103,4 +103,51 @@ TEST_F(vision_cli, BadImagesAndModelsGiveOneLineErrors) {
                        tmp("vision_obj.png")), "size");
 }
 
+TEST_F(vision_cli, RotationFromLabelledViews) {
+  // A turning cylinder: its texture unrolled over 360 columns (1 px per degree) of coloured
+  // rectangles; the view at angle a is the 90 columns starting at a (wrapping).
+  cv::Mat pano(48, 360, CV_8UC3, cv::Scalar(200, 200, 200));
+  uint32_t state = 11;
+  auto next = [&state] { state = state * 1664525u + 1013904223u; return state >> 8; };
+  for (int i = 0; i < 70; ++i) {
+    const cv::Scalar colour(next() % 256, next() % 256, next() % 256);
+    const int x = next() % 350, y = next() % 40, w = 4 + next() % 10, h = 3 + next() % 8;
+    pano(cv::Rect(x, y, std::min(w, 360 - x), std::min(h, 48 - y))).setTo(colour);
+  }
+  auto view = [&pano](int a) {
+    cv::Mat v(pano.rows, 90, pano.type());
+    for (int c = 0; c < 90; ++c) pano.col(((a + c) % 360 + 360) % 360).copyTo(v.col(c));
+    return v;
+  };
+  std::string args;
+  for (int a = -180; a < 180; a += 10) {
+    const std::string f = tmp("vision_rot_" + std::to_string(a + 180) + ".png");
+    cv::imwrite(f, view(a));
+    args += " --view " + f + "@" + std::to_string(a);
+  }
+  const std::string query = tmp("vision_rot_query.png");
+  cv::imwrite(query, view(37));
+  CliRun r = run("vision rotation" + args + " --image " + query + " --descriptors cch --clusters 16 --dmax 4 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  google::protobuf::Struct s;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &s).ok()) << r.out;
+  const auto& f = s.fields();
+  ASSERT_TRUE(f.count("angle_deg") && f.count("confidence") && f.count("views") && f.count("time_ms"));
+  EXPECT_NEAR(f.at("angle_deg").number_value(), 37.0, 6.0);
+  EXPECT_EQ(f.at("views").list_value().values_size(), 36);
+  // The best-matching training view is a neighbour of the truth (30 or 40 degrees).
+  double best = -1, best_angle = 0;
+  for (const auto& v : f.at("views").list_value().values()) {
+    const auto& vf = v.struct_value().fields();
+    if (vf.at("match").number_value() > best) { best = vf.at("match").number_value(); best_angle = vf.at("angle_deg").number_value(); }
+  }
+  EXPECT_NEAR(best_angle, 35.0, 5.0);
+  const std::string one = tmp("vision_rot_180.png");
+  expectCleanError(run("vision rotation --view " + one + " --image " + query), "at least two");
+  expectCleanError(run("vision rotation --view " + one + " --view " + one + "@x --image " + query), "must be IMG@DEG");
+  expectCleanError(run("vision rotation --view " + one + "@0 --view " + one + "@ten --image " + query), "not a number");
+  expectCleanError(run("vision rotation --view " + one + "@0 --view /nonexistent.png@10 --image " + query), "/nonexistent.png");
+  expectCleanError(run("vision rotation --view " + one + "@0 --view " + one + "@10 --image " + query + " --sigma -1"), "--sigma");
+}
+
 }  // namespace
