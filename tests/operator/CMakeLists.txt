@@ -14,8 +14,17 @@ set(OPERATOR_CLOSED_LOOP_LIBS apprentice_sim_operator apprentice_firmware appren
 
 # Against a kinematic end effector.
 operator_test(teleoperator_test apprentice_sim_operator apprentice_fixture)
-# On the simulated arm through the firmware's teleoperation (in-process, firmware time).
-operator_test(operator_closed_loop_test ${OPERATOR_CLOSED_LOOP_LIBS})
+# On the simulated arm through the firmware's teleoperation (in-process, firmware time). Its
+# tests share five recorded demonstrations and the model trained on them (SetUpTestSuite), so
+# ctest runs the binary once as one test rather than once per TEST.
+add_executable(operator_closed_loop_test operator_closed_loop_test.cc)
+target_link_libraries(operator_closed_loop_test PRIVATE ${OPERATOR_CLOSED_LOOP_LIBS} GTest::gtest
+  GTest::gmock GTest::gtest_main)
+target_include_directories(operator_closed_loop_test PRIVATE ${APPRENTICE_ROOT})
+apprentice_warnings(operator_closed_loop_test)
+add_test(NAME operator_closed_loop_test COMMAND operator_closed_loop_test)
+set_tests_properties(operator_closed_loop_test PROPERTIES TIMEOUT 600
+  ENVIRONMENT "APPRENTICE_BUILD_DIR=${CMAKE_BINARY_DIR}")
 
 # Measurement tool for docs/operator.md (not a test, not registered with ctest).
 add_executable(operator_report operator_report.cc)
