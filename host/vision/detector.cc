@@ -221,10 +221,15 @@ VoteMatrix computeObjectVoteMatrix(const cv::Mat& labels, const CooccurrenceLayo
   std::vector<float> objv;
   for (int b = 0; b < layout.bins(); ++b)
     if (obj[b] > 0) { nz.push_back(b); objv.push_back(obj[b]); }
-  CompactPairCounter counter(labels, layout, nz);
-  const size_t m = nz.size(), k1 = static_cast<size_t>(counter.compactBins());  // m + 1
   const int cell = p.stride_px, k = p.window_px / p.stride_px;
   const int R = (labels.rows + cell - 1) / cell, C = (labels.cols + cell - 1) / cell;
+  // The ring holds k rows of C cells of m + 1 counts.
+  const double ring_floats = static_cast<double>(k) * C * (nz.size() + 1);
+  if (ring_floats > 1.0e8)
+    throw Error("detection: " + std::to_string(k) + " x " + std::to_string(C) + " cells of " + std::to_string(nz.size() + 1) +
+                " bins exceed 400 MB; use a larger stride or fewer clusters");
+  CompactPairCounter counter(labels, layout, nz);
+  const size_t m = nz.size(), k1 = static_cast<size_t>(counter.compactBins());  // m + 1
   const int rows = std::max(1, R - k + 1), cols = std::max(1, C - k + 1);
   VoteMatrix vm;
   vm.stride_px = p.stride_px;

@@ -164,6 +164,14 @@ TEST(vision_FastSearch, StreamedObjectVotesEqualTheCellHistogramVotes) {
   EXPECT_THROW(computeObjectVoteMatrix(randomLabels({50, 50}, n, 1), lay, obj, bad), Error);
   EXPECT_THROW(computeObjectVoteMatrix(randomLabels({50, 50}, n, 1), lay, std::vector<float>(3, 0.3f), DetectionParams{}), Error);
   EXPECT_THROW(computeObjectVoteMatrix(cv::Mat(), lay, obj, DetectionParams{}), Error);
+  // N = 1000 with every bin in the object on an 8000 px wide image: 2 x 1000 cells of 500501
+  // counts would be 4 GB; refused with an error instead of an allocation failure.
+  CooccurrenceLayout big(1000, 2);
+  std::vector<float> all(big.bins(), 1.0f / big.bins());
+  DetectionParams fine;
+  fine.window_px = 16;
+  fine.stride_px = 8;
+  EXPECT_THROW(computeObjectVoteMatrix(cv::Mat(8, 8000, CV_16S, cv::Scalar(0)), big, all, fine), Error);
 }
 
 // Two objects of two colours each on a scene of three other colours.
