@@ -3,7 +3,15 @@
 //
 //   operator_report [--seeds N] [--first-seed S] [--demos N] [--speed X] [--delay X]
 //                   [--gain X] [--lookahead X] [--drift X] [--drift-time X] [--tremor X]
-//                   [--glove-noise X] [--no-obstacle] [--trace SEED]
+//                   [--glove-noise X] [--prediction X] [--end-gain X] [--no-obstacle]
+//                   [--trace SEED] [--line] [--kinematic] [--exact-directions] [--phases]
+//
+// --line: a straight 0.6 m +y path instead of the narrow workspace (model still trained on
+// the narrow path); --kinematic: no arm (kinematicRun in closed_loop.h), for fast sweeps;
+// --exact-directions: the trained states' directions snapped to the axes (a diagnosis);
+// --push: only the fixture's effect on a steady sideways hand push (no operator);
+// --phases: squared deviation split into corners (1 s after each turn), end (within 4 cm of
+// the last waypoint) and straight lines.
 //
 // Trains one model on --demos narrow-workspace demonstrations (operator seeds 1000 + d), then
 // per seed runs the narrow path without and with the fixture, and the obstacle detour with it.
@@ -11,6 +19,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <random>
 #include <string>
 
 #include "host/fixture/fixture_training.h"
@@ -57,7 +66,13 @@ double maxKOn(const op_test::RunResult& r, int seg) {
 /// Mean squared deviation from `path` split into phases: within 1 s after turning onto a
 /// segment (corner), within 4 cm of the end (end) and the rest (straight); as RMS over each
 /// phase and its share of the total squared deviation.
-std::string phases(const op_test::RunResult& r, const std::vector<Eigen::Vector3d>& path) {
+struct PhaseSums {
+  double sum[3] = {0, 0, 0};
+  int n[3] = {0, 0, 0};
+};
+PhaseSums g_phase_free, g_phase_fix;
+
+std::string phases(const op_test::RunResult& r, const std::vector<Eigen::Vector3d>& path, PhaseSums& acc) {
   double sum[3] = {0, 0, 0};
   int n[3] = {0, 0, 0};
   for (const auto& x : r.samples) {
@@ -69,6 +84,10 @@ std::string phases(const op_test::RunResult& r, const std::vector<Eigen::Vector3
     const double d = fixture::distanceToPath_m(path, x.ee_m);
     sum[ph] += d * d;
     ++n[ph];
+  }
+  for (int k = 0; k < 3; ++k) {
+    acc.sum[k] += sum[k];
+    acc.n[k] += n[k];
   }
   const double total = sum[0] + sum[1] + sum[2];
   char buf[256];
@@ -84,7 +103,7 @@ int main(int argc, char** argv) {
   int seeds = 3, first = 1, demos = 5;
   bool obstacle = true;
   int trace = -1;
-  bool line = false, show_phases = false, kinematic = false, exact = false;
+  bool line = false, show_phases = false, kinematic = false, exact = false, push = false;
   sim::TeleoperatorOptions o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -105,6 +124,7 @@ int main(int argc, char** argv) {
     else if (a == "--line") line = true;
     else if (a == "--kinematic") kinematic = true;
     else if (a == "--exact-directions") exact = true;
+    else if (a == "--push") push = true;
     else if (a == "--phases") show_phases = true;
     else if (a == "--trace") trace = static_cast<int>(arg(i, argc, argv));
     else {
@@ -141,6 +161,36 @@ int main(int argc, char** argv) {
     for (const auto& s : model.states())
       std::printf(" (%.2f %.2f %.2f)", s.direction(0), s.direction(1), s.direction(2));
     std::printf("\n");
+    if (push) {
+      // A steady sideways push through the fixture alone: the hand moves +y at speed_m_s with
+      // 2 cm/s along +x, and again along -x (the mean of the two cancels the learned line's
+      // tilt), for 3 s sampled at 30 Hz with the glove noise (seeds 1..N).
+      for (int s = first; s < first + seeds; ++s) {
+        double ratio[2], ksum = 0;
+        for (int side = 0; side < 2; ++side) {
+          fixture::VirtualFixture vf(model);
+          std::mt19937_64 rng(s);
+          std::normal_distribution<double> n01;
+          Eigen::Vector3d hand(0, 0, 0), ee(0, 0, 0), prev(0, 0, 0);
+          const double dt = 1.0 / 30;
+          for (int i = 0; i <= 90; ++i) {
+            if (i > 0) hand += Eigen::Vector3d(side ? -0.02 : 0.02, o.speed_m_s, 0) * dt;
+            Eigen::Vector3d h = hand;
+            for (int k = 0; k < 3; ++k) h[k] += o.glove_noise_m * n01(rng);
+            if (i > 0) {
+              vf.observe({h, i * dt});
+              ee += vf.outputVelocity((h - prev) / dt) * dt;
+              ksum += vf.estimate().k;
+            }
+            prev = h;
+          }
+          ratio[side] = ee.x() / hand.x();
+        }
+        std::printf("push seed %d: EE/hand sideways +x %.3f, -x %.3f, mean %.3f (mean k %.3f)\n", s, ratio[0],
+                    ratio[1], 0.5 * (ratio[0] + ratio[1]), ksum / 180);
+      }
+      return 0;
+    }
     double sum_free = 0, sum_fix = 0, dur_free = 0, dur_fix = 0;
     const std::vector<Eigen::Vector3d> path =
         line ? std::vector<Eigen::Vector3d>{{0.40, -0.30, 0.10}, {0.40, 0.30, 0.10}} : narrow;
@@ -161,7 +211,8 @@ int main(int argc, char** argv) {
         }
       }
       if (show_phases)
-        std::printf("  phases free: %s\n  phases fixture: %s\n", phases(free, path).c_str(), phases(fix, path).c_str());
+        std::printf("  phases free: %s\n  phases fixture: %s\n", phases(free, path, g_phase_free).c_str(),
+                    phases(fix, path, g_phase_fix).c_str());
       sum_free += free.rms_deviation_m;
       sum_fix += fix.rms_deviation_m;
       dur_free += free.duration_s;
@@ -183,6 +234,11 @@ int main(int argc, char** argv) {
     std::printf("mean rms free %.4f fixture %.4f: %.1f%% lower; mean duration free %.2f fixture %.2f s\n",
                 sum_free / seeds, sum_fix / seeds, 100 * (1 - sum_fix / sum_free), dur_free / seeds,
                 dur_fix / seeds);
+    if (show_phases)
+      for (const PhaseSums* p : {&g_phase_free, &g_phase_fix})
+        std::printf("all seeds %s: RMS corner %.4f end %.4f straight %.4f m\n", p == &g_phase_free ? "free" : "fixture",
+                    std::sqrt(p->sum[0] / std::max(1, p->n[0])), std::sqrt(p->sum[1] / std::max(1, p->n[1])),
+                    std::sqrt(p->sum[2] / std::max(1, p->n[2])));
     if (obstacle)
       std::printf("obstacle: detour done %d/%d, k <= 0.6 within 0.5 s %d/%d, k >= 0.7 again %d/%d\n", detours,
                   seeds, drops, seeds, regained, seeds);
