@@ -7,6 +7,8 @@
 #include <immintrin.h>
 #endif
 
+#include <opencv2/core/hal/intrin.hpp>
+
 #include "host/common/error.h"
 #include "host/vision/cluster_scheme.h"
 
@@ -140,6 +142,23 @@ double intersectionVote4Generic(const float* objv, const float* const* q, size_t
   const float *a = q[0], *b = q[1], *c = q[2], *d = q[3];
   double a0 = 0, a1 = 0;
   size_t i = 0;
+#if CV_SIMD128_64F
+  // 128-bit universal intrinsics (SSE2, NEON): four bins a step, two double accumulators.
+  {
+    const cv::v_float32x4 vinv = cv::v_setall_f32(inv);
+    cv::v_float64x2 s0 = cv::v_setzero_f64(), s1 = cv::v_setzero_f64();
+    for (; i + 4 <= m; i += 4) {
+      const cv::v_float32x4 w = (cv::v_load(a + i) + cv::v_load(b + i)) + (cv::v_load(c + i) + cv::v_load(d + i));
+      const cv::v_float32x4 t = cv::v_min(cv::v_load(objv + i), w * vinv);
+      s0 = s0 + cv::v_cvt_f64(t);
+      s1 = s1 + cv::v_cvt_f64_high(t);
+    }
+    double lanes[2];
+    cv::v_store(lanes, s0 + s1);
+    a0 = lanes[0];
+    a1 = lanes[1];
+  }
+#endif
   for (; i + 2 <= m; i += 2) {
     a0 += std::min(objv[i], ((a[i] + b[i]) + (c[i] + d[i])) * inv);
     a1 += std::min(objv[i + 1], ((a[i + 1] + b[i + 1]) + (c[i + 1] + d[i + 1])) * inv);
