@@ -162,6 +162,7 @@ int run(int argc, char** argv) {
   sim::Pacer pacer(speedup);
   // The simulated operator (thesis ch. 2) on the glove, and when it started (firmware time).
   std::shared_ptr<sim::Teleoperator> op;
+  bool op_on_glove = false;  // the glove plays `op` (not a recording or the built-in motion)
   uint64_t op_start_us = 0;
   auto operatorStatus = [&](sim::OperatorStatus& s) {
     if (!op) return;
@@ -212,6 +213,7 @@ int run(int argc, char** argv) {
         board.glove().setNoise(options.glove_noise_m);
         board.glove().load(std::make_unique<SharedOperatorMotion>(next));
         op = std::move(next);
+        op_on_glove = true;
         op_start_us = clock.micros();
         operatorStatus(*resp.mutable_operator_status());
         break;
@@ -220,8 +222,8 @@ int run(int argc, char** argv) {
         operatorStatus(*resp.mutable_operator_status());
         break;
       case sim::SimRequest::kStopOperator:
-        // The hand rests where it is, whether an operator was playing or not.
-        if (op) op->stop();
+        // The hand rests where it is, whether the operator was playing or not.
+        if (op && op_on_glove) op->stop();
         else board.glove().load(std::make_unique<RestingHand>(board.glove()));
         operatorStatus(*resp.mutable_operator_status());
         break;
@@ -232,6 +234,7 @@ int run(int argc, char** argv) {
           board.glove().load(std::make_unique<sim::KeyframeHandMotion>(
               sim::keyframesFromRecording(req.play_glove())));
         if (op) op->stop();  // the glove no longer plays the operator
+        op_on_glove = false;
         break;
       case sim::SimRequest::kGloveNoiseM:
         board.glove().setNoise(req.glove_noise_m());

@@ -110,6 +110,16 @@ TEST(OperatorEndpoint, StartGetStopAndRefusals) {
   EXPECT_FALSE(s2.done());
   EXPECT_TRUE(s2.stopped());
   EXPECT_EQ(s2.start_us(), s1.start_us());
+
+  // Playing a glove recording (here: back to the built-in motion) stops the operator too.
+  EXPECT_TRUE(c.request(good).operator_status().active());
+  sim::SimRequest play;
+  play.mutable_play_glove();
+  c.request(play);
+  const sim::OperatorStatus s3 = c.request(simple(0)).operator_status();
+  EXPECT_FALSE(s3.active());
+  EXPECT_TRUE(s3.stopped());
+  EXPECT_TRUE(c.request(simple(1)).ok());
 }
 
 }  // namespace
