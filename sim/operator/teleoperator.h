@@ -6,7 +6,8 @@
 //
 // Model (docs/operator.md):
 //   - perception: the EE position is sampled at every poseAt() call (the glove's 30 Hz) and
-//     seen reaction_delay_s late (linear interpolation in the history);
+//     seen reaction_delay_s late (linear interpolation in the history), extrapolated by
+//     prediction x reaction_delay_s at its seen velocity (a person's internal model);
 //   - progress along the polyline is monotone: the current segment never goes back; the
 //     "foot" is the seen EE's projection on the current segment, the "carrot" a point
 //     lookahead_m further along the path than the furthest progress so far;
