@@ -301,6 +301,7 @@ struct EvalArgs {
   int clusters = 50, states = 5;
   double emission_floor = 1e-3, emission_smoothing_m = -1;
   int baum_welch_iterations = 15;
+  int intention_codebooks = 5;
   bool json = false;
 };
 
@@ -328,6 +329,8 @@ void runEval(const EvalArgs& a) {
   opt.hmm.baum_welch.emission_floor = a.emission_floor;
   if (a.baum_welch_iterations < 1) throw Error("--baum-welch-iterations must be >= 1");
   opt.hmm.baum_welch.max_iterations = a.baum_welch_iterations;
+  if (a.intention_codebooks < 1) throw Error("--intention-codebooks must be >= 1");
+  opt.intention_codebooks = a.intention_codebooks;
   opt.trajectory.restarts = a.restarts;
   opt.trajectory.iterations = a.iterations;
   opt.trajectory.optimize_weights = a.restarts > 0 && a.iterations > 0;
@@ -378,6 +381,12 @@ void runEval(const EvalArgs& a) {
     json::set(mo, "multi_user_confusion", matrixJson(mu.confusion));
     json::set(mo, "intention_single_user", json::numbers(int_single.rates.at(m)));
     json::set(mo, "intention_multi_user", json::numbers(int_multi.rates.at(m)));
+    if (m == "hmm") {
+      json::set(mo, "intention_single_user_per_fraction",
+                json::numbers(int_single.rates.at("hmm_per_fraction")));
+      json::set(mo, "intention_multi_user_per_fraction",
+                json::numbers(int_multi.rates.at("hmm_per_fraction")));
+    }
     json::set(root, m, json::object(mo));
   }
   text << "\nrate against number of grasp types (mean over all subsets), single | multi:\n  n   ";
@@ -399,6 +408,8 @@ void runEval(const EvalArgs& a) {
     text << line;
     for (const auto& m : evaluationMethods())
       text << m << " " << pct(int_single.rates.at(m)[i]) << "|" << pct(int_multi.rates.at(m)[i]) << "  ";
+    text << "hmm_per_fraction " << pct(int_single.rates.at("hmm_per_fraction")[i]) << "|"
+         << pct(int_multi.rates.at("hmm_per_fraction")[i]);
     text << "\n";
   }
   text << "\nHMM multi-user confusion (rows true, columns recognized):\n";
@@ -563,6 +574,9 @@ CommandRegistrar reg([](CLI::App& root) {
   eval->add_option("--multi-train", ea->multi_train, "grasps per type by each training user");
   eval->add_option("--multi-test", ea->multi_test, "grasps per type by the test user");
   eval->add_option("--intention-grasps", ea->intention_grasps, "the five types of the intention curve");
+  eval->add_option("--intention-codebooks", ea->intention_codebooks,
+                   "K-means codebooks per kind of member of the HMM intention recognizer (1 = "
+                   "one prefix and one full-grasp HMM recognizer)");
   eval->add_option("--restarts", ea->restarts, "threshold-accepting weight sets (0: all weights 1)");
   eval->add_option("--iterations", ea->iterations, "threshold-accepting steps per weight set");
   eval->add_option("--clusters", ea->clusters, "posture clusters K of the HMM recognizer");

@@ -8,6 +8,7 @@
 #include "host/common/error.h"
 #include "host/grasp/final_posture_recognizer.h"
 #include "host/grasp/grasp_type.h"
+#include "host/grasp/intention_recognizer.h"
 #include "host/grasp/recording.h"
 
 namespace apprentice::grasp {
@@ -145,10 +146,25 @@ IntentionCurve evaluateIntention(const std::vector<GloveRecording>& training,
   };
   IntentionCurve c;
   c.fractions = fractions;
+  const auto full_training = keep(training, 1.0);
+  if (full_training.empty()) throw Error("intention evaluation: no training grasps of the chosen types");
+  IntentionOptions io;
+  io.hmm = o.hmm;
+  io.codebooks = o.intention_codebooks;
+  const HmmIntentionRecognizer intention = HmmIntentionRecognizer::train(full_training, fractions, io);
   for (double f : fractions) {
     const auto tr = keep(training, f), te = keep(tests, f);
     if (te.empty()) throw Error("intention evaluation: no test grasps of the chosen types");
     for (const auto& m : evaluationMethods()) {
+      if (m == "hmm") {
+        int ok = 0;
+        for (const auto& t : te)
+          ok += intention.grasps()[static_cast<size_t>(intention.classify(t, f))] == t.grasp();
+        c.rates[m].push_back(static_cast<double>(ok) / static_cast<double>(te.size()));
+        c.rates["hmm_per_fraction"].push_back(
+            summarize(scoreTests(intention.singlePrefixModel(f), te)).rate);
+        continue;
+      }
       const auto rec = trainRecognizer(m, tr, o);
       c.rates[m].push_back(summarize(scoreTests(*rec, te)).rate);
     }

@@ -24,6 +24,8 @@ struct MethodOptions {
   HmmRecognizerOptions hmm;
   TrajectoryRecognizerOptions trajectory;
   int baseline_final_frames = 3;
+  /// Codebooks per kind of member of the HMM intention recognizer (intention_recognizer.h).
+  int intention_codebooks = 5;
 };
 
 /// Trains `method` ("hmm", "trajectory" or "baseline") on labelled recordings.
@@ -66,8 +68,11 @@ SettingReport evaluateSetting(const std::vector<GloveRecording>& training,
                               const std::vector<GloveRecording>& tests,
                               const MethodOptions& options);
 
-/// Rates against grasp completion: each method trained and tested on the first fraction of
-/// every grasp of the given types (4.3.6.4).
+/// Rates against grasp completion on the first fraction of every grasp of the given types
+/// (4.3.6.4). "trajectory" and "baseline" are trained and tested on that first fraction.
+/// "hmm" is the HMM intention recognizer (HmmIntentionRecognizer: prefix and full-grasp HMMs
+/// over several codebooks); "hmm_per_fraction" is its single prefix member of codebook 0,
+/// one HMM recognizer trained on the first fraction (the thesis's setting, kept to compare).
 struct IntentionCurve {
   std::vector<double> fractions;
   std::map<std::string, std::vector<double>> rates;  ///< per method, per fraction
