@@ -158,10 +158,12 @@ TEST(fixture_robot_cli, RecordTrainRunOverTheLink) {
   EXPECT_EQ(axes_found, 4) << r.out;
   EXPECT_TRUE(fs::exists(model));
 
-  // One assisted run on the changed workspace given as a file (fig. 2.6), and one without.
+  // One assisted run on a changed workspace given as a file (fig. 2.6's line sequence with
+  // other lengths; the built-in's far top corner (0.75, 0.05, 0.38) is beyond the arm's
+  // tool-down reach, docs/fixture.md), and one without.
   const std::string changed = dir + "/changed.json";
   apprentice::writeFileAtomic(changed, R"({"name": "changed from a file", "waypoints": [[0.40, -0.15, 0.10],
-      [0.40, 0.05, 0.10], [0.40, 0.05, 0.38], [0.75, 0.05, 0.38], [0.75, 0.05, 0.12]]})");
+      [0.40, 0.05, 0.10], [0.40, 0.05, 0.34], [0.70, 0.05, 0.34], [0.70, 0.05, 0.12]]})");
   const std::string plot = dir + "/run.png";
   r = run("fixture run --model " + model + " --scenario " + changed + " --seed 3 --json --plot " + plot);
   ASSERT_EQ(r.status, 0) << r.err;
