@@ -107,7 +107,25 @@ void Firmware::teleopStep() {
     qd_ref_.setZero();
     return;
   }
-  qd_ref_ = (q - q_ref_) / kDt_s;
+  // Near a singularity (the edge of the reach, over the base) a small tool step takes a large
+  // joint step: slow the step down so no joint goes past its share of the velocity limit
+  // (the servo would fault on it), and keep listening, so the operator can back out. The
+  // reference then follows where the slowed step really takes the tool.
+  Vector6d step = q - q_ref_;
+  const double share = params_.get(Param::kJointVelScale);
+  double slow = 1.0;
+  for (int i = 0; i < kJoints; ++i) {
+    const double most = share * v_max_[i] * kDt_s;
+    if (fabs(step[i]) > most) slow = fmin(slow, most / fabs(step[i]));
+  }
+  if (slow < 1.0) {
+    step *= slow;
+    q = q_ref_ + step;
+    Kinematics reached;
+    forwardKinematics(model_, q, reached);
+    target.translation() = reached.tool.translation();
+  }
+  qd_ref_ = step / kDt_s;
   q_ref_ = q;
   teleop_ref_ = target;
 }

@@ -397,6 +397,50 @@ TEST(Firmware, TeleoperationFollowsTheHandAndTheFixtureHoldsTheLine) {
   EXPECT_LT(fixed_y, 0.75 * free_y);  // and is damped with one (k about 0.7 here)
 }
 
+TEST(Firmware, TeleoperationHoldsAtTheEdgeOfTheReachInsteadOfFaulting) {
+  // The hand keeps pushing the tool along +x and up, over the base into the singular region
+  // where a small tool step takes a large joint step (as at the corner where the first
+  // changed-workspace path faulted): the firmware slows down and holds there, never drives a
+  // joint past its velocity limit, and follows the hand back out.
+  Harness h;
+  h.init();
+  h.hello();
+  apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+  e.which_body = apprentice_link_Envelope_teleop_tag;
+  e.body.teleop.enable = true;
+  const uint32_t seq = h.send(e);
+  h.tick();
+  ASSERT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_OK) << h.ackFor(seq)->detail;
+  const Eigen::Vector3d start = h.fw->toolPose().translation();
+  const Eigen::Vector3d out = Eigen::Vector3d(1.0, 0.0, 0.4).normalized();
+  double reach = 0.0, max_qd = 0.0;  // max_qd: largest |qd| / limit
+  auto hand = [&](double t) {  // 12 s out at 0.15 m/s, then 3 s back
+    return t < 12.0 ? out * (0.15 * t) : out * (0.15 * 12.0 - 0.15 * (t - 12.0));
+  };
+  for (int i = 0; i < 15000; ++i) {
+    if (i % 33 == 0) {
+      hal::GloveReading r{};
+      r.time_us = h.board.clock.now_us;
+      const Eigen::Vector3d p = hand(i * 1e-3);
+      for (int k = 0; k < 3; ++k) r.sensor[0].position_m[k] = p[k];
+      r.sensor[0].quaternion[0] = 1.0;
+      h.board.glove.push(r);
+    }
+    if (i % 50 == 0) h.simple(apprentice_link_Envelope_heartbeat_tag);
+    h.tick();
+    ASSERT_EQ(h.fw->faults(), 0u) << "fault at tick " << i;
+    for (int j = 0; j < kJoints; ++j)
+      max_qd = std::max(max_qd, std::fabs(h.board.arm.state.velocity_rad_s[j]) / h.board.arm.lim[j].velocity_max_rad_s);
+    if (i == 11999) reach = (h.fw->toolPose().translation() - start).dot(out);
+  }
+  EXPECT_LT(reach, 0.15 * 12.0 - 0.2);  // it stopped well short of where the hand went
+  EXPECT_GT(reach, 0.1);                // after following the hand for a while
+  EXPECT_EQ(h.fw->motion(), apprentice_link_MotionState_MOTION_TELEOP);
+  const double back = (h.fw->toolPose().translation() - start).dot(out);
+  EXPECT_LT(back, reach - 0.2);  // and came back with the hand
+  EXPECT_LT(max_qd, 1.0);        // every joint below its velocity limit
+}
+
 TEST(Firmware, SurvivesRandomAndCorruptedFramesAndCountsThem) {
   Harness h;
   h.init();
