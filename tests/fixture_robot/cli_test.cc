@@ -159,8 +159,7 @@ TEST(fixture_robot_cli, RecordTrainRunOverTheLink) {
   EXPECT_TRUE(fs::exists(model));
 
   // One assisted run on a changed workspace given as a file (fig. 2.6's line sequence with
-  // other lengths; the built-in's far top corner (0.75, 0.05, 0.38) is beyond the arm's
-  // tool-down reach, docs/fixture.md), and one without.
+  // other lengths, as the built-in `changed`), and one without.
   const std::string changed = dir + "/changed.json";
   apprentice::writeFileAtomic(changed, R"({"name": "changed from a file", "waypoints": [[0.40, -0.15, 0.10],
       [0.40, 0.05, 0.10], [0.40, 0.05, 0.34], [0.70, 0.05, 0.34], [0.70, 0.05, 0.12]]})");

@@ -109,7 +109,7 @@ TEST(fixture_robot_scenario, EveryErrorNamesTheFileAndThePoint) {
   WorkspaceBox small;
   small.max_m = Eigen::Vector3d(0.5, 0.5, 0.5);
   expectError(R"({"waypoints": [[0, 0, 0.1], [0.6, 0, 0.1]]})", {"point 1", "workspace"}, small);
-  EXPECT_THROW(validateScenario(builtinScenario("changed"), "changed", small), Error);  // x = 0.75
+  EXPECT_THROW(validateScenario(builtinScenario("changed"), "changed", small), Error);  // x = 0.70
 }
 
 TEST(fixture_robot_scenario, ResolvesBuiltinNamesAndFiles) {
