@@ -338,6 +338,26 @@ TEST(Firmware, ModelUploadIsCheckedBeforeItIsStored) {
   EXPECT_EQ(again->fixture().states(), 2);
 }
 
+/// Sends Teleop enable (with the uploaded fixture when use_fixture) and returns its ack.
+const apprentice_link_CommandAck* startTeleop(Harness& h, bool use_fixture) {
+  apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+  e.which_body = apprentice_link_Envelope_teleop_tag;
+  e.body.teleop.enable = true;
+  e.body.teleop.use_fixture = use_fixture;
+  const uint32_t seq = h.send(e);
+  h.tick();
+  return h.ackFor(seq);
+}
+
+/// One glove sample now, with the back-of-hand sensor at p (identity orientation).
+void pushHand(Harness& h, const Eigen::Vector3d& p) {
+  hal::GloveReading r{};
+  r.time_us = h.board.clock.now_us;
+  for (int k = 0; k < 3; ++k) r.sensor[0].position_m[k] = p[k];
+  r.sensor[0].quaternion[0] = 1.0;
+  h.board.glove.push(r);
+}
+
 /// Teleoperation on the fake board: the hand sensor moves along a line with sideways tremor;
 /// returns the RMS sideways (y) deviation of the tool from its start after the first second
 /// (the fixture needs a few dead-zone observations before it takes hold).
@@ -349,26 +369,16 @@ double teleopSideways(bool use_fixture, double& forward_m) {
     const auto m = testing::encodeModel(*testing::lineStatesModel({{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}));
     EXPECT_EQ(upload(h, m, crc32(m.data(), m.size())).result, apprentice_link_Result_RESULT_OK);
   }
-  apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
-  e.which_body = apprentice_link_Envelope_teleop_tag;
-  e.body.teleop.enable = true;
-  e.body.teleop.use_fixture = use_fixture;
-  const uint32_t seq = h.send(e);
-  h.tick();
-  EXPECT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_OK) << h.ackFor(seq)->detail;
+  const apprentice_link_CommandAck* ack = startTeleop(h, use_fixture);
+  EXPECT_EQ(ack->result, apprentice_link_Result_RESULT_OK) << ack->detail;
   EXPECT_EQ(h.fw->motion(), apprentice_link_MotionState_MOTION_TELEOP);
   const Eigen::Vector3d start = h.fw->toolPose().translation();
   double sum2 = 0.0;
   int n = 0;
   for (int i = 0; i < 3000; ++i) {  // 3 s: the hand moves +x at 0.1 m/s, +-4 mm in y at 1 Hz
     if (i % 33 == 0) {
-      hal::GloveReading r{};
-      r.time_us = h.board.clock.now_us;
       const double t = i * 1e-3;
-      r.sensor[0].position_m[0] = 0.1 * t;
-      r.sensor[0].position_m[1] = 0.004 * sin(2 * M_PI * 1.0 * t);
-      r.sensor[0].quaternion[0] = 1.0;
-      h.board.glove.push(r);
+      pushHand(h, Eigen::Vector3d(0.1 * t, 0.004 * sin(2 * M_PI * 1.0 * t), 0.0));
     }
     if (i % 50 == 0) h.simple(apprentice_link_Envelope_heartbeat_tag);
     h.tick();
@@ -405,12 +415,8 @@ TEST(Firmware, TeleoperationHoldsAtTheEdgeOfTheReachInsteadOfFaulting) {
   Harness h;
   h.init();
   h.hello();
-  apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
-  e.which_body = apprentice_link_Envelope_teleop_tag;
-  e.body.teleop.enable = true;
-  const uint32_t seq = h.send(e);
-  h.tick();
-  ASSERT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_OK) << h.ackFor(seq)->detail;
+  const apprentice_link_CommandAck* ack = startTeleop(h, false);
+  ASSERT_EQ(ack->result, apprentice_link_Result_RESULT_OK) << ack->detail;
   const Eigen::Vector3d start = h.fw->toolPose().translation();
   const Eigen::Vector3d out = Eigen::Vector3d(1.0, 0.0, 0.4).normalized();
   double reach = 0.0, max_qd = 0.0;  // max_qd: largest |qd| / limit
@@ -418,14 +424,7 @@ TEST(Firmware, TeleoperationHoldsAtTheEdgeOfTheReachInsteadOfFaulting) {
     return t < 12.0 ? out * (0.15 * t) : out * (0.15 * 12.0 - 0.15 * (t - 12.0));
   };
   for (int i = 0; i < 15000; ++i) {
-    if (i % 33 == 0) {
-      hal::GloveReading r{};
-      r.time_us = h.board.clock.now_us;
-      const Eigen::Vector3d p = hand(i * 1e-3);
-      for (int k = 0; k < 3; ++k) r.sensor[0].position_m[k] = p[k];
-      r.sensor[0].quaternion[0] = 1.0;
-      h.board.glove.push(r);
-    }
+    if (i % 33 == 0) pushHand(h, hand(i * 1e-3));
     if (i % 50 == 0) h.simple(apprentice_link_Envelope_heartbeat_tag);
     h.tick();
     ASSERT_EQ(h.fw->faults(), 0u) << "fault at tick " << i;
