@@ -7,6 +7,7 @@
 #include "firmware/core/arm_model.h"
 #include "firmware/core/dual_slot_store.h"
 #include "firmware/core/gripper_control.h"
+#include "firmware/core/hand_tracker.h"
 #include "firmware/core/ik.h"
 #include "firmware/core/params.h"
 #include "firmware/core/scheduler.h"
@@ -148,7 +149,8 @@ class Firmware {
   bool teleop_fixture_ = false;
   double teleop_scale_ = 1.0, teleop_max_speed_ = 0.3;
   Eigen::Isometry3d teleop_ref_ = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d hand_prev_m_ = Eigen::Vector3d::Zero(), hand_stored_m_ = Eigen::Vector3d::Zero();
+  HandTracker hand_tracker_;
+  Eigen::Vector3d hand_stored_m_ = Eigen::Vector3d::Zero();
   uint64_t hand_prev_us_ = 0;
   bool hand_valid_ = false;
   Eigen::Vector3d v_user_ = Eigen::Vector3d::Zero();

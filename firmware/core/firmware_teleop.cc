@@ -60,7 +60,7 @@ void Firmware::teleopGlove(const hal::GloveReading& g) {
   if (hand_valid_ && g.time_us > hand_prev_us_) {
     // Hand motion mapped to robot motion: the operator's desired tool velocity.
     const double dt = (g.time_us - hand_prev_us_) * 1e-6;
-    Eigen::Vector3d v = (h - hand_prev_m_) * (teleop_scale_ / dt);
+    Eigen::Vector3d v = hand_tracker_.update(h, dt, params_.get(Param::kTeleopFilterAlpha)) * teleop_scale_;
     const double speed = v.norm();
     if (speed > teleop_max_speed_) v *= teleop_max_speed_ / speed;
     v_user_ = v;
@@ -76,8 +76,8 @@ void Firmware::teleopGlove(const hal::GloveReading& g) {
     }
   } else {
     hand_stored_m_ = h;
+    hand_tracker_.reset(h);
   }
-  hand_prev_m_ = h;
   hand_prev_us_ = g.time_us;
   hand_valid_ = true;
 }

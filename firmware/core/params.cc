@@ -20,6 +20,7 @@ const ParamInfo kInfo[] = {
     {"ws.z_max_m", 1.0f, -0.5f, 1.5f},
     {"grip.force_n", 40.0f, 5.0f, 100.0f},
     {"telemetry_hz", 100.0f, 0.0f, 1000.0f},
+    {"teleop.filter_alpha", 0.5f, 0.05f, 1.0f},
 };
 static_assert(sizeof(kInfo) / sizeof(kInfo[0]) == static_cast<size_t>(Param::kCount),
               "one ParamInfo per Param");

@@ -20,6 +20,7 @@ enum class Param : uint8_t {
   kWorkspaceZMin_m, kWorkspaceZMax_m,
   kGripForce_n,          ///< default close force
   kTelemetryHz,          ///< default telemetry rate after handshake
+  kTeleopFilterAlpha,    ///< gain of the hand tracker that gives the teleop velocity (1 = raw)
   kCount
 };
 

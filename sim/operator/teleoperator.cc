@@ -64,6 +64,8 @@ void TeleoperatorOptions::validate() const {
   checkRange("timeout_s", timeout_s, 0.0, 3600.0, false);
   checkRange("end_gain_per_s", end_gain_per_s, 0.0, 10.0, true);
   checkRange("prediction", prediction, 0.0, 1.0, false);
+  checkRange("adaptation_time_s", adaptation_time_s, 0.0, 20.0, false);
+  checkRange("adaptation_floor", adaptation_floor, 0.0, 1.0, true);
 }
 
 void validateOperatorPath(const std::vector<Eigen::Vector3d>& path) {
@@ -103,21 +105,42 @@ Teleoperator::Teleoperator(std::vector<Eigen::Vector3d> path_m, const Teleoperat
   segment_start_s_.push_back(0.0);
 }
 
-Eigen::Vector3d Teleoperator::seenAt(double t) const {
-  if (history_.empty()) return ee_();
-  if (t <= history_.front().t_s) return history_.front().p;
+Teleoperator::Sample Teleoperator::sampleAt(double t) const {
+  if (history_.empty()) return {t, ee_(), hand_};
+  if (t <= history_.front().t_s) return history_.front();
   for (size_t i = history_.size(); i-- > 0;) {
     if (history_[i].t_s <= t) {
-      if (i + 1 == history_.size()) return history_[i].p;
+      if (i + 1 == history_.size()) return history_[i];
       const Sample& a = history_[i];
       const Sample& b = history_[i + 1];
       const double f = (t - a.t_s) / (b.t_s - a.t_s);
-      return a.p + f * (b.p - a.p);
+      return {t, a.p + f * (b.p - a.p), a.hand + f * (b.hand - a.hand)};
     }
   }
-  return history_.front().p;
+  return history_.front();
 }
 
+Eigen::Vector3d Teleoperator::seenAt(double t) const { return sampleAt(t).p; }
+
+void Teleoperator::adapt(double t, double dt) {
+  if (opt_.adaptation_time_s <= 0.0 || dt <= 0.0) return;
+  // Velocities over 0.1 s at the instant the person sees now, sideways to the segment
+  // they steer along.
+  const double ts = t - opt_.reaction_delay_s;
+  if (history_.empty() || ts - 0.1 < history_.front().t_s) return;
+  const Sample a = sampleAt(ts - 0.1), b = sampleAt(ts);
+  Eigen::Vector3d d = path_[segment_ + 1] - path_[segment_];
+  d.normalize();
+  const Eigen::Matrix3d side = Eigen::Matrix3d::Identity() - d * d.transpose();
+  const Eigen::Vector3d v_ee = side * (b.p - a.p) / 0.1, v_hand = side * (b.hand - a.hand) / 0.1;
+  const double forget = std::exp(-dt / opt_.adaptation_time_s);
+  sxy_ = forget * sxy_ + v_ee.dot(v_hand) * dt;
+  sxx_ = forget * sxx_ + v_hand.squaredNorm() * dt;
+  // Until the person has felt enough sideways motion (1 cm/s over the time constant), keep
+  // the last estimate.
+  if (sxx_ > 1e-4 * opt_.adaptation_time_s)
+    responsiveness_ = std::clamp(sxy_ / sxx_, opt_.adaptation_floor, 1.0);
+}
 Eigen::Vector3d Teleoperator::pointAt(double s, int* segment) const {
   const int n = static_cast<int>(path_.size()) - 1;
   int i = 0;
@@ -179,7 +202,7 @@ void Teleoperator::steer(double t) {
   dir.normalize();
   const double remaining = cum_.back() - s_foot;
   const double speed = std::min(segment_speed_[segment_], opt_.end_gain_per_s * remaining);
-  v_cmd_ = speed * dir + opt_.correction_gain_per_s * (foot - seen_);
+  v_cmd_ = speed * dir + (opt_.correction_gain_per_s / responsiveness_) * (foot - seen_);
 }
 
 bool Teleoperator::poseAt(double t, hal::SensorPose out[hal::kGloveSensors]) {
@@ -195,7 +218,7 @@ bool Teleoperator::poseAt(double t, hal::SensorPose out[hal::kGloveSensors]) {
     const double b = opt_.drift_m_s * std::sqrt(std::max(0.0, 1.0 - a * a));
     for (int k = 0; k < 3; ++k) drift_[k] = a * drift_[k] + b * normal_(rng_);
   }
-  history_.push_back({t, ee_()});
+  history_.push_back({t, ee_(), hand_});
   const double keep_from = t - opt_.reaction_delay_s - 1.0;
   size_t drop = 0;
   while (drop + 2 < history_.size() && history_[drop + 1].t_s <= keep_from) ++drop;
@@ -205,6 +228,7 @@ bool Teleoperator::poseAt(double t, hal::SensorPose out[hal::kGloveSensors]) {
       done_ = timed_out_ = true;
       end_s_ = t;
     } else {
+      adapt(t, dt);
       steer(t);
     }
   }

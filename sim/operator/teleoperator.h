@@ -54,6 +54,14 @@ struct TeleoperatorOptions {
   /// extrapolated by prediction x reaction_delay_s at its seen velocity (over the 0.1 s before
   /// the seen instant). [0, 1].
   double prediction = 0.5;
+  /// Crossover-model adaptation (McRuer): a person keeps the loop's crossover frequency by
+  /// raising their steering gain when the end effector answers sideways hand motion less
+  /// than one to one. They estimate that sideways responsiveness from what they see (the EE,
+  /// delayed) against what they feel their hand do, over this time constant (s); the
+  /// correction gain is divided by the estimate, clamped to [adaptation_floor, 1].
+  /// 0 switches the adaptation off. [0, 20].
+  double adaptation_time_s = 1.5;
+  double adaptation_floor = 0.25;  ///< (0, 1]
 
   /// Proto zeros take the defaults above. Throws apprentice::Error (naming the field) when a
   /// value is not finite or out of range.
@@ -109,6 +117,9 @@ class Teleoperator final : public HandMotionSource {
   const Eigen::Vector3d& seenEe_m() const { return seen_; }
   const std::vector<Eigen::Vector3d>& path_m() const { return path_; }
   const TeleoperatorOptions& options() const { return opt_; }
+  /// The person's estimate of how much of their sideways hand motion the EE follows (1
+  /// without a fixture; about (1 - k)/k with one), as used for the correction gain.
+  double responsiveness() const { return responsiveness_; }
 
  private:
   Eigen::Vector3d seenAt(double t_s) const;
@@ -126,8 +137,13 @@ class Teleoperator final : public HandMotionSource {
 
   struct Sample {
     double t_s;
-    Eigen::Vector3d p;
+    Eigen::Vector3d p;     // the EE
+    Eigen::Vector3d hand;  // the true hand (what the person feels), without tremor
   };
+  Sample sampleAt(double t_s) const;
+  void adapt(double t_s, double dt);
+  double sxy_ = 0.0, sxx_ = 0.0;  // sideways EE-vs-hand velocity sums (adaptation)
+  double responsiveness_ = 1.0;   // estimated sideways EE velocity per hand velocity
   std::vector<Sample> history_;  // trimmed to the last reaction delay + 1 s
 
   bool started_ = false, done_ = false, timed_out_ = false, stopped_ = false;

@@ -1,5 +1,5 @@
 apprentice_test(firmware_tests
-  SOURCES arm_model_test.cc trajectory_test.cc store_test.cc firmware_test.cc virtual_fixture_test.cc
+  SOURCES arm_model_test.cc trajectory_test.cc store_test.cc firmware_test.cc virtual_fixture_test.cc hand_tracker_test.cc
   LIBS apprentice_firmware apprentice_hal_fake)
 apprentice_test(firmware_alloc_tests SOURCES alloc_test.cc LIBS apprentice_firmware apprentice_hal_fake)
 

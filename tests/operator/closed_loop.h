@@ -10,6 +10,8 @@
 
 #include <Eigen/Dense>
 
+#include "firmware/core/hand_tracker.h"
+#include "firmware/core/params.h"
 #include "firmware/link/crc32.h"
 #include "host/common/error.h"
 #include "host/fixture/dead_zone_filter.h"
@@ -25,6 +27,13 @@ namespace apprentice::op_test {
 inline std::vector<Eigen::Vector3d> obstacleDetour() {
   return {{0.40, -0.20, 0.10}, {0.40, -0.10, 0.10}, {0.40, -0.10, 0.18}, {0.40, 0.00, 0.18}, {0.40, 0.00, 0.10},
           {0.40, 0.10, 0.10},  {0.40, 0.10, 0.30},  {0.65, 0.10, 0.30},  {0.65, 0.10, 0.10}};
+}
+
+/// The firmware's hand-tracker gain for the runs: its default (teleop.filter_alpha) unless
+/// a report overrides it (set_param on the arm).
+inline double& filterAlpha() {
+  static double alpha = fw::paramInfo(fw::Param::kTeleopFilterAlpha).default_value;
+  return alpha;
 }
 
 struct RunSample {
@@ -77,6 +86,17 @@ struct ClosedLoop {
       if (h.ackFor(seq)->result != apprentice_link_Result_RESULT_OK) return h.ackFor(seq)->detail;
     }
     return "";
+  }
+
+  void setParam(const char* name, float value) {
+    apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+    e.which_body = apprentice_link_Envelope_set_param_tag;
+    std::strncpy(e.body.set_param.name, name, sizeof(e.body.set_param.name) - 1);
+    e.body.set_param.value = value;
+    const uint32_t seq = h.send(e);
+    h.tick();
+    if (!h.ackFor(seq) || h.ackFor(seq)->result != apprentice_link_Result_RESULT_OK)
+      throw Error(std::string("set_param ") + name + " refused");
   }
 
   /// Teleop on (scale 1), returns "" or the refusal.
@@ -145,6 +165,7 @@ inline RunResult teleoperatedRun(const std::vector<Eigen::Vector3d>& path,
                                  const fixture::FixtureModel* model,
                                  const sim::TeleoperatorOptions& options = {}) {
   ClosedLoop c;
+  c.setParam("teleop.filter_alpha", static_cast<float>(filterAlpha()));
   c.h.board->glove().setNoise(options.glove_noise_m);
   c.moveTo(path.front());
   if (model) {
@@ -157,7 +178,7 @@ inline RunResult teleoperatedRun(const std::vector<Eigen::Vector3d>& path,
 }
 
 /// The same run without the arm, for fast sweeps: the glove at 30 Hz with its white noise,
-/// the firmware's mapping (velocity from successive hand samples, capped at 0.3 m/s), the
+/// the firmware's mapping (fw::HandTracker at filterAlpha(), capped at 0.3 m/s), the
 /// host reference fixture (dead zone on the hand, as the firmware does), and an end effector
 /// that integrates the output velocity exactly.
 inline RunResult kinematicRun(const std::vector<Eigen::Vector3d>& path,
@@ -172,7 +193,7 @@ inline RunResult kinematicRun(const std::vector<Eigen::Vector3d>& path,
   std::normal_distribution<double> n01;
   RunResult r;
   double sum2 = 0;
-  Eigen::Vector3d prev = Eigen::Vector3d::Zero();
+  fw::HandTracker tracker;
   const double dt = 1.0 / hal::kGloveRateHz;
   for (int i = 0; !op.done() && i * dt < op.timeout_s() + 1.0; ++i) {
     const double t = i * dt;
@@ -180,8 +201,9 @@ inline RunResult kinematicRun(const std::vector<Eigen::Vector3d>& path,
     op.poseAt(t, s);
     Eigen::Vector3d h(s[0].position_m[0], s[0].position_m[1], s[0].position_m[2]);
     for (int k = 0; k < 3; ++k) h[k] += options.glove_noise_m * n01(rng);
+    if (i == 0) tracker.reset(h);
     if (i > 0) {
-      Eigen::Vector3d v = (h - prev) / dt;
+      Eigen::Vector3d v = tracker.update(h, dt, filterAlpha());
       if (v.norm() > 0.3) v *= 0.3 / v.norm();
       if (vf) {
         vf->observe({h, t});
@@ -189,7 +211,6 @@ inline RunResult kinematicRun(const std::vector<Eigen::Vector3d>& path,
       }
       ee += v * dt;
     }
-    prev = h;
     const fixture::FixtureEstimate* e = vf ? &vf->estimate() : nullptr;
     RunSample x{t, ee, e ? static_cast<float>(e->k) : 0.5f, e ? e->state : 0, op.hand_m(), op.seenEe_m(),
                 op.desiredVelocity_m_s()};

@@ -5,11 +5,14 @@
 //                   [--gain X] [--lookahead X] [--drift X] [--drift-time X] [--tremor X]
 //                   [--glove-noise X] [--prediction X] [--end-gain X] [--no-obstacle]
 //                   [--trace SEED] [--line] [--kinematic] [--exact-directions] [--phases]
+//                   [--alpha X] [--adaptation X] [--adaptation-floor X]
 //
 // --line: a straight 0.6 m +y path instead of the narrow workspace (model still trained on
 // the narrow path); --kinematic: no arm (kinematicRun in closed_loop.h), for fast sweeps;
 // --exact-directions: the trained states' directions snapped to the axes (a diagnosis);
 // --push: only the fixture's effect on a steady sideways hand push (no operator);
+// --alpha: the firmware's teleop.filter_alpha (hand tracker gain; 1 = raw differences);
+// --adaptation / --adaptation-floor: the operator's crossover adaptation (0 = off);
 // --phases: squared deviation split into corners (1 s after each turn), end (within 4 cm of
 // the last waypoint) and straight lines.
 //
@@ -121,6 +124,9 @@ int main(int argc, char** argv) {
     else if (a == "--no-obstacle") obstacle = false;
     else if (a == "--prediction") o.prediction = arg(i, argc, argv);
     else if (a == "--end-gain") o.end_gain_per_s = arg(i, argc, argv);
+    else if (a == "--adaptation") o.adaptation_time_s = arg(i, argc, argv);
+    else if (a == "--adaptation-floor") o.adaptation_floor = arg(i, argc, argv);
+    else if (a == "--alpha") op_test::filterAlpha() = arg(i, argc, argv);
     else if (a == "--line") line = true;
     else if (a == "--kinematic") kinematic = true;
     else if (a == "--exact-directions") exact = true;
@@ -160,6 +166,9 @@ int main(int argc, char** argv) {
     std::printf("model: %d states:", model.states_size());
     for (const auto& s : model.states())
       std::printf(" (%.2f %.2f %.2f)", s.direction(0), s.direction(1), s.direction(2));
+    std::printf("\nA diagonal:");
+    for (int i = 0; i < model.states_size(); ++i)
+      std::printf(" %.3f", model.transition(i * model.states_size() + i));
     std::printf("\n");
     if (push) {
       // A steady sideways push through the fixture alone: the hand moves +y at speed_m_s with

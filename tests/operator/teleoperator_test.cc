@@ -28,6 +28,7 @@ struct KinematicLoop {
   std::vector<Vector3d> ee_log, hand_log;
   std::vector<double> t_log;
   double t = 0.0;
+  double sideways = 1.0;  // share of the hand's x and z motion the EE follows (y: all of it)
 
   KinematicLoop(Path p, const TeleoperatorOptions& o, uint64_t seed, Vector3d start_offset = Vector3d::Zero())
       : path(std::move(p)) {
@@ -40,7 +41,8 @@ struct KinematicLoop {
     hal::SensorPose s[hal::kGloveSensors];
     ASSERT_TRUE(op->poseAt(t, s));
     const Vector3d hand(s[0].position_m[0], s[0].position_m[1], s[0].position_m[2]);
-    ee = ee0 + (hand - hand0);
+    const Vector3d d = hand - hand0;
+    ee = ee0 + Vector3d(sideways * d.x(), d.y(), sideways * d.z());
     ee_log.push_back(ee);
     hand_log.push_back(hand);
     t_log.push_back(t);
@@ -197,6 +199,39 @@ TEST(Teleoperator, DefaultDisturbanceGivesAHumanDeviationAndStillCompletes) {
   EXPECT_LT(rms_sum / 5, 0.025);
 }
 
+TEST(Teleoperator, CrossoverAdaptationRaisesTheSteeringGainWhenTheEndEffectorAnswersLess) {
+  // A straight +y line and an EE that follows only a quarter of the hand's sideways motion
+  // (a hard fixture along y). The person estimates that responsiveness from what they see
+  // against what they feel, and steers back harder; without adaptation they do not.
+  const Path line = {{0.40, -0.30, 0.10}, {0.40, 0.30, 0.10}};
+  double rms_adapted = 0, rms_fixed = 0;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    TeleoperatorOptions adapted;
+    KinematicLoop a(line, adapted, seed);
+    a.sideways = 0.25;
+    a.runUntilDone(60);
+    ASSERT_TRUE(a.op->done()) << seed;
+    EXPECT_GT(a.op->responsiveness(), 0.2) << seed;
+    EXPECT_LT(a.op->responsiveness(), 0.4) << seed;
+    rms_adapted += a.rmsDeviation();
+
+    TeleoperatorOptions fixed;
+    fixed.adaptation_time_s = 0.0;
+    KinematicLoop f(line, fixed, seed);
+    f.sideways = 0.25;
+    f.runUntilDone(60);
+    ASSERT_TRUE(f.op->done()) << seed;
+    EXPECT_EQ(f.op->responsiveness(), 1.0);
+    rms_fixed += f.rmsDeviation();
+
+    // The EE follows the hand one to one: the estimate stays near 1.
+    KinematicLoop one(line, adapted, seed);
+    one.runUntilDone(60);
+    EXPECT_GT(one.op->responsiveness(), 0.85) << seed;
+  }
+  EXPECT_LT(rms_adapted, 0.8 * rms_fixed);
+}
+
 TEST(Teleoperator, TimesOutWhenTheEndEffectorNeverMoves) {
   TeleoperatorOptions o = quiet();
   o.timeout_s = 2.0;
@@ -297,6 +332,9 @@ TEST(Teleoperator, RejectsBadPathsAndOptions) {
   bad([](auto& o) { o.glove_noise_m = -1e-3; }, "glove_noise_m");
   bad([](auto& o) { o.timeout_s = -1; }, "timeout_s");
   bad([](auto& o) { o.prediction = 1.5; }, "prediction");
+  bad([](auto& o) { o.adaptation_time_s = -1; }, "adaptation_time_s");
+  bad([](auto& o) { o.adaptation_floor = 0; }, "adaptation_floor");
+  bad([](auto& o) { o.adaptation_floor = NAN; }, "adaptation_floor");
   expectError([&] { Teleoperator t(narrow(), {}, 1, nullptr); }, "position source");
 }
 
