@@ -66,6 +66,7 @@ void TeleoperatorOptions::validate() const {
   checkRange("prediction", prediction, 0.0, 1.0, false);
   checkRange("adaptation_time_s", adaptation_time_s, 0.0, 20.0, false);
   checkRange("adaptation_floor", adaptation_floor, 0.0, 1.0, true);
+  checkRange("adaptation_settle_s", adaptation_settle_s, 0.0, 5.0, false);
 }
 
 void validateOperatorPath(const std::vector<Eigen::Vector3d>& path) {
@@ -128,6 +129,9 @@ void Teleoperator::adapt(double t, double dt) {
   // they steer along.
   const double ts = t - opt_.reaction_delay_s;
   if (history_.empty() || ts - 0.1 < history_.front().t_s) return;
+  // Turning onto a new segment is not sideways motion: the person judges the response on the
+  // lines, not in the turns (the EE's turn against the hand's would read as one to one).
+  if (t - segment_start_s_.back() < opt_.adaptation_settle_s) return;
   const Sample a = sampleAt(ts - 0.1), b = sampleAt(ts);
   Eigen::Vector3d d = path_[segment_ + 1] - path_[segment_];
   d.normalize();

@@ -62,6 +62,9 @@ struct TeleoperatorOptions {
   /// 0 switches the adaptation off. [0, 20].
   double adaptation_time_s = 1.5;
   double adaptation_floor = 0.25;  ///< (0, 1]
+  /// The estimate leaves out this long after each turn onto a new segment (s): a turn's
+  /// motion is not sideways motion. [0, 5].
+  double adaptation_settle_s = 0.8;
 
   /// Proto zeros take the defaults above. Throws apprentice::Error (naming the field) when a
   /// value is not finite or out of range.

@@ -42,6 +42,7 @@ struct RunSample {
   float k;                // fixturing factor
   int state;              // most probable state
   Eigen::Vector3d hand_m, seen_m, v_cmd;  // the operator's hand, what it saw, what it wanted
+  double responsiveness = 1.0;            // the operator's estimate (crossover adaptation)
 };
 
 struct RunResult {
@@ -136,7 +137,7 @@ struct ClosedLoop {
       if (i % 20 == 0) {
         RunSample s{(h.world.time_us() - t0) * 1e-6, h.fw->toolPose().translation(),
                     h.fw->fixture().fixturingFactor(), h.fw->fixture().state(), op->hand_m(),
-                    op->seenEe_m(), op->desiredVelocity_m_s()};
+                    op->seenEe_m(), op->desiredVelocity_m_s(), op->responsiveness()};
         const double d = fixture::distanceToPath_m(intended, s.ee_m);
         sum2 += d * d;
         r.max_deviation_m = std::max(r.max_deviation_m, d);
@@ -213,7 +214,7 @@ inline RunResult kinematicRun(const std::vector<Eigen::Vector3d>& path,
     }
     const fixture::FixtureEstimate* e = vf ? &vf->estimate() : nullptr;
     RunSample x{t, ee, e ? static_cast<float>(e->k) : 0.5f, e ? e->state : 0, op.hand_m(), op.seenEe_m(),
-                op.desiredVelocity_m_s()};
+                op.desiredVelocity_m_s(), op.responsiveness()};
     const double d = fixture::distanceToPath_m(intended, ee);
     sum2 += d * d;
     r.max_deviation_m = std::max(r.max_deviation_m, d);

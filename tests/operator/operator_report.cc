@@ -5,14 +5,15 @@
 //                   [--gain X] [--lookahead X] [--drift X] [--drift-time X] [--tremor X]
 //                   [--glove-noise X] [--prediction X] [--end-gain X] [--no-obstacle]
 //                   [--trace SEED] [--line] [--kinematic] [--exact-directions] [--phases]
-//                   [--alpha X] [--adaptation X] [--adaptation-floor X]
+//                   [--alpha X] [--adaptation X] [--adaptation-floor X] [--settle X]
 //
 // --line: a straight 0.6 m +y path instead of the narrow workspace (model still trained on
 // the narrow path); --kinematic: no arm (kinematicRun in closed_loop.h), for fast sweeps;
 // --exact-directions: the trained states' directions snapped to the axes (a diagnosis);
 // --push: only the fixture's effect on a steady sideways hand push (no operator);
 // --alpha: the firmware's teleop.filter_alpha (hand tracker gain; 1 = raw differences);
-// --adaptation / --adaptation-floor: the operator's crossover adaptation (0 = off);
+// --adaptation / --adaptation-floor / --settle: the operator's crossover adaptation (time
+// constant, 0 = off; floor; time left out after each turn);
 // --phases: squared deviation split into corners (1 s after each turn), end (within 4 cm of
 // the last waypoint) and straight lines.
 //
@@ -127,6 +128,7 @@ int main(int argc, char** argv) {
     else if (a == "--adaptation") o.adaptation_time_s = arg(i, argc, argv);
     else if (a == "--adaptation-floor") o.adaptation_floor = arg(i, argc, argv);
     else if (a == "--alpha") op_test::filterAlpha() = arg(i, argc, argv);
+    else if (a == "--settle") o.adaptation_settle_s = arg(i, argc, argv);
     else if (a == "--line") line = true;
     else if (a == "--kinematic") kinematic = true;
     else if (a == "--exact-directions") exact = true;
@@ -212,10 +214,10 @@ int main(int argc, char** argv) {
           std::printf("trace seed %d %s; segment starts:", s, r == &free ? "free" : "fixture");
           for (double t : r->segment_start_s) std::printf(" %.2f", t);
           std::printf("\n");
-          for (size_t i = 0; i < r->samples.size(); i += 5) {
+          for (size_t i = 0; i < r->samples.size(); i += (getenv("TRACE_ALL") ? 1 : 5)) {
             const auto& x = r->samples[i];
-            std::printf("  t %.2f ee %.3f %.3f %.3f dev %.4f k %.2f state %d hand %.3f %.3f %.3f seen %.3f %.3f %.3f v %.3f %.3f %.3f\n", x.t_s, x.ee_m.x(), x.ee_m.y(),
-                        x.ee_m.z(), fixture::distanceToPath_m(path, x.ee_m), x.k, x.state, x.hand_m.x(), x.hand_m.y(), x.hand_m.z(), x.seen_m.x(), x.seen_m.y(), x.seen_m.z(), x.v_cmd.x(), x.v_cmd.y(), x.v_cmd.z());
+            std::printf("  t %.2f ee %.3f %.3f %.3f dev %.4f k %.2f state %d hand %.3f %.3f %.3f seen %.3f %.3f %.3f v %.3f %.3f %.3f r %.2f\n", x.t_s, x.ee_m.x(), x.ee_m.y(),
+                        x.ee_m.z(), fixture::distanceToPath_m(path, x.ee_m), x.k, x.state, x.hand_m.x(), x.hand_m.y(), x.hand_m.z(), x.seen_m.x(), x.seen_m.y(), x.seen_m.z(), x.v_cmd.x(), x.v_cmd.y(), x.v_cmd.z(), x.responsiveness);
           }
         }
       }
