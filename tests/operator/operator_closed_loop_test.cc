@@ -1,8 +1,8 @@
 // The simulated operator closing the loop through the firmware's teleoperation on the
 // simulated arm (in one process, firmware time): the narrow-workspace path is completed,
 // five recorded demonstrations train four line states, the fixture holds the hand's sideways
-// motion and does not slow the operator down, and in the obstacle detour the fixture lets go
-// within 0.5 s and takes hold again after it.
+// motion, lowers the RMS deviation by at least 30% and does not slow the operator down, and
+// in the obstacle detour the fixture lets go within 0.5 s and takes hold again after it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -157,20 +157,60 @@ TEST_F(OperatorOnArm, ObstacleTheFixtureLetsGoAndTakesHoldAgain) {
 }
 
 /// The issue's target (section 2.6): RMS deviation from the path at least 30% lower with the
-/// fixture. NOT MET by this operator on the simulated arm (docs/operator.md, "Why the fixture
-/// does not lower the RMS deviation"): a person who watches the EE and steers it back has
-/// their corrections attenuated by the fixture as much as their drift, and the state switch
-/// at each corner costs more than the straight lines gain. Disabled; run it with
-/// --gtest_also_run_disabled_tests to see the figures.
-TEST_F(OperatorOnArm, DISABLED_FixtureLowersTheRmsDeviationByThirtyPercent) {
+/// fixture, without slower runs. On the arm for seeds 1-5 (seeds 1-40 in docs/operator.md).
+TEST_F(OperatorOnArm, FixtureLowersTheRmsDeviationByThirtyPercent) {
   ASSERT_NE(model_, nullptr);
   const auto path = fixture::narrowWorkspaceWaypoints();
-  double free_rms = 0, fix_rms = 0;
-  for (uint64_t seed : {1, 2, 3}) {
-    free_rms += teleoperatedRun(path, path, seed, nullptr).rms_deviation_m;
-    fix_rms += teleoperatedRun(path, path, seed, model_).rms_deviation_m;
+  double free_rms = 0, fix_rms = 0, free_s = 0, fix_s = 0;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const RunResult free = teleoperatedRun(path, path, seed, nullptr);
+    const RunResult fix = teleoperatedRun(path, path, seed, model_);
+    ASSERT_TRUE(free.done && fix.done) << seed;
+    free_rms += free.rms_deviation_m;
+    fix_rms += fix.rms_deviation_m;
+    free_s += free.duration_s;
+    fix_s += fix.duration_s;
   }
-  EXPECT_LT(fix_rms, 0.7 * free_rms) << "free " << free_rms / 3 << " m, fixture " << fix_rms / 3 << " m";
+  // Measured: 1.93 cm without, 1.25 cm with the fixture (0.65); durations 9.2 / 7.8 s.
+  EXPECT_LT(fix_rms, 0.7 * free_rms) << "free " << free_rms / 5 << " m, fixture " << fix_rms / 5 << " m";
+  EXPECT_LT(fix_s, 1.05 * free_s);
+}
+
+/// The same target over 20 seeds in the kinematic loop (the operator, the glove's noise, the
+/// firmware's hand tracker and the host reference fixture; an EE that integrates the output
+/// exactly), which agrees with the arm to a point or two and runs in a second. The operator's
+/// crossover adaptation is what makes it: without it the reduction is 22.8% on these seeds,
+/// and with the turns read as sideways response 28.3% (docs/operator.md).
+TEST(OperatorKinematic, FixtureLowersTheRmsDeviationByThirtyPercentOverTwentySeeds) {
+  const auto path = fixture::narrowWorkspaceWaypoints();
+  std::vector<fixture::Demonstration> demos;
+  for (uint64_t d = 0; d < 5; ++d) demos.push_back(demonstration(kinematicRun(path, path, 1000 + d, nullptr)));
+  const fixture::FixtureModel model = fixture::trainFixtureModel(demos);
+  ASSERT_EQ(model.states_size(), 4);
+  auto reduction = [&](const sim::TeleoperatorOptions& o, double* duration_ratio) {
+    double free_rms = 0, fix_rms = 0, free_s = 0, fix_s = 0;
+    for (uint64_t seed = 1; seed <= 20; ++seed) {
+      const RunResult free = kinematicRun(path, path, seed, nullptr, o);
+      const RunResult fix = kinematicRun(path, path, seed, &model, o);
+      EXPECT_TRUE(free.done && fix.done && !free.timed_out && !fix.timed_out) << seed;
+      free_rms += free.rms_deviation_m;
+      fix_rms += fix.rms_deviation_m;
+      free_s += free.duration_s;
+      fix_s += fix.duration_s;
+    }
+    if (duration_ratio) *duration_ratio = fix_s / free_s;
+    return 1.0 - fix_rms / free_rms;
+  };
+  double duration_ratio = 0;
+  const double full = reduction({}, &duration_ratio);
+  EXPECT_GE(full, 0.30);            // measured 41.5%
+  EXPECT_LT(duration_ratio, 1.0);   // measured 0.84
+  sim::TeleoperatorOptions fooled;
+  fooled.adaptation_settle_s = 0.0;
+  EXPECT_GT(full - reduction(fooled, nullptr), 0.08);  // measured 13 points
+  sim::TeleoperatorOptions fixed;
+  fixed.adaptation_time_s = 0.0;
+  EXPECT_GT(full - reduction(fixed, nullptr), 0.12);   // measured 19 points
 }
 
 }  // namespace

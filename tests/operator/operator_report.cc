@@ -14,6 +14,7 @@
 // --alpha: the firmware's teleop.filter_alpha (hand tracker gain; 1 = raw differences);
 // --adaptation / --adaptation-floor / --settle: the operator's crossover adaptation (time
 // constant, 0 = off; floor; time left out after each turn);
+// --model-per-seed: a model per seed from demonstrations seed*1000+1..N (as fixture eval);
 // --phases: squared deviation split into corners (1 s after each turn), end (within 4 cm of
 // the last waypoint) and straight lines.
 //
@@ -107,6 +108,7 @@ int main(int argc, char** argv) {
   int seeds = 3, first = 1, demos = 5;
   bool obstacle = true;
   int trace = -1;
+  bool per_seed = false;
   bool line = false, show_phases = false, kinematic = false, exact = false, push = false;
   sim::TeleoperatorOptions o;
   for (int i = 1; i < argc; ++i) {
@@ -129,6 +131,7 @@ int main(int argc, char** argv) {
     else if (a == "--adaptation-floor") o.adaptation_floor = arg(i, argc, argv);
     else if (a == "--alpha") op_test::filterAlpha() = arg(i, argc, argv);
     else if (a == "--settle") o.adaptation_settle_s = arg(i, argc, argv);
+    else if (a == "--model-per-seed") per_seed = true;
     else if (a == "--line") line = true;
     else if (a == "--kinematic") kinematic = true;
     else if (a == "--exact-directions") exact = true;
@@ -207,6 +210,11 @@ int main(int argc, char** argv) {
         line ? std::vector<Eigen::Vector3d>{{0.40, -0.30, 0.10}, {0.40, 0.30, 0.10}} : narrow;
     int drops = 0, regained = 0, detours = 0;
     for (int s = first; s < first + seeds; ++s) {
+      if (per_seed) {  // like `apprentice fixture eval`: demonstrations seed*1000+1..demos
+        std::vector<fixture::Demonstration> own;
+        for (int d = 1; d <= demos; ++d) own.push_back(op_test::demonstration(runner(narrow, narrow, s * 1000 + d, nullptr, o)));
+        model = fixture::trainFixtureModel(own);
+      }
       const auto free = runner(path, path, s, nullptr, o);
       const auto fix = runner(path, path, s, &model, o);
       if (s == trace) {
@@ -235,6 +243,15 @@ int main(int argc, char** argv) {
         const auto det = runner(op_test::obstacleDetour(), narrow, s, &model, o);
         const double drop = kDropTime(det, 1);
         const double kback = maxKOn(det, 4);
+        if (s == trace) {
+          std::printf("trace seed %d obstacle; segment starts:", s);
+          for (double t : det.segment_start_s) std::printf(" %.2f", t);
+          std::printf("\n");
+          for (const auto& x : det.samples)
+            if (x.t_s >= det.segment_start_s[1] - 0.3 && x.t_s <= det.segment_start_s[1] + 1.2)
+              std::printf("  t %.2f ee %.3f %.3f %.3f k %.2f state %d hand %.3f %.3f %.3f\n", x.t_s, x.ee_m.x(), x.ee_m.y(),
+                          x.ee_m.z(), x.k, x.state, x.hand_m.x(), x.hand_m.y(), x.hand_m.z());
+        }
         drops += drop >= 0 && drop <= 0.5;
         regained += kback >= 0.7;
         detours += det.done && !det.timed_out;

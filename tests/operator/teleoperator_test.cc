@@ -28,7 +28,10 @@ struct KinematicLoop {
   std::vector<Vector3d> ee_log, hand_log;
   std::vector<double> t_log;
   double t = 0.0;
-  double sideways = 1.0;  // share of the hand's x and z motion the EE follows (y: all of it)
+  // Share of the hand's motion sideways to the operator's current segment that the EE
+  // follows (an ideal fixture on the right line; 1: the EE follows the hand exactly).
+  double sideways = 1.0;
+  Vector3d hand_prev;
 
   KinematicLoop(Path p, const TeleoperatorOptions& o, uint64_t seed, Vector3d start_offset = Vector3d::Zero())
       : path(std::move(p)) {
@@ -36,13 +39,21 @@ struct KinematicLoop {
     ee = ee0;
     op = std::make_unique<Teleoperator>(path, o, seed, [this] { return ee; });
     hand0 = op->hand_m();
+    hand_prev = hand0;
   }
   void step() {
     hal::SensorPose s[hal::kGloveSensors];
     ASSERT_TRUE(op->poseAt(t, s));
     const Vector3d hand(s[0].position_m[0], s[0].position_m[1], s[0].position_m[2]);
-    const Vector3d d = hand - hand0;
-    ee = ee0 + Vector3d(sideways * d.x(), d.y(), sideways * d.z());
+    if (sideways == 1.0) {
+      ee = ee0 + (hand - hand0);
+    } else {
+      const int seg = op->segment();
+      const Vector3d d = (path[seg + 1] - path[seg]).normalized();
+      const Vector3d dh = hand - hand_prev;
+      ee += d * d.dot(dh) + sideways * (dh - d * d.dot(dh));
+    }
+    hand_prev = hand;
     ee_log.push_back(ee);
     hand_log.push_back(hand);
     t_log.push_back(t);
@@ -232,6 +243,30 @@ TEST(Teleoperator, CrossoverAdaptationRaisesTheSteeringGainWhenTheEndEffectorAns
   EXPECT_LT(rms_adapted, 0.8 * rms_fixed);
 }
 
+TEST(Teleoperator, CrossoverAdaptationIgnoresTheTurns) {
+  // The same ideal fixture on the narrow path's four lines. In a turn, the EE's motion
+  // sideways to the new line is its motion along the old one, which it follows one to one:
+  // read as sideways response, every corner would push the estimate toward 1 and the person
+  // would steer back softly just when the corner's overshoot needs it.
+  auto worst = [](double settle_s) {
+    double w = 0;
+    for (uint64_t seed = 1; seed <= 5; ++seed) {
+      TeleoperatorOptions o;
+      o.adaptation_settle_s = settle_s;
+      KinematicLoop k(narrow(), o, seed);
+      k.sideways = 0.25;
+      while (!k.op->done() && k.t < 60) {
+        k.step();
+        if (k.t > 2.0) w = std::max(w, k.op->responsiveness());
+      }
+      EXPECT_TRUE(k.op->done()) << seed;
+    }
+    return w;
+  };
+  EXPECT_LT(worst(TeleoperatorOptions{}.adaptation_settle_s), 0.45);
+  EXPECT_GT(worst(0.0), 0.6);  // what the settle time is for
+}
+
 TEST(Teleoperator, TimesOutWhenTheEndEffectorNeverMoves) {
   TeleoperatorOptions o = quiet();
   o.timeout_s = 2.0;
@@ -335,6 +370,7 @@ TEST(Teleoperator, RejectsBadPathsAndOptions) {
   bad([](auto& o) { o.adaptation_time_s = -1; }, "adaptation_time_s");
   bad([](auto& o) { o.adaptation_floor = 0; }, "adaptation_floor");
   bad([](auto& o) { o.adaptation_floor = NAN; }, "adaptation_floor");
+  bad([](auto& o) { o.adaptation_settle_s = 6; }, "adaptation_settle_s");
   expectError([&] { Teleoperator t(narrow(), {}, 1, nullptr); }, "position source");
 }
 
