@@ -80,6 +80,9 @@ json::Value figuresJson(const fr::RunFigures& f, bool fixture) {
     json::set(d, "k_drop_s", fixture ? numOrNull(f.k_drop_s) : json::null());
     json::set(d, "k_drop_within_0_5_s", fixture ? json::boolean(std::isfinite(f.k_drop_s) && f.k_drop_s <= 0.5)
                                                 : json::null());
+    json::set(d, "release_s", fixture ? numOrNull(f.release_s) : json::null());
+    json::set(d, "released_within_0_5_s",
+              fixture ? json::boolean(std::isfinite(f.release_s) && f.release_s <= 0.5) : json::null());
     json::set(d, "detour_completed", json::boolean(f.detour_completed));
     json::set(d, "detour_reach_m", numOrNull(f.detour_reach_m));
     json::set(d, "regained", fixture ? json::boolean(f.regained) : json::null());
@@ -258,6 +261,7 @@ void runRun(const RunArgs& a) {
   fr::RunFigures f = fr::computeRunFigures(judged, &dirs);
   const fr::RunFigures applied = fr::computeRunFigures(run, &dirs);
   f.k_drop_s = applied.k_drop_s;
+  f.release_s = applied.release_s;
   f.regained = applied.regained;
   f.regain_s = applied.regain_s;
   f.mean_k = applied.mean_k;
@@ -304,7 +308,8 @@ void runRun(const RunArgs& a) {
   if (f.has_detour) {
     t << "detour: leaves the line on segment " << f.leave_segment << " at " << fmt("%.2f s", f.leave_time_s);
     if (!a.no_fixture)
-      t << ", k <= 0.6 after " << (std::isfinite(f.k_drop_s) ? fmt("%.2f s", f.k_drop_s) : std::string("never"));
+      t << ", k <= 0.6 after " << (std::isfinite(f.k_drop_s) ? fmt("%.2f s", f.k_drop_s) : std::string("never"))
+        << ", line let go after " << (std::isfinite(f.release_s) ? fmt("%.2f s", f.release_s) : std::string("never"));
     t << ", detour " << (f.detour_completed ? "completed" : "NOT completed");
     if (!a.no_fixture) t << ", fixture " << (f.regained ? "regained after " + fmt("%.2f s", f.regain_s) : "NOT regained");
     t << "\n";
@@ -337,19 +342,20 @@ void runEval(const EvalArgs& a) {
   t << "fixture eval: " << a.seeds << " seeds, " << a.demos << " following demonstrations per seed (one model per seed), "
     << ev.four_state_models << "/" << ev.seeds.size() << " models with 4 states\n";
   char line[400];
-  std::snprintf(line, sizeof line, "%-10s %-8s %5s %9s %9s %8s %7s %6s %6s | %8s %8s %7s %7s %8s\n", "experiment",
-                "fixture", "runs", "rms mm", "rms(fol)", "dur s", "states", "done", "right", "k drop s", "max s",
-                "<=0.5s", "detour", "regained");
+  std::snprintf(line, sizeof line, "%-10s %-8s %5s %9s %9s %8s %7s %6s %6s | %8s %8s %7s %7s %7s %8s\n",
+                "experiment", "fixture", "runs", "rms mm", "rms(fol)", "dur s", "states", "done", "right", "k drop s",
+                "max s", "<=0.5s", "let go", "detour", "regained");
   t << line;
   json::Object o2;
   std::vector<json::Value> rows;
   for (const auto& r : ev.rows) {
-    std::snprintf(line, sizeof line, "%-10s %-8s %5d %9s %9s %8s %7s %6s %6s | %8s %8s %7s %7s %8s\n",
+    std::snprintf(line, sizeof line, "%-10s %-8s %5d %9s %9s %8s %7s %6s %6s | %8s %8s %7s %7s %7s %8s\n",
                   r.experiment.c_str(), r.fixture ? "on" : "off", r.runs, mm(r.mean_rms_m).c_str(),
                   mm(r.mean_rms_followed_m).c_str(), sec(r.mean_duration_s).c_str(),
                   std::isfinite(r.mean_states) ? fmt("%.2f", r.mean_states).c_str() : "-", pct(r.completed).c_str(),
                   pct(r.right_states).c_str(), sec(r.mean_k_drop_s).c_str(), sec(r.max_k_drop_s).c_str(),
-                  pct(r.k_drop_within).c_str(), pct(r.detour_done).c_str(), pct(r.regained).c_str());
+                  pct(r.k_drop_within).c_str(), pct(r.released_within).c_str(), pct(r.detour_done).c_str(),
+                  pct(r.regained).c_str());
     t << line;
     json::Object j;
     json::set(j, "experiment", json::string(r.experiment));
@@ -365,6 +371,7 @@ void runEval(const EvalArgs& a) {
     json::set(j, "mean_k_drop_s", numOrNull(r.mean_k_drop_s));
     json::set(j, "max_k_drop_s", numOrNull(r.max_k_drop_s));
     json::set(j, "k_drop_within_0_5_s", numOrNull(r.k_drop_within));
+    json::set(j, "released_within_0_5_s", numOrNull(r.released_within));
     json::set(j, "detour_completed", numOrNull(r.detour_done));
     json::set(j, "regained", numOrNull(r.regained));
     rows.push_back(json::object(j));

@@ -99,7 +99,7 @@ std::vector<EvaluationRow> summarizeEvaluation(const std::vector<SeedResult>& se
       row.experiment = ex;
       row.fixture = fix;
       double rms = 0, rmsf = 0, dur = 0, states = 0, done = 0, right = 0;
-      int right_n = 0, detour_n = 0, drop_n = 0, within = 0, detour_done = 0, regained = 0;
+      int right_n = 0, detour_n = 0, drop_n = 0, within = 0, detour_done = 0, regained = 0, released = 0;
       double drop_sum = 0, drop_max = 0;
       for (const auto& s : seeds) {
         for (const auto& r : s.runs) {
@@ -124,6 +124,7 @@ std::vector<EvaluationRow> summarizeEvaluation(const std::vector<SeedResult>& se
             detour_done += f.detour_completed ? 1 : 0;
             if (fix) {
               regained += f.regained ? 1 : 0;
+              released += std::isfinite(f.release_s) && f.release_s <= 0.5 ? 1 : 0;
               if (std::isfinite(f.k_drop_s)) {
                 ++drop_n;
                 drop_sum += f.k_drop_s;
@@ -147,6 +148,7 @@ std::vector<EvaluationRow> summarizeEvaluation(const std::vector<SeedResult>& se
         if (fix) {
           row.regained = static_cast<double>(regained) / detour_n;
           row.k_drop_within = static_cast<double>(within) / detour_n;
+          row.released_within = static_cast<double>(released) / detour_n;
           if (drop_n > 0) {
             row.mean_k_drop_s = drop_sum / drop_n;
             row.max_k_drop_s = drop_max;

@@ -60,6 +60,8 @@ struct EvaluationRow {
   double mean_k_drop_s = NAN;    ///< mean time from leaving the line to k <= 0.6 (runs where it fell)
   double max_k_drop_s = NAN;
   double k_drop_within = NAN;    ///< share with k <= 0.6 within 0.5 s
+  double released_within = NAN;  ///< share where the fixture let go of the line within 0.5 s
+                                 ///< (RunFigures::release_s)
   double detour_done = NAN;      ///< share where the detour was completed
   double regained = NAN;         ///< share where k >= 0.7 again after the detour
 };

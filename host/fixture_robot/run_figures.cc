@@ -139,6 +139,13 @@ RunFigures computeRunFigures(const FixtureRun& run, const std::vector<Eigen::Vec
     }
   }
   f.has_detour = f.leave_segment >= 0;
+  // Whether a most probable state's line points along d (within 30 deg); without the
+  // model's directions every state counts as along.
+  auto holdsAlong = [&](int state, const Eigen::Vector3d& d) {
+    if (!directions || directions->empty()) return true;
+    return state >= 0 && state < static_cast<int>(directions->size()) &&
+           (*directions)[state].dot(d) >= std::cos(30.0 * M_PI / 180.0);
+  };
   auto segStart = [&](int s) { return s >= 0 && s < run.segment_start_s_size() ? run.segment_start_s(s) : NAN; };
   if (f.has_detour) {
     for (int s = f.leave_segment + 1; s < segments; ++s) {
@@ -158,16 +165,23 @@ RunFigures computeRunFigures(const FixtureRun& run, const std::vector<Eigen::Vec
         }
       }
     }
+    // Letting go of the line left: k falls, or the HMM moves to another line's state (for a
+    // lift over a box, the trained +z state, whose fixture then holds the lift's direction).
+    if (run.fixture() && std::isfinite(f.leave_time_s) && f.leave_segment >= 1) {
+      const Eigen::Vector3d left_dir = (followed[f.leave_segment] - followed[f.leave_segment - 1]).normalized();
+      for (int i : used) {
+        const auto& s = run.samples(i);
+        if (s.time_s() >= f.leave_time_s && (s.k() <= kReleasedK || !holdsAlong(s.state(), left_dir))) {
+          f.release_s = s.time_s() - f.leave_time_s;
+          break;
+        }
+      }
+    }
     // The fixture holds again when k >= 0.7 with the state of the line the operator is back
     // on (not, say, the descent's state on the way back down).
     const Eigen::Vector3d return_dir =
         f.return_segment >= 0 ? (followed[f.return_segment + 1] - followed[f.return_segment]).normalized()
                               : Eigen::Vector3d::Zero();
-    auto holdsAlong = [&](int state, const Eigen::Vector3d& d) {
-      if (!directions || directions->empty()) return true;
-      return state >= 0 && state < static_cast<int>(directions->size()) &&
-             (*directions)[state].dot(d) >= std::cos(30.0 * M_PI / 180.0);
-    };
     if (run.fixture() && std::isfinite(f.return_time_s)) {
       for (int i : used) {
         const auto& s = run.samples(i);

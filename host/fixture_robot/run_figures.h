@@ -66,6 +66,9 @@ struct RunFigures {
   double leave_time_s = NAN;        ///< operator turned onto leave_segment
   double return_time_s = NAN;       ///< operator turned onto return_segment
   double k_drop_s = NAN;            ///< leave to the first k <= 0.6 (NaN: never)
+  double release_s = NAN;           ///< leave to the first sample where the fixture no longer
+                                    ///< holds the line left: k <= 0.6, or (with directions) a
+                                    ///< most probable state not along that line (NaN: never)
   double detour_reach_m = NAN;      ///< farthest the EE got from the intended path between
                                     ///< leaving and returning
   bool detour_completed = false;    ///< completed, and detour_reach_m is at least the detour's

@@ -154,21 +154,37 @@ TEST(fixture_robot_figures, DetourFiguresOfAKnownRun) {
   EXPECT_NEAR(f.detour_reach_m, 0.08, 1e-9);  // the 8 cm lift
   EXPECT_NEAR(f.rms_from_followed_m, 0.0, 1e-12);
   EXPECT_GT(f.rms_deviation_m, 0.02);
-  // With the state directions, holding means k >= 0.7 on the +y state: from 4.4 s.
+  EXPECT_NEAR(f.release_s, 0.3, 1e-6);  // without directions: k only
+  // With the state directions, holding means k >= 0.7 on the +y state: from 4.4 s. The +y
+  // line is let go when the state leaves it (+z at 1.0 s), before k falls.
   f = computeRunFigures(r, &dirs);
   EXPECT_TRUE(f.regained);
   EXPECT_NEAR(f.regain_s, 0.8, 1e-6);
+  EXPECT_NEAR(f.k_drop_s, 0.3, 1e-6);
+  EXPECT_NEAR(f.release_s, 0.0, 1e-6);
+  // k stays at 0.65 through the lift but the HMM moves to the +z state at 1.2 s: the line is
+  // let go after 0.2 s though k never falls to 0.6 there.
+  f = computeRunFigures(
+      o.run(true, [](double t) { return t < 1.2 ? 0.8 : t < 3.6 ? 0.65 : 0.75; },
+            [](double t) { return t < 1.2 ? 2 : t < 2.8 ? 0 : t < 4.4 ? 3 : 2; }),
+      &dirs);
+  EXPECT_TRUE(std::isnan(f.k_drop_s));
+  EXPECT_NEAR(f.release_s, 0.2, 1e-6);
   EXPECT_TRUE(f.state_agreement.empty());  // not judged on a detour
 
   // k never lets go, never holds again; without the fixture neither figure applies.
   f = computeRunFigures(o.run(true, [](double) { return 0.8; }, state));
   EXPECT_TRUE(std::isnan(f.k_drop_s));
+  EXPECT_TRUE(std::isnan(f.release_s));  // no directions: a state change does not count
+  f = computeRunFigures(o.run(true, [](double) { return 0.8; }, [](double) { return 2; }), &dirs);
+  EXPECT_TRUE(std::isnan(f.release_s));  // held on the +y state throughout
   f = computeRunFigures(o.run(true, [](double t) { return t < 1.3 ? 0.8 : 0.55; }, state));
   EXPECT_NEAR(f.k_drop_s, 0.3, 1e-6);
   EXPECT_FALSE(f.regained);
   EXPECT_TRUE(std::isnan(f.regain_s));
   f = computeRunFigures(o.run(false, nullptr, nullptr));
   EXPECT_TRUE(std::isnan(f.k_drop_s));
+  EXPECT_TRUE(std::isnan(f.release_s));
   EXPECT_FALSE(f.regained);
   EXPECT_TRUE(f.detour_completed);
 }
@@ -329,6 +345,7 @@ TEST(fixture_robot_figures, EvaluationSummaryMeansAndShares) {
     r.figures.completed = true;
     r.figures.has_detour = detour;
     r.figures.k_drop_s = drop;
+    r.figures.release_s = std::isfinite(drop) ? drop - 0.3 : NAN;  // let go 0.3 s before k fell
     r.figures.detour_completed = detour;
     r.figures.regained = regained;
     if (!detour) {
@@ -371,6 +388,7 @@ TEST(fixture_robot_figures, EvaluationSummaryMeansAndShares) {
   EXPECT_NEAR(ob.mean_k_drop_s, 0.5, 1e-12);
   EXPECT_NEAR(ob.max_k_drop_s, 0.7, 1e-12);
   EXPECT_DOUBLE_EQ(ob.k_drop_within, 0.5);
+  EXPECT_DOUBLE_EQ(ob.released_within, 1.0);  // 0.0 and 0.4 s
   EXPECT_DOUBLE_EQ(ob.detour_done, 1.0);
   EXPECT_DOUBLE_EQ(ob.regained, 0.5);
 }

@@ -57,6 +57,23 @@ double kDropTime(const op_test::RunResult& r, int seg) {
   return -1;
 }
 
+/// Time from the operator turning onto segment `seg` to the first sample where the fixture
+/// no longer holds the line before it: k <= 0.6 or a most probable state other than the one
+/// just before the turn (-1 if never).
+double releaseTime(const op_test::RunResult& r, int seg) {
+  if (static_cast<int>(r.segment_start_s.size()) <= seg) return -1;
+  const double t0 = r.segment_start_s[seg];
+  int line_state = -1;
+  for (const auto& s : r.samples) {
+    if (s.t_s < t0) {
+      line_state = s.state;
+      continue;
+    }
+    if (s.k <= 0.6f || s.state != line_state) return s.t_s - t0;
+  }
+  return -1;
+}
+
 /// Largest k on segment `seg` (between its start and the next one's).
 double maxKOn(const op_test::RunResult& r, int seg) {
   if (static_cast<int>(r.segment_start_s.size()) <= seg) return 0;
@@ -255,7 +272,8 @@ int main(int argc, char** argv) {
         drops += drop >= 0 && drop <= 0.5;
         regained += kback >= 0.7;
         detours += det.done && !det.timed_out;
-        std::printf(" | obstacle done %d k-drop %.2f s k back %.2f", det.done, drop, kback);
+        std::printf(" | obstacle done %d k-drop %.2f s release %.2f s k back %.2f", det.done, drop,
+                    releaseTime(det, 1), kback);
       }
       std::printf("\n");
     }
