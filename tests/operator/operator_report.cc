@@ -6,6 +6,7 @@
 //                   [--glove-noise X] [--prediction X] [--end-gain X] [--no-obstacle]
 //                   [--trace SEED] [--line] [--kinematic] [--exact-directions] [--phases]
 //                   [--alpha X] [--adaptation X] [--adaptation-floor X] [--settle X]
+//                   [--model-per-seed] [--svm-c X] [--hmm-floor X]
 //
 // --line: a straight 0.6 m +y path instead of the narrow workspace (model still trained on
 // the narrow path); --kinematic: no arm (kinematicRun in closed_loop.h), for fast sweeps;
@@ -15,6 +16,7 @@
 // --adaptation / --adaptation-floor / --settle: the operator's crossover adaptation (time
 // constant, 0 = off; floor; time left out after each turn);
 // --model-per-seed: a model per seed from demonstrations seed*1000+1..N (as fixture eval);
+// --svm-c / --hmm-floor: the training's SVM C and Baum-Welch probability floor;
 // --phases: squared deviation split into corners (1 s after each turn), end (within 4 cm of
 // the last waypoint) and straight lines.
 //
@@ -128,6 +130,7 @@ int main(int argc, char** argv) {
   bool per_seed = false;
   bool line = false, show_phases = false, kinematic = false, exact = false, push = false;
   sim::TeleoperatorOptions o;
+  fixture::FixtureTrainingOptions topt;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--seeds") seeds = static_cast<int>(arg(i, argc, argv));
@@ -149,6 +152,8 @@ int main(int argc, char** argv) {
     else if (a == "--alpha") op_test::filterAlpha() = arg(i, argc, argv);
     else if (a == "--settle") o.adaptation_settle_s = arg(i, argc, argv);
     else if (a == "--model-per-seed") per_seed = true;
+    else if (a == "--svm-c") topt.svm.c = arg(i, argc, argv);
+    else if (a == "--hmm-floor") topt.hmm.probability_floor = arg(i, argc, argv);
     else if (a == "--line") line = true;
     else if (a == "--kinematic") kinematic = true;
     else if (a == "--exact-directions") exact = true;
@@ -176,7 +181,7 @@ int main(int argc, char** argv) {
       demo.push_back(op_test::demonstration(r));
     }
     fixture::FixtureTrainingReport rep;
-    fixture::FixtureModel model = fixture::trainFixtureModel(demo, {}, &rep);
+    fixture::FixtureModel model = fixture::trainFixtureModel(demo, topt, &rep);
     if (exact) {  // diagnosis: the learned states with their directions snapped to the axes
       for (auto& st : *model.mutable_states()) {
         int best = 0;
@@ -230,7 +235,7 @@ int main(int argc, char** argv) {
       if (per_seed) {  // like `apprentice fixture eval`: demonstrations seed*1000+1..demos
         std::vector<fixture::Demonstration> own;
         for (int d = 1; d <= demos; ++d) own.push_back(op_test::demonstration(runner(narrow, narrow, s * 1000 + d, nullptr, o)));
-        model = fixture::trainFixtureModel(own);
+        model = fixture::trainFixtureModel(own, topt);
       }
       const auto free = runner(path, path, s, nullptr, o);
       const auto fix = runner(path, path, s, &model, o);
