@@ -3,7 +3,8 @@
 // input velocity"): an alpha-beta tracker of the hand position (constant-velocity model,
 // critically damped, beta = alpha^2 / (2 - alpha)). The velocity is the tracked position's
 // step per sample, so the tool still follows the hand's displacement one to one, but the
-// sensor's white noise reaches the velocity alpha times weaker. That matters for eq. 2.2,
+// sensor's white noise reaches the velocity weaker (under half of it at alpha 0.5, test
+// HandTracker.SensorNoiseReachesTheVelocityWeakerThanRawDifferences). That matters for eq. 2.2,
 // which keeps the input speed: raw differences of a 30 Hz tracker with 1 mm noise carry
 // about 4 cm/s of noise per axis, which eq. 2.2 turns into motion along the fixture.
 // alpha = 1 is the raw difference of successive samples. No allocation.
