@@ -50,13 +50,17 @@ bool ParamTable::set(Param p, float v) {
 }
 
 bool ParamTable::load(DualSlotStore& store) {
-  long len = store.find();
-  if (len != static_cast<long>(sizeof(values_))) return false;
+  const long len = store.find();
+  // Parameters are only ever appended, so a copy saved by an older firmware is a prefix of
+  // today's table: its values load and the newer parameters keep their defaults.
+  if (len <= 0 || len > static_cast<long>(sizeof(values_)) || len % static_cast<long>(sizeof(float)) != 0)
+    return false;
+  const int stored = static_cast<int>(len / static_cast<long>(sizeof(float)));
   float v[static_cast<int>(Param::kCount)];
-  if (store.read(0, reinterpret_cast<uint8_t*>(v), sizeof(v)) != hal::Status::kOk) return false;
+  if (store.read(0, reinterpret_cast<uint8_t*>(v), static_cast<size_t>(len)) != hal::Status::kOk) return false;
   // A stored value outside today's range falls back to its default.
   for (int i = 0; i < static_cast<int>(Param::kCount); ++i)
-    if (!set(static_cast<Param>(i), v[i])) values_[i] = kInfo[i].default_value;
+    if (i >= stored || !set(static_cast<Param>(i), v[i])) values_[i] = kInfo[i].default_value;
   return true;
 }
 

@@ -42,7 +42,9 @@ class ParamTable {
   float get(Param p) const { return values_[static_cast<int>(p)]; }
   /// Sets p if value lies in its range (NaN is never in range).
   bool set(Param p, float value);
-  /// Loads the newest valid copy from store; keeps defaults when none. Returns true if loaded.
+  /// Loads the newest valid copy from store; keeps defaults when none. A copy saved with
+  /// fewer parameters (an older firmware: parameters are appended only) loads those and
+  /// leaves the rest at their defaults. Returns true if loaded.
   bool load(DualSlotStore& store);
   /// Writes every value to store.
   hal::Status save(DualSlotStore& store);

@@ -99,6 +99,30 @@ TEST(ParamTable, RangesAndPersistence) {
   ParamTable q;
   EXPECT_TRUE(q.load(s));
   EXPECT_FLOAT_EQ(q.get(Param::kWatchdog_ms), 400.0f);
+  // A copy saved by an older firmware, before the last parameters were appended: its values
+  // load, the newer ones keep their defaults. A copy longer than today's table, or not a
+  // whole number of values, is not ours and leaves the defaults.
+  {
+    float old_values[static_cast<int>(Param::kTeleopFilterAlpha)];
+    for (int i = 0; i < static_cast<int>(Param::kTeleopFilterAlpha); ++i) old_values[i] = q.get(static_cast<Param>(i));
+    old_values[static_cast<int>(Param::kGripForce_n)] = 55.0f;
+    DualSlotStore older(nv, 0, 4096, 0x5052);
+    ASSERT_EQ(older.write(reinterpret_cast<const uint8_t*>(old_values), sizeof(old_values)), hal::Status::kOk);
+    ParamTable r;
+    ASSERT_TRUE(r.set(Param::kTeleopFilterAlpha, 0.9f));
+    EXPECT_TRUE(r.load(older));
+    EXPECT_FLOAT_EQ(r.get(Param::kWatchdog_ms), 400.0f);
+    EXPECT_FLOAT_EQ(r.get(Param::kGripForce_n), 55.0f);
+    EXPECT_FLOAT_EQ(r.get(Param::kTeleopFilterAlpha), paramInfo(Param::kTeleopFilterAlpha).default_value);
+    const uint8_t odd[7] = {1, 2, 3, 4, 5, 6, 7};
+    ASSERT_EQ(older.write(odd, sizeof(odd)), hal::Status::kOk);
+    ParamTable t;
+    EXPECT_FALSE(t.load(older));
+    float longer[static_cast<int>(Param::kCount) + 1] = {};
+    ASSERT_EQ(older.write(reinterpret_cast<const uint8_t*>(longer), sizeof(longer)), hal::Status::kOk);
+    EXPECT_FALSE(t.load(older));
+    EXPECT_FLOAT_EQ(t.get(Param::kWatchdog_ms), 250.0f);
+  }
   Param found;
   EXPECT_TRUE(findParam("grip.force_n", found));
   EXPECT_EQ(found, Param::kGripForce_n);
