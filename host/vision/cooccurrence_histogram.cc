@@ -25,6 +25,21 @@ cv::Mat padLabels(const cv::Mat& labels, int n, int pad) {
   return out;
 }
 
+// One anchor's pairs: the partner at offset rel[k] from the anchor p, folded through the
+// anchor's row f of the bin table, counted in sub-histogram k % 4.
+template <typename T>
+inline void addAnchorPairs(const int32_t* f, const int16_t* p, const ptrdiff_t* rel, size_t no, T* s0, T* s1,
+                           T* s2, T* s3) {
+  size_t k = 0;
+  for (; k + 4 <= no; k += 4) {
+    ++s0[f[p[rel[k]]]];
+    ++s1[f[p[rel[k + 1]]]];
+    ++s2[f[p[rel[k + 2]]]];
+    ++s3[f[p[rel[k + 3]]]];
+  }
+  for (; k < no; ++k) ++s0[f[p[rel[k]]]];
+}
+
 // Adds the pairs anchored in rect (image coordinates) to acc (bins + 1 entries, last = dump).
 // Four interleaved sub-histograms (offset k goes to copy k % 4) break the store-to-load chains
 // of repeated increments of one bin (neighbours mostly share labels, background partners all
@@ -47,16 +62,7 @@ void accumulateT(const cv::Mat& padded, int pad, const CooccurrenceLayout& layou
     for (int x = rect.x; x < rect.x + rect.width; ++x) {
       const int a = row[x];
       if (a == bg) continue;
-      const int32_t* f = fold + a * n1;
-      const int16_t* p = row + x;
-      size_t k = 0;
-      for (; k + 4 <= no; k += 4) {
-        ++s0[f[p[rel[k]]]];
-        ++s1[f[p[rel[k + 1]]]];
-        ++s2[f[p[rel[k + 2]]]];
-        ++s3[f[p[rel[k + 3]]]];
-      }
-      for (; k < no; ++k) ++s0[f[p[rel[k]]]];
+      addAnchorPairs(fold + a * n1, row + x, rel.data(), no, s0, s1, s2, s3);
     }
   }
   for (size_t b = 0; b < stride; ++b) acc[b] += int32_t(s0[b]) + s1[b] + s2[b] + s3[b];
@@ -211,16 +217,7 @@ double CompactPairCounter::count(cv::Rect rect, float* out) {
       const int a = row[x];
       if (a == bg) continue;
       ++anchors;
-      const int32_t* f = table + a * n1;
-      const int16_t* p = row + x;
-      size_t k = 0;
-      for (; k + 4 <= no; k += 4) {
-        ++s0[f[p[rel_[k]]]];
-        ++s1[f[p[rel_[k + 1]]]];
-        ++s2[f[p[rel_[k + 2]]]];
-        ++s3[f[p[rel_[k + 3]]]];
-      }
-      for (; k < no; ++k) ++s0[f[p[rel_[k]]]];
+      addAnchorPairs(table + a * n1, row + x, rel_.data(), no, s0, s1, s2, s3);
       if (!wide.empty() && ++since_flush == flush) {
         since_flush = 0;
         for (size_t b = 0; b < stride; ++b) {
