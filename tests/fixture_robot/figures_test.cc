@@ -35,12 +35,6 @@ Vec alongPath(const std::vector<Vec>& w, double s) {
   return w.back();
 }
 
-double pathLength(const std::vector<Vec>& w) {
-  double l = 0;
-  for (size_t i = 0; i + 1 < w.size(); ++i) l += (w[i + 1] - w[i]).norm();
-  return l;
-}
-
 // Times at which a constant-speed traversal reaches each vertex.
 std::vector<double> vertexTimes(const std::vector<Vec>& w, double speed) {
   std::vector<double> t{0};
