@@ -55,6 +55,43 @@ struct RunResult {
   uint32_t faults = 0;
 };
 
+/// Time from the operator turning onto segment `seg` to the first k <= 0.6 (-1 if never).
+inline double kDropTime(const RunResult& r, int seg) {
+  if (static_cast<int>(r.segment_start_s.size()) <= seg) return -1;
+  const double t0 = r.segment_start_s[seg];
+  for (const auto& s : r.samples)
+    if (s.t_s >= t0 && s.k <= 0.6f) return s.t_s - t0;
+  return -1;
+}
+
+/// Time from the operator turning onto segment `seg` to the first sample where the fixture
+/// no longer holds the line before it: k <= 0.6 or a most probable state other than the one
+/// just before the turn (-1 if never).
+inline double releaseTime(const RunResult& r, int seg) {
+  if (static_cast<int>(r.segment_start_s.size()) <= seg) return -1;
+  const double t0 = r.segment_start_s[seg];
+  int line_state = -1;
+  for (const auto& s : r.samples) {
+    if (s.t_s < t0) {
+      line_state = s.state;
+      continue;
+    }
+    if (s.k <= 0.6f || s.state != line_state) return s.t_s - t0;
+  }
+  return -1;
+}
+
+/// Largest k on segment `seg` (between its start and the next one's).
+inline double maxKOn(const RunResult& r, int seg) {
+  if (static_cast<int>(r.segment_start_s.size()) <= seg) return 0;
+  const double t0 = r.segment_start_s[seg];
+  const double t1 = static_cast<int>(r.segment_start_s.size()) > seg + 1 ? r.segment_start_s[seg + 1] : 1e9;
+  double k = 0;
+  for (const auto& s : r.samples)
+    if (s.t_s >= t0 && s.t_s < t1) k = std::max(k, static_cast<double>(s.k));
+  return k;
+}
+
 /// A harness with the firmware handshaken and the tool moved (tool down, as at home) to p.
 struct ClosedLoop {
   hil::SimHarness h;

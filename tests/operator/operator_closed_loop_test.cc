@@ -117,21 +117,12 @@ TEST_F(OperatorOnArm, TheFixtureHoldsTheHandsSidewaysMotionAndIsNotSlower) {
   EXPECT_LT(fixture_duration, 1.05 * free_duration);
 }
 
-/// Largest k between the start of segment `seg` and the next one.
-double maxKOn(const RunResult& r, size_t seg) {
-  double k = 0;
-  for (const auto& s : r.samples)
-    if (s.t_s >= r.segment_start_s.at(seg) && (seg + 1 >= r.segment_start_s.size() || s.t_s < r.segment_start_s[seg + 1]))
-      k = std::max(k, static_cast<double>(s.k));
-  return k;
-}
-
 TEST_F(OperatorOnArm, ObstacleTheFixtureLetsGoAndTakesHoldAgain) {
   ASSERT_NE(model_, nullptr);
   const auto narrow = fixture::narrowWorkspaceWaypoints();
   const auto detour = obstacleDetour();
-  // Seeds 2 and 3; over seeds 1-20 (docs/operator.md) k fell within 0.5 s on 19 (seed 8:
-  // 0.91 s) and was back at >= 0.7 on the 10 cm +y line on 19 (seed 1: 0.69).
+  // Seeds 2 and 3; over seeds 1-20 (docs/operator.md) k fell within 0.5 s on 18 (seeds 15
+  // and 16: 1.00 and 0.50 s) and was back at >= 0.7 on the 10 cm +y line on 20.
   for (uint64_t seed : {2, 3}) {
     const RunResult r = teleoperatedRun(detour, narrow, seed, model_);
     ASSERT_TRUE(r.done) << seed;
@@ -142,13 +133,7 @@ TEST_F(OperatorOnArm, ObstacleTheFixtureLetsGoAndTakesHoldAgain) {
     // On the first +y line the fixture holds (k >= 0.7) ...
     EXPECT_GE(maxKOn(r, 0), 0.7f) << seed;
     // ... k falls to 0.6 or below within 0.5 s of the operator turning onto the lift ...
-    const double t_lift = r.segment_start_s[1];
-    double t_drop = -1;
-    for (const auto& s : r.samples)
-      if (s.t_s >= t_lift && s.k <= 0.6f) {
-        t_drop = s.t_s - t_lift;
-        break;
-      }
+    const double t_drop = kDropTime(r, 1);
     EXPECT_GE(t_drop, 0.0) << seed << ": k never fell to 0.6";
     EXPECT_LE(t_drop, 0.5) << seed;
     // ... and on the +y line after the box the fixture takes hold again.

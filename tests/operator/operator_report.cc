@@ -50,43 +50,6 @@ double arg(int& i, int argc, char** argv) {
   return v;
 }
 
-/// Time from the operator turning onto segment `seg` to the first k <= 0.6 (-1 if never).
-double kDropTime(const op_test::RunResult& r, int seg) {
-  if (static_cast<int>(r.segment_start_s.size()) <= seg) return -1;
-  const double t0 = r.segment_start_s[seg];
-  for (const auto& s : r.samples)
-    if (s.t_s >= t0 && s.k <= 0.6f) return s.t_s - t0;
-  return -1;
-}
-
-/// Time from the operator turning onto segment `seg` to the first sample where the fixture
-/// no longer holds the line before it: k <= 0.6 or a most probable state other than the one
-/// just before the turn (-1 if never).
-double releaseTime(const op_test::RunResult& r, int seg) {
-  if (static_cast<int>(r.segment_start_s.size()) <= seg) return -1;
-  const double t0 = r.segment_start_s[seg];
-  int line_state = -1;
-  for (const auto& s : r.samples) {
-    if (s.t_s < t0) {
-      line_state = s.state;
-      continue;
-    }
-    if (s.k <= 0.6f || s.state != line_state) return s.t_s - t0;
-  }
-  return -1;
-}
-
-/// Largest k on segment `seg` (between its start and the next one's).
-double maxKOn(const op_test::RunResult& r, int seg) {
-  if (static_cast<int>(r.segment_start_s.size()) <= seg) return 0;
-  const double t0 = r.segment_start_s[seg];
-  const double t1 = static_cast<int>(r.segment_start_s.size()) > seg + 1 ? r.segment_start_s[seg + 1] : 1e9;
-  double k = 0;
-  for (const auto& s : r.samples)
-    if (s.t_s >= t0 && s.t_s < t1) k = std::max(k, static_cast<double>(s.k));
-  return k;
-}
-
 /// Mean squared deviation from `path` split into phases: within 1 s after turning onto a
 /// segment (corner), within 4 cm of the end (end) and the rest (straight); as RMS over each
 /// phase and its share of the total squared deviation.
@@ -263,8 +226,8 @@ int main(int argc, char** argv) {
                   100 * (1 - fix.rms_deviation_m / free.rms_deviation_m));
       if (obstacle) {
         const auto det = runner(op_test::obstacleDetour(), narrow, s, &model, o);
-        const double drop = kDropTime(det, 1);
-        const double kback = maxKOn(det, 4);
+        const double drop = op_test::kDropTime(det, 1);
+        const double kback = op_test::maxKOn(det, 4);
         if (s == trace) {
           std::printf("trace seed %d obstacle; segment starts:", s);
           for (double t : det.segment_start_s) std::printf(" %.2f", t);
@@ -278,7 +241,7 @@ int main(int argc, char** argv) {
         regained += kback >= 0.7;
         detours += det.done && !det.timed_out;
         std::printf(" | obstacle done %d k-drop %.2f s release %.2f s k back %.2f", det.done, drop,
-                    releaseTime(det, 1), kback);
+                    op_test::releaseTime(det, 1), kback);
       }
       std::printf("\n");
     }
