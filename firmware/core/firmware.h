@@ -90,6 +90,9 @@ class Firmware {
   void onModelChunk(uint32_t seq, const apprentice_link_ModelChunk& c);
   void onTeleop(uint32_t seq, const apprentice_link_Teleop& t);
   void teleopGlove(const hal::GloveReading& g);
+  /// The fixture's observation of the hand position h: a dead-zone step, or with
+  /// fixture.per_sample the step so far (VirtualFixture::preview).
+  void observeHand(const Eigen::Vector3d& h);
   void teleopStep();
   bool loadStoredFixture(bool pending);
   void controlledStop(apprentice_link_Result result);

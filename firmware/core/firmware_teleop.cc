@@ -65,21 +65,31 @@ void Firmware::teleopGlove(const hal::GloveReading& g) {
     if (speed > teleop_max_speed_) v *= teleop_max_speed_ / speed;
     v_user_ = v;
     v_user_us_ = g.time_us;
-    // Dead zone (section 2.4.1): a new observation once the hand has moved delta.
-    const double delta = fixture_.loaded() ? fixture_.model().dead_zone_m : 0.02;
-    const Eigen::Vector3d moved = h - hand_stored_m_;
-    if (teleop_fixture_ && moved.norm() >= (delta > 0.0 ? delta : 0.02)) {
-      const Eigen::Vector3d d = moved.normalized();
-      const float x[3] = {static_cast<float>(d.x()), static_cast<float>(d.y()), static_cast<float>(d.z())};
-      fixture_.observe(x);
-      hand_stored_m_ = h;
-    }
+    if (teleop_fixture_) observeHand(h);
   } else {
     hand_stored_m_ = h;
     hand_tracker_.reset(h);
   }
   hand_prev_us_ = g.time_us;
   hand_valid_ = true;
+}
+
+void Firmware::observeHand(const Eigen::Vector3d& h) {
+  const double dz = fixture_.loaded() ? fixture_.model().dead_zone_m : 0.02;
+  const double delta = dz > 0.0 ? dz : 0.02;
+  const Eigen::Vector3d moved = h - hand_stored_m_;
+  const double share = moved.norm() / delta;
+  if (!(share > 0.0)) return;
+  const Eigen::Vector3d d = moved / moved.norm();
+  const float x[3] = {static_cast<float>(d.x()), static_cast<float>(d.y()), static_cast<float>(d.z())};
+  if (share >= 1.0) {
+    // Dead zone (section 2.4.1): a new observation once the hand has moved delta.
+    fixture_.observe(x);
+    hand_stored_m_ = h;
+  } else if (params_.get(Param::kFixturePerSample) >= 0.5f) {
+    // Every glove sample (thesis 2.5: recognition at 30 Hz): the step so far, not kept.
+    fixture_.preview(x, static_cast<float>(share));
+  }
 }
 
 void Firmware::teleopStep() {

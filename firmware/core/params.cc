@@ -21,6 +21,7 @@ const ParamInfo kInfo[] = {
     {"grip.force_n", 40.0f, 5.0f, 100.0f},
     {"telemetry_hz", 100.0f, 0.0f, 1000.0f},
     {"teleop.filter_alpha", 0.5f, 0.05f, 1.0f},
+    {"fixture.per_sample", 1.0f, 0.0f, 1.0f},
 };
 static_assert(sizeof(kInfo) / sizeof(kInfo[0]) == static_cast<size_t>(Param::kCount),
               "one ParamInfo per Param");

@@ -21,6 +21,7 @@ enum class Param : uint8_t {
   kGripForce_n,          ///< default close force
   kTelemetryHz,          ///< default telemetry rate after handshake
   kTeleopFilterAlpha,    ///< gain of the hand tracker that gives the teleop velocity (1 = raw)
+  kFixturePerSample,     ///< 1: fixture state estimate at every glove sample; 0: per dead-zone step
   kCount
 };
 

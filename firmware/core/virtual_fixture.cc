@@ -61,7 +61,9 @@ hal::Status VirtualFixture::set(const apprentice_fixture_FixtureModel& m, uint32
 
 void VirtualFixture::restart() {
   for (float& p : p_) p = 0.0f;
+  for (float& p : view_) p = 0.0f;
   have_last_ = false;
+  estimated_ = false;
   state_ = 0;
   k_ = 0.5f;
 }
@@ -89,13 +91,15 @@ void VirtualFixture::stateGivenObservation(const float x[3], float p[kMaxStates]
   }
 }
 
-int VirtualFixture::observe(const float x[3]) {
-  if (!loaded_) return 0;
+bool VirtualFixture::step(const float x[3], float weight, float p[kMaxStates]) const {
   const int n = states();
+  const float w = weight > 0.0f && weight < 1.0f ? weight : 1.0f;
   // Eq. 2.6 with equal priors: P(x | i) is proportional to P(i | x).
   float b[kMaxStates];
   stateGivenObservation(x, b);
-  float hat[kMaxStates], sum = 0.0f;
+  if (w < 1.0f)
+    for (int i = 0; i < n; ++i) b[i] = b[i] > 0.0f ? expf(w * logf(b[i])) : 0.0f;
+  float sum = 0.0f;
   for (int i = 0; i < n; ++i) {
     // Eq. 2.7, A read as transitions into i: sum_j p_j^last A[j][i].
     float prior = 0.0f;
@@ -103,33 +107,56 @@ int VirtualFixture::observe(const float x[3]) {
       prior = model_.initial[i];
     } else {
       for (int j = 0; j < n; ++j) prior += p_[j] * model_.transition[j * n + i];
+      prior = (1.0f - w) * p_[i] + w * prior;
     }
-    hat[i] = b[i] * prior;
-    sum += hat[i];
+    sum += p[i] = b[i] * prior;
   }
   if (!(sum > 1e-30f)) {
     // Every state ruled out (an observation no SVM has seen): start over from pi.
-    for (int i = 0; i < n; ++i) sum += hat[i] = b[i] * model_.initial[i];
-    if (!(sum > 1e-30f)) {
-      restart();
-      return state_;
-    }
+    sum = 0.0f;
+    for (int i = 0; i < n; ++i) sum += p[i] = b[i] * model_.initial[i];
+    if (!(sum > 1e-30f)) return false;
   }
+  for (int i = 0; i < n; ++i) p[i] /= sum;
+  return true;
+}
+
+void VirtualFixture::estimateFrom(const float p[kMaxStates]) {
+  const int n = states();
   int best = 0;
   for (int i = 0; i < n; ++i) {
-    p_[i] = hat[i] / sum;
-    if (p_[i] > p_[best]) best = i;
+    view_[i] = p[i];
+    if (p[i] > p[best]) best = i;
   }
-  have_last_ = true;
+  estimated_ = true;
   state_ = best;
-  const float ks = p_[best] * model_.xi;
+  const float ks = p[best] * model_.xi;
   k_ = ks > 0.5f ? ks : 0.5f;
-  return best;
+}
+
+int VirtualFixture::observe(const float x[3], float weight) {
+  if (!loaded_) return 0;
+  float p[kMaxStates];
+  if (!step(x, weight, p)) {
+    restart();
+    return state_;
+  }
+  for (int i = 0; i < states(); ++i) p_[i] = p[i];
+  have_last_ = true;
+  estimateFrom(p_);
+  return state_;
+}
+
+int VirtualFixture::preview(const float x[3], float share) {
+  if (!loaded_) return 0;
+  float p[kMaxStates];
+  if (step(x, share, p)) estimateFrom(p);
+  return state_;
 }
 
 void VirtualFixture::apply(const float v[3], float out[3]) const {
   const float speed = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  if (!loaded_ || !have_last_ || speed < 1e-9f) {
+  if (!loaded_ || !estimated_ || speed < 1e-9f) {
     for (int i = 0; i < 3; ++i) out[i] = v[i];
     return;
   }

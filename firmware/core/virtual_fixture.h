@@ -31,14 +31,22 @@ class VirtualFixture {
   float decision(int i, const float x[3]) const;
   /// Eq. 2.5: P(state i | x) for every state, into p (states() entries).
   void stateGivenObservation(const float x[3], float p[kMaxStates]) const;
-  /// Eq. 2.6 and 2.7: one observation (a unit motion direction) updates the state
-  /// probabilities; returns the most probable state.
-  int observe(const float x[3]);
+  /// Eq. 2.6 and 2.7: one observation (a unit motion direction, a dead-zone step) updates
+  /// the state probabilities; returns the most probable state. weight in (0, 1) makes it a
+  /// fraction of a step: p_hat_i = P(x | i)^w sum_j ((1 - w) [i = j] + w A_ji) p_j, and
+  /// pi_i P(x | i)^w for the first; anything else is 1, eq. 2.7 exactly.
+  int observe(const float x[3], float weight = 1.0f);
+  /// The estimate part way through a dead-zone step (the state recognized at every glove
+  /// sample): the update of observe() with weight = share of delta the hand has moved so far
+  /// and x its direction, applied to state, k and probabilities() but not kept: the next
+  /// observe() starts from the last observed p. Returns the most probable state.
+  int preview(const float x[3], float share);
 
   /// Eqs. 2.1, 2.2 with the current state and k: the output velocity for v_user (m/s).
   void apply(const float v_user[3], float v_out[3]) const;
 
-  const float* probabilities() const { return p_; }
+  /// The probabilities behind state() and k: the latest observe() or preview().
+  const float* probabilities() const { return view_; }
   int state() const { return state_; }
   /// k = max(0.5, p_s xi); 0.5 (no fixture) before the first observation.
   float fixturingFactor() const { return k_; }
@@ -46,13 +54,19 @@ class VirtualFixture {
 
  private:
   hal::Status check(const apprentice_fixture_FixtureModel& m, uint32_t schema_hash) const;
+  /// Eqs. 2.6, 2.7 (weighted) from p_ into p; false when every state is ruled out, even from pi.
+  bool step(const float x[3], float weight, float p[kMaxStates]) const;
+  /// state_, k_ and view_ from p.
+  void estimateFrom(const float p[kMaxStates]);
 
   apprentice_fixture_FixtureModel model_ = apprentice_fixture_FixtureModel_init_zero;
   apprentice_fixture_FixtureModel scratch_ = apprentice_fixture_FixtureModel_init_zero;
   bool loaded_ = false;
   float gamma_ = 0.125f;  // 1 / (2 sigma^2)
-  float p_[kMaxStates] = {};
+  float p_[kMaxStates] = {};     // after the last observe(): p_last of eq. 2.7
+  float view_[kMaxStates] = {};  // after the last observe() or preview()
   bool have_last_ = false;
+  bool estimated_ = false;       // an observe() or preview() since restart()
   int state_ = 0;
   float k_ = 0.5f;
 };

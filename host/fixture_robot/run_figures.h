@@ -97,10 +97,11 @@ RunFigures computeRunFigures(const FixtureRun& run,
                              const std::vector<Eigen::Vector3d>* directions = nullptr);
 
 /// Host replay of the fixture estimate over a recording, per telemetry sample: the SVM
-/// probabilities P(i | x) of eq. 2.5 for the latest dead-zone observation x, and the HMM
-/// state probabilities, state and k of VirtualFixture (eq. 2.7). Observations come from the
-/// glove's back-of-hand samples, as in the firmware (hand motion past the dead zone), or
-/// from the EE positions when the recording has no hand samples.
+/// probabilities P(i | x) of eq. 2.5 for the latest observation x, and the HMM state
+/// probabilities, state and k of VirtualFixture (eq. 2.7, updated at every sample as the
+/// firmware does by default, fixture.per_sample). Observations come from the glove's
+/// back-of-hand samples, as in the firmware, or from the EE positions when the recording
+/// has no hand samples.
 struct FixtureReplay {
   std::vector<Eigen::VectorXd> svm;  ///< per sample, N (zeros before the first observation)
   std::vector<Eigen::VectorXd> hmm;  ///< per sample, N

@@ -137,7 +137,10 @@ TEST(FirmwareAllocation, FixtureStepDoesNotAllocate) {
   g_counting = true;
   for (int i = 0; i < 10000; ++i) {
     x[1] = (i % 100) * 0.01f;
-    vf.observe(x);
+    if (i % 3 == 0)
+      vf.observe(x);
+    else
+      vf.preview(x, 0.3f * static_cast<float>(i % 3));
     vf.apply(v, out);
   }
   g_counting = false;

@@ -111,7 +111,9 @@ void BM_ControlCycle_CartesianMove(benchmark::State& state) {
 BENCHMARK(BM_ControlCycle_CartesianMove)->MinTime(2.0);
 
 // Issue 3's firmware fixture step: 8 line states with 256 support vectors each, 3-D inputs:
-// eqs. 2.4-2.7 for one new observation plus eqs. 2.1-2.2 on the operator's velocity.
+// eqs. 2.4-2.7 for one new observation plus eqs. 2.1-2.2 on the operator's velocity. Arg 0:
+// a dead-zone step (observe); arg 1: the estimate at a glove sample in between (preview,
+// the weighted step).
 void BM_FixtureStep_8States256Sv(benchmark::State& state) {
   static apprentice_fixture_FixtureModel m;
   m = apprentice_fixture_FixtureModel_init_zero;
@@ -149,7 +151,10 @@ void BM_FixtureStep_8States256Sv(benchmark::State& state) {
   float x[3] = {0.6f, 0.8f, 0.0f}, v[3] = {0.1f, 0.05f, 0.0f}, out[3];
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    vf.observe(x);
+    if (state.range(0) == 0)
+      vf.observe(x);  // a dead-zone step
+    else
+      vf.preview(x, 0.5f);  // a glove sample in between: the step so far
     vf.apply(v, out);
     ns.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
     benchmark::DoNotOptimize(out);
@@ -160,7 +165,7 @@ void BM_FixtureStep_8States256Sv(benchmark::State& state) {
   state.counters["p99_us"] = ns[ns.size() * 99 / 100] * 1e-3;
   if (g_fk_ns > 0) state.counters["ratio_to_fk"] = ns[ns.size() / 2] / g_fk_ns;
 }
-BENCHMARK(BM_FixtureStep_8States256Sv);
+BENCHMARK(BM_FixtureStep_8States256Sv)->Arg(0)->Arg(1);
 
 void BM_Ik_ColdStart(benchmark::State& state) {
   const ArmModel m = ArmModel::ur5();

@@ -359,8 +359,9 @@ void pushHand(Harness& h, const Eigen::Vector3d& p) {
 }
 
 /// Teleoperation on the fake board: the hand sensor moves along a line with sideways tremor;
-/// returns the RMS sideways (y) deviation of the tool from its start after the first second
-/// (the fixture needs a few dead-zone observations before it takes hold).
+/// returns the tool's sideways (y) tremor after the first second (the fixture needs a few
+/// dead-zone observations before it takes hold): the standard deviation of y, so an offset
+/// left from before the fixture took hold does not count.
 double teleopSideways(bool use_fixture, double& forward_m) {
   Harness h;
   h.init();
@@ -373,7 +374,7 @@ double teleopSideways(bool use_fixture, double& forward_m) {
   EXPECT_EQ(ack->result, apprentice_link_Result_RESULT_OK) << ack->detail;
   EXPECT_EQ(h.fw->motion(), apprentice_link_MotionState_MOTION_TELEOP);
   const Eigen::Vector3d start = h.fw->toolPose().translation();
-  double sum2 = 0.0;
+  double sum = 0.0, sum2 = 0.0;
   int n = 0;
   for (int i = 0; i < 3000; ++i) {  // 3 s: the hand moves +x at 0.1 m/s, +-4 mm in y at 1 Hz
     if (i % 33 == 0) {
@@ -384,6 +385,7 @@ double teleopSideways(bool use_fixture, double& forward_m) {
     h.tick();
     const double dy = h.fw->toolPose().translation().y() - start.y();
     if (i >= 1000) {
+      sum += dy;
       sum2 += dy * dy;
       ++n;
     }
@@ -394,7 +396,8 @@ double teleopSideways(bool use_fixture, double& forward_m) {
     EXPECT_EQ(h.fw->fixture().state(), 0);
     EXPECT_GT(h.fw->fixture().fixturingFactor(), 0.6f);
   }
-  return sqrt(sum2 / n);
+  const double mean = sum / n;
+  return sqrt(sum2 / n - mean * mean);
 }
 
 TEST(Firmware, TeleoperationFollowsTheHandAndTheFixtureHoldsTheLine) {

@@ -121,6 +121,77 @@ TEST(VirtualFixture, StateUpdateEq27AndFixturingFactor) {
   EXPECT_FLOAT_EQ(vf.fixturingFactor(), 0.5f);
 }
 
+TEST(VirtualFixture, WeightedStateUpdateIsAFractionOfEq27) {
+  VirtualFixture vf;
+  ASSERT_EQ(vf.set(*twoStateModel(), kHash), hal::Status::kOk);
+  const float x[3] = {0.6f, 0.8f, 0.0f}, y[3] = {1, 0, 0};
+  float bx[8], by[8];
+  vf.stateGivenObservation(x, bx);
+  vf.stateGivenObservation(y, by);
+  // A weighted first observation: p_i ~ pi_i b_i(x)^w.
+  vf.observe(x, 0.25f);
+  double h0 = 0.5 * std::pow(bx[0], 0.25), h1 = 0.5 * std::pow(bx[1], 0.25);
+  const double p0 = h0 / (h0 + h1), p1 = 1 - p0;
+  EXPECT_NEAR(vf.probabilities()[0], p0, 1e-6);
+  // Then p_hat_i = b_i(y)^w ((1 - w) p_i + w sum_j p_j A[j][i]).
+  vf.observe(y, 0.5f);
+  h0 = std::sqrt(by[0]) * (0.5 * p0 + 0.5 * (p0 * 0.7 + p1 * 0.3));
+  h1 = std::sqrt(by[1]) * (0.5 * p1 + 0.5 * (p0 * 0.3 + p1 * 0.7));
+  EXPECT_NEAR(vf.probabilities()[0], h0 / (h0 + h1), 1e-6);
+  EXPECT_NEAR(vf.fixturingFactor(), std::max(0.5, std::max(h0, h1) / (h0 + h1) * 0.8), 1e-6);
+  // Weight 1 (and anything outside (0, 1)) is the plain eq. 2.7 step.
+  VirtualFixture a, b;
+  ASSERT_EQ(a.set(*twoStateModel(), kHash), hal::Status::kOk);
+  ASSERT_EQ(b.set(*twoStateModel(), kHash), hal::Status::kOk);
+  for (const float w : {1.0f, 0.0f, 2.0f, -1.0f}) {
+    a.observe(x);
+    b.observe(x, w);
+    EXPECT_FLOAT_EQ(a.probabilities()[0], b.probabilities()[0]) << w;
+  }
+}
+
+TEST(VirtualFixture, PreviewEstimatesWithoutKeeping) {
+  VirtualFixture vf, plain;
+  auto m = twoStateModel();
+  m->xi = 1.0f;
+  ASSERT_EQ(vf.set(*m, kHash), hal::Status::kOk);
+  ASSERT_EQ(plain.set(*m, kHash), hal::Status::kOk);
+  const float x[3] = {1, 0, 0}, y[3] = {0, 1, 0};
+  float by[8];
+  vf.stateGivenObservation(y, by);
+  // Before any observation a preview starts from pi, and the fixture applies it.
+  vf.preview(x, 0.9f);
+  EXPECT_EQ(vf.state(), 0);
+  EXPECT_GT(vf.fixturingFactor(), 0.6f);
+  const float v[3] = {0.1f, 0.1f, 0.0f};
+  float out[3];
+  vf.apply(v, out);
+  EXPECT_GT(out[0], out[1]);
+  for (int i = 0; i < 5; ++i) {
+    vf.observe(x);
+    plain.observe(x);
+  }
+  const double p0 = plain.probabilities()[0], p1 = plain.probabilities()[1];
+  // Part way into a +y step: the weighted update from the kept p.
+  vf.preview(y, 0.4f);
+  const double h0 = std::pow(by[0], 0.4) * (0.6 * p0 + 0.4 * (p0 * 0.7 + p1 * 0.3));
+  const double h1 = std::pow(by[1], 0.4) * (0.6 * p1 + 0.4 * (p0 * 0.3 + p1 * 0.7));
+  EXPECT_NEAR(vf.probabilities()[1], h1 / (h0 + h1), 1e-5);
+  EXPECT_NEAR(vf.fixturingFactor(), std::max(0.5, std::max(h0, h1) / (h0 + h1)), 1e-5);
+  // ... not kept: the next observation gives what it gives without the preview.
+  vf.preview(y, 0.9f);
+  vf.observe(y);
+  plain.observe(y);
+  EXPECT_FLOAT_EQ(vf.probabilities()[0], plain.probabilities()[0]);
+  EXPECT_EQ(vf.state(), plain.state());
+  EXPECT_FLOAT_EQ(vf.fixturingFactor(), plain.fixturingFactor());
+  // restart() forgets previews too: no fixture until the next estimate.
+  vf.restart();
+  vf.apply(v, out);
+  EXPECT_FLOAT_EQ(out[0], 0.1f);
+  EXPECT_FLOAT_EQ(out[1], 0.1f);
+}
+
 std::vector<uint8_t> encode(const apprentice_fixture_FixtureModel& m) {
   std::vector<uint8_t> buf(apprentice_fixture_FixtureModel_size);
   pb_ostream_t os = pb_ostream_from_buffer(buf.data(), buf.size());

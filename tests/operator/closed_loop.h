@@ -36,6 +36,13 @@ inline double& filterAlpha() {
   return alpha;
 }
 
+/// The fixture's state update for the runs: the host reference's in the kinematic loop, the
+/// firmware's fixture.per_sample on the arm (a report may choose).
+inline fixture::StateUpdate& stateUpdate() {
+  static fixture::StateUpdate update = fixture::StateUpdate::kPerSample;
+  return update;
+}
+
 struct RunSample {
   double t_s;             // since the operator started
   Eigen::Vector3d ee_m;   // the firmware's tool position (as Telemetry reports it)
@@ -204,6 +211,7 @@ inline RunResult teleoperatedRun(const std::vector<Eigen::Vector3d>& path,
                                  const sim::TeleoperatorOptions& options = {}) {
   ClosedLoop c;
   c.setParam("teleop.filter_alpha", static_cast<float>(filterAlpha()));
+  c.setParam("fixture.per_sample", stateUpdate() == fixture::StateUpdate::kPerSample ? 1.0f : 0.0f);
   c.h.board->glove().setNoise(options.glove_noise_m);
   c.moveTo(path.front());
   if (model) {
@@ -226,7 +234,7 @@ inline RunResult kinematicRun(const std::vector<Eigen::Vector3d>& path,
   Eigen::Vector3d ee = path.front();
   sim::Teleoperator op(path, options, seed, [&] { return ee; });
   std::unique_ptr<fixture::VirtualFixture> vf;
-  if (model) vf = std::make_unique<fixture::VirtualFixture>(*model);
+  if (model) vf = std::make_unique<fixture::VirtualFixture>(*model, stateUpdate());
   std::mt19937_64 rng(seed * 7919 + 17);
   std::normal_distribution<double> n01;
   RunResult r;

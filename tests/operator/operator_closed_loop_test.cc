@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "host/fixture/fixture_training.h"
 #include "tests/operator/closed_loop.h"
@@ -121,8 +122,8 @@ TEST_F(OperatorOnArm, ObstacleTheFixtureLetsGoAndTakesHoldAgain) {
   ASSERT_NE(model_, nullptr);
   const auto narrow = fixture::narrowWorkspaceWaypoints();
   const auto detour = obstacleDetour();
-  // Seeds 2 and 3; over seeds 1-20 (docs/operator.md) k fell within 0.5 s on 18 (seeds 15
-  // and 16: 1.00 and 0.50 s) and was back at >= 0.7 on the 10 cm +y line on 20.
+  // Seeds 2 and 3; over seeds 1-40 (docs/operator.md) k fell within 0.5 s on all 40 (0.10
+  // to 0.40 s) and was back at >= 0.7 on the 10 cm +y line on all 40.
   for (uint64_t seed : {2, 3}) {
     const RunResult r = teleoperatedRun(detour, narrow, seed, model_);
     ASSERT_TRUE(r.done) << seed;
@@ -141,6 +142,40 @@ TEST_F(OperatorOnArm, ObstacleTheFixtureLetsGoAndTakesHoldAgain) {
   }
 }
 
+/// The obstacle over 20 seeds in the kinematic loop: with the estimate at every glove sample
+/// (the firmware's default) k falls to 0.6 or below within 0.5 s of the turn onto the lift on
+/// every seed. Only at the dead-zone steps, the HMM can go from sure of +y to sure of the
+/// lift (a trained line, in the trained order) in one step and never doubt.
+TEST(OperatorKinematic, ObstacleKFallsWithinHalfASecondOnEverySeed) {
+  const auto narrow = fixture::narrowWorkspaceWaypoints();
+  std::vector<fixture::Demonstration> demos;
+  for (uint64_t d = 0; d < 5; ++d) demos.push_back(demonstration(kinematicRun(narrow, narrow, 1000 + d, nullptr)));
+  const fixture::FixtureModel model = fixture::trainFixtureModel(demos);
+  ASSERT_EQ(model.states_size(), 4);
+  const auto detour = obstacleDetour();
+  int in_time[2] = {0, 0};
+  double slowest = 0;
+  for (const fixture::StateUpdate update : {fixture::StateUpdate::kPerSample, fixture::StateUpdate::kDeadZone}) {
+    stateUpdate() = update;
+    for (uint64_t seed = 1; seed <= 20; ++seed) {
+      const RunResult r = kinematicRun(detour, narrow, seed, &model);
+      ASSERT_TRUE(r.done && !r.timed_out) << seed;
+      const double t = kDropTime(r, 1);
+      const bool ok = t >= 0 && t <= 0.5;
+      in_time[update == fixture::StateUpdate::kDeadZone] += ok;
+      if (update == fixture::StateUpdate::kPerSample) {
+        EXPECT_TRUE(ok) << "seed " << seed << ": k fell to 0.6 after " << t << " s";
+        slowest = std::max(slowest, t);
+        EXPECT_GE(maxKOn(r, 4), 0.7) << seed;  // and takes hold again after the box
+      }
+    }
+  }
+  stateUpdate() = fixture::StateUpdate::kPerSample;
+  std::printf("k <= 0.6 within 0.5 s: %d/20 at every sample (slowest %.2f s), %d/20 at dead-zone steps\n",
+              in_time[0], slowest, in_time[1]);
+  EXPECT_LT(in_time[1], 20);  // measured 19/20 (seed 10: 0.83 s)
+}
+
 /// The target (section 2.6): RMS deviation from the path at least 30% lower with the
 /// fixture, without slower runs. On the arm for seeds 1-5 (seeds 1-40 in docs/operator.md).
 TEST_F(OperatorOnArm, FixtureLowersTheRmsDeviationByThirtyPercent) {
@@ -156,7 +191,9 @@ TEST_F(OperatorOnArm, FixtureLowersTheRmsDeviationByThirtyPercent) {
     free_s += free.duration_s;
     fix_s += fix.duration_s;
   }
-  // Measured: 1.93 cm without, 1.25 cm with the fixture (0.65); durations 9.2 / 7.8 s.
+  // Measured: 1.93 cm without, 1.17 cm with the fixture (0.61); durations 9.2 / 7.7 s.
+  std::printf("arm seeds 1-5: RMS %.2f / %.2f cm (%.3f), durations %.1f / %.1f s\n", 100 * free_rms / 5,
+              100 * fix_rms / 5, fix_rms / free_rms, free_s / 5, fix_s / 5);
   EXPECT_LT(fix_rms, 0.7 * free_rms) << "free " << free_rms / 5 << " m, fixture " << fix_rms / 5 << " m";
   EXPECT_LT(fix_s, 1.05 * free_s);
 }
@@ -164,8 +201,8 @@ TEST_F(OperatorOnArm, FixtureLowersTheRmsDeviationByThirtyPercent) {
 /// The same target over 20 seeds in the kinematic loop (the operator, the glove's noise, the
 /// firmware's hand tracker and the host reference fixture; an EE that integrates the output
 /// exactly), which agrees with the arm to a point or two and runs in a second. The operator's
-/// crossover adaptation is what makes it: without it the reduction is 22.8% on these seeds,
-/// and with the turns read as sideways response 28.3% (docs/operator.md).
+/// crossover adaptation is what makes it: without it the reduction is 23.8% on these seeds,
+/// and with the turns read as sideways response 31.6% (docs/operator.md).
 TEST(OperatorKinematic, FixtureLowersTheRmsDeviationByThirtyPercentOverTwentySeeds) {
   const auto path = fixture::narrowWorkspaceWaypoints();
   std::vector<fixture::Demonstration> demos;
@@ -188,14 +225,18 @@ TEST(OperatorKinematic, FixtureLowersTheRmsDeviationByThirtyPercentOverTwentySee
   };
   double duration_ratio = 0;
   const double full = reduction({}, &duration_ratio);
-  EXPECT_GE(full, 0.30);            // measured 41.5%
+  std::printf("kinematic seeds 1-20: RMS %.1f%% lower, duration ratio %.2f\n", 100 * full, duration_ratio);
+  EXPECT_GE(full, 0.30);            // measured 44.7%
   EXPECT_LT(duration_ratio, 1.0);   // measured 0.84
   sim::TeleoperatorOptions fooled;
   fooled.adaptation_settle_s = 0.0;
-  EXPECT_GT(full - reduction(fooled, nullptr), 0.08);  // measured 13 points
+  const double fooled_r = reduction(fooled, nullptr);
+  EXPECT_GT(full - fooled_r, 0.08);  // measured 13 points (31.6%)
   sim::TeleoperatorOptions fixed;
   fixed.adaptation_time_s = 0.0;
-  EXPECT_GT(full - reduction(fixed, nullptr), 0.12);   // measured 19 points
+  const double fixed_r = reduction(fixed, nullptr);
+  std::printf("without the settle window %.1f%%, without adaptation %.1f%%\n", 100 * fooled_r, 100 * fixed_r);
+  EXPECT_GT(full - fixed_r, 0.12);   // measured 21 points (23.8%)
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 //                   [--glove-noise X] [--prediction X] [--end-gain X] [--no-obstacle]
 //                   [--trace SEED] [--line] [--kinematic] [--exact-directions] [--phases]
 //                   [--alpha X] [--adaptation X] [--adaptation-floor X] [--settle X]
-//                   [--model-per-seed] [--svm-c X] [--hmm-floor X]
+//                   [--model-per-seed] [--svm-c X] [--hmm-floor X] [--dead-zone-update]
 //
 // --line: a straight 0.6 m +y path instead of the narrow workspace (model still trained on
 // the narrow path); --kinematic: no arm (kinematicRun in closed_loop.h), for fast sweeps;
@@ -17,6 +17,8 @@
 // constant, 0 = off; floor; time left out after each turn);
 // --model-per-seed: a model per seed from demonstrations seed*1000+1..N (as fixture eval);
 // --svm-c / --hmm-floor: the training's SVM C and Baum-Welch probability floor;
+// --dead-zone-update: the fixture's estimate only at dead-zone steps (fixture.per_sample 0)
+// instead of at every glove sample;
 // --phases: squared deviation split into corners (1 s after each turn), end (within 4 cm of
 // the last waypoint) and straight lines.
 //
@@ -122,6 +124,7 @@ int main(int argc, char** argv) {
     else if (a == "--exact-directions") exact = true;
     else if (a == "--push") push = true;
     else if (a == "--phases") show_phases = true;
+    else if (a == "--dead-zone-update") op_test::stateUpdate() = fixture::StateUpdate::kDeadZone;
     else if (a == "--trace") trace = static_cast<int>(arg(i, argc, argv));
     else {
       std::fprintf(stderr, "operator_report: unknown argument %s\n", a.c_str());
