@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,8 @@ TEST(FirmwareAgreement, PerSampleEstimateMatchesTheHostReference) {
     changes += e.state != last_state;
     last_state = e.state;
   }
+  std::printf("%d dead-zone steps, %d estimates in between, %d state changes, largest difference in p %.2g\n", steps,
+              previews, changes, worst);
   EXPECT_LT(worst, 1e-3);
   EXPECT_GT(steps, 40);
   EXPECT_GT(previews, 2 * steps);  // most samples fall between two dead-zone steps
