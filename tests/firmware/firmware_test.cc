@@ -410,6 +410,54 @@ TEST(Firmware, TeleoperationFollowsTheHandAndTheFixtureHoldsTheLine) {
   EXPECT_LT(fixed_y, 0.75 * free_y);  // and is damped with one (k about 0.7 here)
 }
 
+/// fixture.per_sample picks when the firmware estimates the line state: 1 (default) at every
+/// glove sample, the dead-zone step so far in between two steps; 0 only at the steps. The
+/// hand moves +x 4 mm per sample (a 2 cm step every 5 samples), then +y.
+TEST(Firmware, FixturePerSampleChoosesWhenTheStateIsEstimated) {
+  for (const float per_sample : {1.0f, 0.0f}) {
+    Harness h;
+    h.init();
+    h.hello();
+    const auto m = testing::encodeModel(*testing::lineStatesModel({{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}));
+    ASSERT_EQ(upload(h, m, crc32(m.data(), m.size())).result, apprentice_link_Result_RESULT_OK);
+    apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+    e.which_body = apprentice_link_Envelope_set_param_tag;
+    strcpy(e.body.set_param.name, "fixture.per_sample");
+    e.body.set_param.value = per_sample;
+    const uint32_t seq = h.send(e);
+    h.tick();
+    ASSERT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_OK);
+    ASSERT_EQ(startTeleop(h, true)->result, apprentice_link_Result_RESULT_OK);
+    int samples = 0, k_changes = 0, state_changes = 0;
+    float k_last = h.fw->fixture().fixturingFactor();
+    int state_last = h.fw->fixture().state();
+    float k_min_after_turn = 1.0f;
+    for (int i = 0; i < 60; ++i) {
+      const Eigen::Vector3d p = i < 30 ? Eigen::Vector3d(0.004 * i, 0, 0) : Eigen::Vector3d(0.116, 0.004 * (i - 29), 0);
+      pushHand(h, p);
+      for (int t = 0; t < 33; ++t) {
+        if (t % 20 == 0) h.simple(apprentice_link_Envelope_heartbeat_tag);
+        h.tick();
+      }
+      ++samples;
+      const float k = h.fw->fixture().fixturingFactor();
+      k_changes += k != k_last;
+      state_changes += h.fw->fixture().state() != state_last;
+      if (i >= 30) k_min_after_turn = std::min(k_min_after_turn, k);
+      k_last = k;
+      state_last = h.fw->fixture().state();
+    }
+    EXPECT_EQ(h.fw->faults(), 0u);
+    EXPECT_EQ(h.fw->fixture().state(), 1) << per_sample;  // +y at the end either way
+    if (per_sample == 1.0f) {
+      EXPECT_GT(k_changes, samples * 3 / 4);  // k moves at (nearly) every sample
+      EXPECT_LE(k_min_after_turn, 0.6f);      // and passes through doubt at the turn
+    } else {
+      EXPECT_LE(k_changes, samples / 5 + 2);  // only at the dead-zone steps
+    }
+  }
+}
+
 TEST(Firmware, TeleoperationHoldsAtTheEdgeOfTheReachInsteadOfFaulting) {
   // The hand keeps pushing the tool along +x and up, over the base into the singular region
   // where a small tool step takes a large joint step (as at the corner where the first
