@@ -21,7 +21,7 @@
 namespace apprentice {
 namespace {
 
-TEST(FirmwareAgreement, PerSampleEstimateMatchesTheHostReference) {
+TEST(fixture_robot_firmware_agreement, PerSampleEstimateMatchesTheHostReference) {
   std::vector<fixture::Demonstration> demos;
   for (int d = 1; d <= 5; ++d)
     demos.push_back(fixture::syntheticDemonstration(fixture::narrowWorkspaceWaypoints(), {}, 1000 + d));
