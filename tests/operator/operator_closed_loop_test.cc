@@ -142,15 +142,25 @@ TEST_F(OperatorOnArm, ObstacleTheFixtureLetsGoAndTakesHoldAgain) {
   }
 }
 
+/// The model of the kinematic-loop tests: five kinematic demonstrations of the narrow path
+/// (operator seeds 1000-1004), trained once.
+const fixture::FixtureModel& kinematicModel() {
+  static const fixture::FixtureModel model = [] {
+    const auto path = fixture::narrowWorkspaceWaypoints();
+    std::vector<fixture::Demonstration> demos;
+    for (uint64_t d = 0; d < 5; ++d) demos.push_back(demonstration(kinematicRun(path, path, 1000 + d, nullptr)));
+    return fixture::trainFixtureModel(demos);
+  }();
+  return model;
+}
+
 /// The obstacle over 20 seeds in the kinematic loop: with the estimate at every glove sample
 /// (the firmware's default) k falls to 0.6 or below within 0.5 s of the turn onto the lift on
 /// every seed. Only at the dead-zone steps, the HMM can go from sure of +y to sure of the
 /// lift (a trained line, in the trained order) in one step and never doubt.
 TEST(OperatorKinematic, ObstacleKFallsWithinHalfASecondOnEverySeed) {
   const auto narrow = fixture::narrowWorkspaceWaypoints();
-  std::vector<fixture::Demonstration> demos;
-  for (uint64_t d = 0; d < 5; ++d) demos.push_back(demonstration(kinematicRun(narrow, narrow, 1000 + d, nullptr)));
-  const fixture::FixtureModel model = fixture::trainFixtureModel(demos);
+  const fixture::FixtureModel& model = kinematicModel();
   ASSERT_EQ(model.states_size(), 4);
   const auto detour = obstacleDetour();
   int in_time[2] = {0, 0};
@@ -205,9 +215,7 @@ TEST_F(OperatorOnArm, FixtureLowersTheRmsDeviationByThirtyPercent) {
 /// and with the turns read as sideways response 31.6% (docs/operator.md).
 TEST(OperatorKinematic, FixtureLowersTheRmsDeviationByThirtyPercentOverTwentySeeds) {
   const auto path = fixture::narrowWorkspaceWaypoints();
-  std::vector<fixture::Demonstration> demos;
-  for (uint64_t d = 0; d < 5; ++d) demos.push_back(demonstration(kinematicRun(path, path, 1000 + d, nullptr)));
-  const fixture::FixtureModel model = fixture::trainFixtureModel(demos);
+  const fixture::FixtureModel& model = kinematicModel();
   ASSERT_EQ(model.states_size(), 4);
   auto reduction = [&](const sim::TeleoperatorOptions& o, double* duration_ratio) {
     double free_rms = 0, fix_rms = 0, free_s = 0, fix_s = 0;
