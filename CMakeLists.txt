@@ -12,9 +12,6 @@ endif()
 
 option(APPRENTICE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(APPRENTICE_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
-# Development aid: area folders (e.g. "vision;grasp") that configure skips, so work in
-# progress elsewhere in a shared tree does not stop a build. Empty for real builds.
-set(APPRENTICE_SKIP_AREAS "" CACHE STRING "Area folders to leave out of the build")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Protobuf 3.21 REQUIRED)
@@ -39,6 +36,8 @@ set(APPRENTICE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(proto)     # schema: nanopb (firmware) and libprotobuf (host) code
 add_subdirectory(hal)       # interfaces + fake backend, depends on nothing
+add_subdirectory(wire)      # COBS, CRC-32, frames: shared by firmware, sim and host
+add_subdirectory(common)    # errors and data files, shared by sim and host
 add_subdirectory(firmware)  # no-allocation core: hal + nanopb + fixed-size Eigen
 add_subdirectory(sim)       # Simbody HAL backend, emulated human, apprentice-firmware
 add_subdirectory(host)      # host libraries and the apprentice CLI

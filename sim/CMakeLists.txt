@@ -2,7 +2,5 @@
 # glove/grasp emulator (human_hand/), the camera renderer (camera/), the teleoperating person
 # (operator/), and apprentice-firmware (firmware_main/).
 foreach(part robot link human_hand camera operator firmware_main)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt AND NOT part IN_LIST APPRENTICE_SKIP_AREAS)
-    add_subdirectory(${part})
-  endif()
+  add_subdirectory(${part})
 endforeach()

@@ -2,7 +2,7 @@
 
 #include <string.h>
 
-#include "firmware/link/crc32.h"
+#include "wire/crc32.h"
 
 namespace apprentice::fw {
 
@@ -33,10 +33,10 @@ bool DualSlotStore::slotValid(int slot, Header& h) {
   while (done < h.length) {
     size_t n = h.length - done < sizeof(buf) ? h.length - done : sizeof(buf);
     if (nv_.read(slotOffset(slot) + kHeaderBytes + done, buf, n) != Status::kOk) return false;
-    crc = crc32(buf, n, crc);
+    crc = wire::crc32(buf, n, crc);
     done += n;
   }
-  crc = crc32(reinterpret_cast<const uint8_t*>(&h.generation), 8, crc);
+  crc = wire::crc32(reinterpret_cast<const uint8_t*>(&h.generation), 8, crc);
   return crc == h.crc;
 }
 
@@ -104,7 +104,7 @@ Status DualSlotStore::commit(uint32_t expected_crc) {
     size_t n = total_ - done < sizeof(buf) ? total_ - done : sizeof(buf);
     if (nv_.read(slotOffset(target_) + kHeaderBytes + done, buf, n) != Status::kOk)
       return Status::kError;
-    crc = crc32(buf, n, crc);
+    crc = wire::crc32(buf, n, crc);
     done += n;
   }
   if (crc != expected_crc) {
@@ -112,7 +112,7 @@ Status DualSlotStore::commit(uint32_t expected_crc) {
     return Status::kInvalid;
   }
   Header h{magic_, generation_ + 1, static_cast<uint32_t>(total_), 0};
-  h.crc = crc32(reinterpret_cast<const uint8_t*>(&h.generation), 8, crc);
+  h.crc = wire::crc32(reinterpret_cast<const uint8_t*>(&h.generation), 8, crc);
   uint8_t raw[kHeaderBytes];
   memcpy(raw, &h, sizeof(h));
   Status s = nv_.write(slotOffset(target_), raw, sizeof(raw));
@@ -131,7 +131,7 @@ Status DualSlotStore::write(const uint8_t* buf, size_t n) {
   if (s != Status::kOk) return s;
   s = append(buf, n);
   if (s != Status::kOk) return s;
-  return commit(crc32(buf, n));
+  return commit(wire::crc32(buf, n));
 }
 
 }  // namespace apprentice::fw

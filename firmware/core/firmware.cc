@@ -3,7 +3,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "firmware/link/crc32.h"
+#include "wire/crc32.h"
 #include "proto/schema_hash.h"
 
 namespace apprentice::fw {

@@ -4,7 +4,7 @@
 #include <string.h>
 
 #include "firmware/core/firmware.h"
-#include "firmware/link/crc32.h"
+#include "wire/crc32.h"
 
 namespace apprentice::fw {
 
@@ -61,7 +61,7 @@ void Firmware::onModelChunk(uint32_t seq, const apprentice_link_ModelChunk& c) {
     uint8_t kind[4];
     memcpy(kind, &c.kind, 4);
     model_store_.append(kind, 4);
-    upload_payload_crc_ = crc32(kind, 4);
+    upload_payload_crc_ = wire::crc32(kind, 4);
     upload_running_crc_ = 0;
     uploading_ = true;
     upload_kind_ = c.kind;
@@ -85,8 +85,8 @@ void Firmware::onModelChunk(uint32_t seq, const apprentice_link_ModelChunk& c) {
     ack(seq, apprentice_link_Result_RESULT_STORAGE_ERROR, "model store write failed");
     return;
   }
-  upload_running_crc_ = crc32(c.data.bytes, c.data.size, upload_running_crc_);
-  upload_payload_crc_ = crc32(c.data.bytes, c.data.size, upload_payload_crc_);
+  upload_running_crc_ = wire::crc32(c.data.bytes, c.data.size, upload_running_crc_);
+  upload_payload_crc_ = wire::crc32(c.data.bytes, c.data.size, upload_payload_crc_);
   upload_next_ += c.data.size;
   if (upload_next_ < upload_total_) {
     ack(seq, apprentice_link_Result_RESULT_OK, "chunk stored");

@@ -4,7 +4,7 @@
 #include <string.h>
 
 #include "firmware/core/firmware.h"
-#include "firmware/link/crc32.h"
+#include "wire/crc32.h"
 
 namespace apprentice::fw {
 

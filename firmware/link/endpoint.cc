@@ -39,14 +39,14 @@ bool LinkEndpoint::poll(apprentice_link_Envelope& out) {
   for (;;) {
     while (rx_pos_ < rx_len_) {
       switch (decoder_.push(rx_[rx_pos_++])) {
-        case FrameEvent::kNone: break;
-        case FrameEvent::kFrame:
+        case wire::FrameEvent::kNone: break;
+        case wire::FrameEvent::kFrame:
           if (decodeFrame(out)) return true;
           break;
-        case FrameEvent::kBadCobs: ++counters_.bad_cobs; break;
-        case FrameEvent::kBadCrc: ++counters_.bad_crc; break;
-        case FrameEvent::kOversize: ++counters_.oversize; break;
-        case FrameEvent::kTruncated: ++counters_.truncated; break;
+        case wire::FrameEvent::kBadCobs: ++counters_.bad_cobs; break;
+        case wire::FrameEvent::kBadCrc: ++counters_.bad_crc; break;
+        case wire::FrameEvent::kOversize: ++counters_.oversize; break;
+        case wire::FrameEvent::kTruncated: ++counters_.truncated; break;
       }
     }
     if (reads >= kMaxReadsPerPoll) return false;
@@ -70,7 +70,7 @@ bool LinkEndpoint::send(apprentice_link_Envelope& env) {
     ++counters_.tx_dropped;
     return false;
   }
-  const size_t n = encodeFrame(tx_payload_, os.bytes_written, tx_frame_, sizeof(tx_frame_));
+  const size_t n = wire::encodeFrame(tx_payload_, os.bytes_written, tx_frame_, sizeof(tx_frame_));
   if (n == 0 || link_.writable() < n) {
     ++counters_.tx_dropped;
     return false;

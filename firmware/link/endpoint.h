@@ -5,7 +5,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "firmware/link/frame.h"
+#include "wire/frame.h"
 #include "hal/byte_link.h"
 #include "proto/link.npb.h"
 
@@ -59,11 +59,11 @@ class LinkEndpoint {
   void noteConnection(bool now_connected);
 
   hal::ByteLink& link_;
-  FrameDecoder decoder_;
+  wire::FrameDecoder decoder_;
   uint8_t rx_[kRxChunk];
   size_t rx_len_ = 0, rx_pos_ = 0;
-  uint8_t tx_payload_[kMaxEnvelopeSize];
-  uint8_t tx_frame_[kMaxFrameSize];
+  uint8_t tx_payload_[wire::kMaxEnvelopeSize];
+  uint8_t tx_frame_[wire::kMaxFrameSize];
   uint32_t seq_ = 0;
   uint32_t last_peer_seq_ = 0;
   uint32_t connections_ = 0;

@@ -12,9 +12,9 @@
 #include <sstream>
 #include <thread>
 
-#include "firmware/link/frame.h"
+#include "wire/frame.h"
 #include "host/cli/registry.h"
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/common/json_out.h"
 #include "host/link/framing.h"
 #include "host/link/link_client.h"
@@ -44,7 +44,7 @@ std::vector<double> helloRoundTrips(const std::string& url, int n) {
   hello.mutable_hello()->set_protocol_version(proto::kProtocolVersion);
   hello.mutable_hello()->set_schema_hash(proto::kSchemaHash);
   hello.mutable_hello()->set_board("bench");
-  fw::FrameDecoder dec;
+  wire::FrameDecoder dec;
   std::vector<double> out;
   uint8_t buf[4096];
   for (int i = 0; i < n; ++i) {
@@ -57,7 +57,7 @@ std::vector<double> helloRoundTrips(const std::string& url, int n) {
       const size_t k = t->read(buf, sizeof(buf), 5.0);
       if (k == 0) throw Error(url + ": no Hello answer within 5 s");
       for (size_t j = 0; j < k && !got; ++j) {
-        if (dec.push(buf[j]) != fw::FrameEvent::kFrame) continue;
+        if (dec.push(buf[j]) != wire::FrameEvent::kFrame) continue;
         link::Envelope e;
         got = e.ParseFromArray(dec.payload(), static_cast<int>(dec.size())) && e.has_hello();
       }

@@ -2,15 +2,17 @@
 // the data glove (thesis 4.3) on recordings from the human hand emulator or a real glove.
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
 
 #include "host/cli/registry.h"
-#include "host/common/error.h"
-#include "host/common/files.h"
+#include "common/error.h"
+#include "common/files.h"
 #include "host/common/json_out.h"
 #include "host/grasp/evaluation.h"
 #include "host/grasp/grasp_mapping.h"
@@ -18,16 +20,8 @@
 #include "host/grasp/plot.h"
 #include "host/grasp/recording.h"
 #include "host/grasp/segmentation.h"
-#include "sim/human_hand/glove_recording.h"
-
-// On-line recognition needs the host's link client (host/link), when this tree has it.
-#if __has_include("host/link/link_client.h")
-#include <condition_variable>
-#include <mutex>
-
 #include "host/link/link_client.h"
-#define APPRENTICE_GRASP_HAVE_LINK 1
-#endif
+#include "sim/human_hand/glove_recording.h"
 
 namespace apprentice::cli {
 namespace {
@@ -162,7 +156,6 @@ struct RecognizeArgs {
 // is the next N samples. Otherwise the still-hand segmenter finds it: the hand rests, moves,
 // and rests again (host/grasp/segmentation.h); progress goes to stderr.
 GloveRecording recordFromLink(const RecognizeArgs& a) {
-#ifdef APPRENTICE_GRASP_HAVE_LINK
   if (a.frames != 0 && a.frames < kMinRecordingFrames)
     throw Error("--frames must be >= " + std::to_string(kMinRecordingFrames) +
                 " (or 0 for still-hand segmentation)");
@@ -243,9 +236,6 @@ GloveRecording recordFromLink(const RecognizeArgs& a) {
   if (segment) rec.mutable_frames()->CopyFrom(segmenter.grasp().frames());
   validateRecording(rec, a.link + " glove stream");
   return rec;
-#else
-  throw Error("--link: this build has no host link client (host/link); use --input");
-#endif
 }
 
 void runRecognize(const RecognizeArgs& a) {

@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "host/cli/registry.h"
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::cli {
 

@@ -7,8 +7,8 @@
 #include <CLI/CLI.hpp>
 
 #include "host/cli/registry.h"
-#include "host/common/error.h"
-#include "host/common/files.h"
+#include "common/error.h"
+#include "common/files.h"
 #include "host/common/json_out.h"
 #include "host/task/bench.h"
 #include "host/task/pddl.h"

@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "host/cli/registry.h"
-#include "host/common/error.h"
-#include "host/common/files.h"
+#include "common/error.h"
+#include "common/files.h"
 #include "host/common/json_out.h"
 #include "host/link/link_client.h"
 #include "host/link/sim_client.h"

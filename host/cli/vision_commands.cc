@@ -10,8 +10,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "host/cli/registry.h"
-#include "host/common/error.h"
-#include "host/common/files.h"
+#include "common/error.h"
+#include "common/files.h"
 #include "host/common/json_out.h"
 #include "host/vision/alpha_beta_filter.h"
 #include "host/vision/camera.h"

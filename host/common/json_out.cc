@@ -2,7 +2,7 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::json {
 

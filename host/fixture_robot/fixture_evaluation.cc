@@ -6,7 +6,7 @@
 #include <sstream>
 #include <thread>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/fixture/fixture_training.h"
 
 namespace apprentice::fixture_robot {

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <map>
 
-#include "host/common/error.h"
-#include "host/common/files.h"
+#include "common/error.h"
+#include "common/files.h"
 #include "host/fixture/synthetic_operator.h"
 #include "host/fixture/virtual_fixture.h"
 

@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/robot/model_upload.h"
 #include "host/robot/robot.h"
 

@@ -13,8 +13,6 @@ add_library(apprentice_grasp STATIC
   segmentation.cc intention_recognizer.cc)
 target_include_directories(apprentice_grasp PUBLIC ${APPRENTICE_ROOT}
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen)
-target_link_libraries(apprentice_grasp PUBLIC apprentice_learning apprentice_host_common
+target_link_libraries(apprentice_grasp PUBLIC apprentice_learning apprentice_common
   apprentice_proto_host apprentice_hal Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs)
 apprentice_warnings(apprentice_grasp)
-# glove synth and grasp eval drive the human hand emulator in sim/.
-set_property(GLOBAL APPEND PROPERTY APPRENTICE_CLI_LIBS apprentice_grasp apprentice_sim_human_hand)

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/grasp/final_posture_recognizer.h"
 #include "host/grasp/grasp_type.h"
 #include "host/grasp/intention_recognizer.h"

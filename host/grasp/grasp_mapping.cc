@@ -2,8 +2,8 @@
 
 #include <vector>
 
-#include "host/common/error.h"
-#include "host/common/files.h"
+#include "common/error.h"
+#include "common/files.h"
 #include "host/grasp/grasp_mapping_data.h"
 #include "host/grasp/grasp_type.h"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <sstream>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::grasp {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/grasp/features.h"
 #include "host/grasp/grasp_type.h"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <set>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/grasp/final_posture_recognizer.h"
 #include "host/grasp/grasp_type.h"
 #include "host/grasp/hmm_recognizer.h"

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "host/common/error.h"
-#include "host/common/files.h"
+#include "common/error.h"
+#include "common/files.h"
 #include "host/grasp/grasp_type.h"
 
 namespace apprentice::grasp {

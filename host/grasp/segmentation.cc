@@ -5,7 +5,7 @@
 
 #include <Eigen/Dense>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::grasp {
 namespace {

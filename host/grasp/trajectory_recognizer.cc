@@ -5,7 +5,7 @@
 #include <limits>
 #include <random>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/grasp/grasp_type.h"
 
 namespace apprentice::grasp {

@@ -4,7 +4,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::learning {
 

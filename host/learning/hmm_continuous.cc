@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/learning/hmm.h"
 
 namespace apprentice::learning {

@@ -3,8 +3,8 @@
 #include <chrono>
 #include <cstdio>
 
-#include "firmware/link/frame.h"
-#include "host/common/error.h"
+#include "wire/frame.h"
+#include "common/error.h"
 #include "host/link/framing.h"
 
 namespace apprentice::link {
@@ -119,10 +119,10 @@ uint32_t LinkClient::sendLocked(Envelope& env) {
     env.set_ack(peer_seq_);
   }
   const std::string payload = env.SerializeAsString();
-  if (payload.size() > fw::kMaxEnvelopeSize)
+  if (payload.size() > wire::kMaxEnvelopeSize)
     throw Error(url_ + ": a " + bodyName(env) + " envelope of " +
                 std::to_string(payload.size()) + " bytes is over the firmware's bound of " +
-                std::to_string(fw::kMaxEnvelopeSize) + " bytes (see proto/link.options)");
+                std::to_string(wire::kMaxEnvelopeSize) + " bytes (see proto/link.options)");
   const std::string frame = encodeFrame(payload);
   transport_->writeAll(reinterpret_cast<const uint8_t*>(frame.data()), frame.size(), 2.0);
   std::lock_guard<std::mutex> lock(mu_);
@@ -337,7 +337,7 @@ void LinkClient::handle(const Envelope& env) {
 }
 
 void LinkClient::readerLoop() {
-  fw::FrameDecoder decoder;
+  wire::FrameDecoder decoder;
   uint8_t buf[4096];
   try {
     for (;;) {
@@ -347,15 +347,15 @@ void LinkClient::readerLoop() {
       }
       const size_t n = transport_->read(buf, sizeof(buf), 0.5);
       for (size_t i = 0; i < n; ++i) {
-        const fw::FrameEvent ev = decoder.push(buf[i]);
-        if (ev == fw::FrameEvent::kNone) continue;
-        if (ev != fw::FrameEvent::kFrame) {
+        const wire::FrameEvent ev = decoder.push(buf[i]);
+        if (ev == wire::FrameEvent::kNone) continue;
+        if (ev != wire::FrameEvent::kFrame) {
           std::lock_guard<std::mutex> lock(mu_);
           switch (ev) {
-            case fw::FrameEvent::kBadCobs: ++counters_.bad_cobs; break;
-            case fw::FrameEvent::kBadCrc: ++counters_.bad_crc; break;
-            case fw::FrameEvent::kOversize: ++counters_.oversize; break;
-            case fw::FrameEvent::kTruncated: ++counters_.truncated; break;
+            case wire::FrameEvent::kBadCobs: ++counters_.bad_cobs; break;
+            case wire::FrameEvent::kBadCrc: ++counters_.bad_crc; break;
+            case wire::FrameEvent::kOversize: ++counters_.oversize; break;
+            case wire::FrameEvent::kTruncated: ++counters_.truncated; break;
             default: break;
           }
           continue;

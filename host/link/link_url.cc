@@ -2,7 +2,7 @@
 
 #include <cctype>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::link {
 namespace {

@@ -2,8 +2,8 @@
 
 #include <chrono>
 
-#include "firmware/link/frame.h"
-#include "host/common/error.h"
+#include "wire/frame.h"
+#include "common/error.h"
 #include "host/link/framing.h"
 #include "host/link/link_url.h"
 
@@ -13,7 +13,7 @@ namespace apprentice::link {
 constexpr size_t kMaxSimResponseSize = 256 * 1024;
 
 struct SimClient::Decoder {
-  fw::FrameDecoderN<kMaxSimResponseSize> frames;
+  wire::FrameDecoderN<kMaxSimResponseSize> frames;
 };
 
 SimClient::SimClient(const std::string& url, double timeout_s)
@@ -43,7 +43,7 @@ sim::SimResponse SimClient::request(sim::SimRequest req, double timeout_s) {
                   std::to_string(req.id()) + " within " + std::to_string(timeout_s) + " s");
     const size_t n = transport_->read(buf, sizeof(buf), left_s);
     for (size_t i = 0; i < n; ++i) {
-      if (decoder_->frames.push(buf[i]) != fw::FrameEvent::kFrame) continue;
+      if (decoder_->frames.push(buf[i]) != wire::FrameEvent::kFrame) continue;
       sim::SimResponse resp;
       if (!resp.ParseFromArray(decoder_->frames.payload(), int(decoder_->frames.size())))
         continue;

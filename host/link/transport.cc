@@ -14,7 +14,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::link {
 namespace {

@@ -2,7 +2,6 @@
 # table-top pick and place, and the demo.
 add_library(apprentice_robot STATIC sim_process.cc robot.cc pick_place.cc demo.cc model_upload.cc)
 target_include_directories(apprentice_robot PUBLIC ${APPRENTICE_ROOT})
-target_link_libraries(apprentice_robot PUBLIC apprentice_link_host apprentice_proto_host
-  apprentice_host_common Eigen3::Eigen)
+target_link_libraries(apprentice_robot PUBLIC apprentice_link_host apprentice_wire apprentice_proto_host
+  apprentice_common Eigen3::Eigen)
 apprentice_warnings(apprentice_robot)
-set_property(GLOBAL APPEND PROPERTY APPRENTICE_CLI_LIBS apprentice_robot)

@@ -1,7 +1,7 @@
 #include "host/robot/model_upload.h"
 
-#include "firmware/link/crc32.h"
-#include "host/common/error.h"
+#include "wire/crc32.h"
+#include "common/error.h"
 #include "host/robot/robot.h"
 
 namespace apprentice::robot {
@@ -12,7 +12,7 @@ void uploadModel(link::LinkClient& link, uint32_t kind, const std::string& image
     throw Error("model upload: the image is " + std::to_string(image.size()) +
                 " bytes, the firmware's model slot holds " + std::to_string(kMaxModelImageBytes));
   const auto* bytes = reinterpret_cast<const uint8_t*>(image.data());
-  const uint32_t crc = fw::crc32(bytes, image.size());
+  const uint32_t crc = wire::crc32(bytes, image.size());
   constexpr size_t kChunk = 256;
   for (size_t off = 0; off < image.size(); off += kChunk) {
     link::Envelope env;

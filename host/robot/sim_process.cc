@@ -14,7 +14,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::robot {
 

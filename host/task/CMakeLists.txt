@@ -7,4 +7,3 @@ target_include_directories(apprentice_task PUBLIC ${APPRENTICE_ROOT})
 target_link_libraries(apprentice_task PUBLIC apprentice_host_common apprentice_proto_host
   Eigen3::Eigen opencv_core)
 apprentice_warnings(apprentice_task)
-set_property(GLOBAL APPEND PROPERTY APPRENTICE_CLI_LIBS apprentice_task)

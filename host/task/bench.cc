@@ -4,7 +4,7 @@
 #include <chrono>
 #include <random>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/task/planner.h"
 
 namespace apprentice::task {

@@ -5,7 +5,7 @@
 #include <deque>
 #include <queue>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::task {
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <set>
 
-#include "host/common/error.h"
-#include "host/common/files.h"
+#include "common/error.h"
+#include "common/files.h"
 #include "proto/task.pb.h"
 
 namespace apprentice::task {

@@ -8,7 +8,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/task/geometry.h"
 #include "proto/task.pb.h"
 

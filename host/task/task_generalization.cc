@@ -4,7 +4,7 @@
 #include <map>
 #include <set>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::task {
 

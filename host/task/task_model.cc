@@ -3,7 +3,7 @@
 #include <cmath>
 #include <set>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/common/json_out.h"
 
 namespace apprentice::task {

@@ -7,7 +7,7 @@
 #include <map>
 #include <sstream>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::task {
 

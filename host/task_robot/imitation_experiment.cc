@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "proto/task.pb.h"
 
 namespace apprentice::task_robot {

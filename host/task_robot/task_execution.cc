@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/robot/demo.h"
 #include "host/robot/robot.h"
 #include "host/task/task_planning.h"

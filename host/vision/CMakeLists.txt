@@ -5,7 +5,7 @@ add_library(apprentice_vision STATIC
   sift_verifier.cc image_io.cc detection_benchmark.cc object_learning.cc rotation_estimator.cc
   alpha_beta_filter.cc camera.cc)
 target_include_directories(apprentice_vision PUBLIC ${APPRENTICE_ROOT})
-target_link_libraries(apprentice_vision PUBLIC apprentice_host_common apprentice_proto_host
+target_link_libraries(apprentice_vision PUBLIC apprentice_common apprentice_proto_host
   opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d opencv_videoio
   Eigen3::Eigen)
 target_compile_options(apprentice_vision PRIVATE -O3)
@@ -13,6 +13,3 @@ target_compile_options(apprentice_vision PRIVATE -O3)
 # multiply-adds), so quantization does not depend on the CPU.
 set_source_files_properties(cluster_scheme.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 apprentice_warnings(apprentice_vision)
-# The CLI also links the simulated camera for `vision bench` (benchmark generation only; the
-# vision library itself never depends on the simulator).
-set_property(GLOBAL APPEND PROPERTY APPRENTICE_CLI_LIBS apprentice_vision apprentice_sim_camera)

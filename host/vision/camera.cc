@@ -6,7 +6,7 @@
 
 #include <opencv2/videoio.hpp>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/vision/image_io.h"
 
 namespace apprentice::vision {

@@ -1,6 +1,5 @@
-// Camera abstraction on the host (issue 5): frames from an OpenCV capture (a real camera by
-// index, a video file, an image-sequence pattern), from a folder of images, or from the
-// simulated camera (sim/camera/simulated_camera.h implements the same interface).
+// Camera abstraction on the host: frames from an OpenCV capture (a real camera by index, a
+// video file, an image-sequence pattern) or from a folder of images.
 #pragma once
 #include <memory>
 #include <string>

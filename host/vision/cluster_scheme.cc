@@ -9,7 +9,7 @@
 #include <immintrin.h>
 #endif
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::vision {
 namespace {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/vision/cluster_scheme.h"
 
 namespace apprentice::vision {

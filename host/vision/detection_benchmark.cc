@@ -8,7 +8,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::vision {
 namespace {

@@ -9,7 +9,7 @@
 
 #include <opencv2/core/hal/intrin.hpp>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/vision/cluster_scheme.h"
 
 namespace apprentice::vision {

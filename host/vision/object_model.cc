@@ -4,8 +4,8 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "host/common/error.h"
-#include "host/common/files.h"
+#include "common/error.h"
+#include "common/files.h"
 #include "host/vision/sift_verifier.h"
 
 namespace apprentice::vision {

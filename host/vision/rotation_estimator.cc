@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/vision/cooccurrence_histogram.h"
 
 namespace apprentice::vision {

@@ -5,7 +5,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/vision/object_model.h"
 
 namespace apprentice::vision {

@@ -1,14 +1,12 @@
-// The simulated camera behind the host's Camera interface: renders the table scene each grab,
-// with the object poses the simulator last set.
+// A simulated camera: renders the table scene each grab, with the object poses last set.
 #pragma once
 #include <string>
 
-#include "host/vision/camera.h"
 #include "sim/camera/pinhole_renderer.h"
 
 namespace apprentice::sim::camera {
 
-class SimulatedCamera : public apprentice::vision::Camera {
+class SimulatedCamera {
  public:
   SimulatedCamera(RenderScene scene, PinholeCamera camera, Lighting lighting, RenderOptions options = {})
       : scene_(std::move(scene)), camera_(camera), lighting_(std::move(lighting)), options_(options) {}
@@ -16,8 +14,8 @@ class SimulatedCamera : public apprentice::vision::Camera {
   bool setPose(const std::string& name, const Eigen::Isometry3d& world_from_object);
   void setLighting(const Lighting& l) { lighting_ = l; }
   /// Renders a frame (fresh sensor noise each time); never ends.
-  bool grab(cv::Mat& frame) override;
-  std::string describe() const override { return "simulated camera (" + lighting_.name + ")"; }
+  bool grab(cv::Mat& frame);
+  std::string describe() const { return "simulated camera (" + lighting_.name + ")"; }
   /// Object index image of the last frame (-1 = none): ground truth for evaluations.
   const cv::Mat& lastObjectIndex() const { return last_index_; }
   const PinholeCamera& camera() const { return camera_; }

@@ -20,8 +20,8 @@
 
 #include "firmware/core/board_storage.h"
 #include "firmware/core/firmware.h"
-#include "host/common/error.h"
-#include "host/common/files.h"
+#include "common/error.h"
+#include "common/files.h"
 #include "proto/schema_hash.h"
 #include "sim/link/open_firmware_link.h"
 #include "sim/link/sim_endpoint_server.h"

@@ -4,6 +4,6 @@ add_library(apprentice_sim_link STATIC
   tx_queue.cc tcp_server_byte_link.cc pty_byte_link.cc open_firmware_link.cc
   sim_endpoint_server.cc)
 target_include_directories(apprentice_sim_link PUBLIC ${APPRENTICE_ROOT})
-target_link_libraries(apprentice_sim_link PUBLIC apprentice_hal apprentice_fw_link
-  apprentice_proto_host apprentice_host_common)
+target_link_libraries(apprentice_sim_link PUBLIC apprentice_hal apprentice_wire
+  apprentice_proto_host apprentice_common)
 apprentice_warnings(apprentice_sim_link)

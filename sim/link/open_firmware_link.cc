@@ -2,7 +2,7 @@
 
 #include <cctype>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "sim/link/pty_byte_link.h"
 #include "sim/link/tcp_server_byte_link.h"
 

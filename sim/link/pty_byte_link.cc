@@ -8,7 +8,7 @@
 #include <termios.h>
 #include <unistd.h>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::sim {
 

@@ -10,8 +10,8 @@
 
 #include <exception>
 
-#include "firmware/link/frame.h"
-#include "host/common/error.h"
+#include "wire/frame.h"
+#include "common/error.h"
 
 namespace apprentice::sim {
 
@@ -22,7 +22,7 @@ constexpr size_t kMaxClientBacklog = 16 * 1024 * 1024;
 
 struct SimEndpointServer::Client {
   int fd = -1;
-  fw::FrameDecoderN<kMaxSimMessageSize> decoder;
+  wire::FrameDecoderN<kMaxSimMessageSize> decoder;
   std::string tx;  // framed answers not yet taken by the socket
   bool dead = false;
   ~Client() {
@@ -78,8 +78,8 @@ std::string SimEndpointServer::url() const {
 void SimEndpointServer::answer(Client& c, const SimResponse& resp) {
   std::string payload;
   resp.SerializeToString(&payload);
-  std::string frame(fw::maxFrameSizeFor(payload.size()), '\0');
-  const size_t n = fw::encodeFrame(reinterpret_cast<const uint8_t*>(payload.data()),
+  std::string frame(wire::maxFrameSizeFor(payload.size()), '\0');
+  const size_t n = wire::encodeFrame(reinterpret_cast<const uint8_t*>(payload.data()),
                                    payload.size(), reinterpret_cast<uint8_t*>(frame.data()),
                                    frame.size());
   frame.resize(n);
@@ -112,9 +112,9 @@ int SimEndpointServer::poll(const SimRequestHandler& handler) {
         break;
       }
       for (ssize_t i = 0; i < r; ++i) {
-        const fw::FrameEvent ev = c.decoder.push(buf[i]);
-        if (ev == fw::FrameEvent::kNone) continue;
-        if (ev != fw::FrameEvent::kFrame) {
+        const wire::FrameEvent ev = c.decoder.push(buf[i]);
+        if (ev == wire::FrameEvent::kNone) continue;
+        if (ev != wire::FrameEvent::kFrame) {
           ++counters_.bad_frames;
           continue;
         }

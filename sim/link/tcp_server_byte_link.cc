@@ -9,7 +9,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::sim {
 

@@ -6,7 +6,7 @@
 
 #include <algorithm>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::sim {
 

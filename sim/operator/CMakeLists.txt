@@ -3,5 +3,5 @@
 add_library(apprentice_sim_operator STATIC teleoperator.cc)
 target_include_directories(apprentice_sim_operator PUBLIC ${APPRENTICE_ROOT})
 target_link_libraries(apprentice_sim_operator PUBLIC apprentice_sim_robot apprentice_hal
-  apprentice_proto_host apprentice_host_common Eigen3::Eigen)
+  apprentice_proto_host apprentice_common Eigen3::Eigen)
 apprentice_warnings(apprentice_sim_operator)

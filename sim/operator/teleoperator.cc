@@ -5,7 +5,7 @@
 #include <sstream>
 #include <string>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::sim {
 

@@ -9,7 +9,7 @@ add_library(apprentice_sim_robot STATIC
 target_include_directories(apprentice_sim_robot PUBLIC ${APPRENTICE_ROOT})
 target_include_directories(apprentice_sim_robot SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
 target_link_libraries(apprentice_sim_robot
-  PUBLIC apprentice_hal apprentice_proto_host apprentice_host_common
+  PUBLIC apprentice_hal apprentice_proto_host apprentice_common
   PRIVATE ${Simbody_LIBRARIES})
 apprentice_warnings(apprentice_sim_robot)
 # Debian's Simbody 3.7 is built without NDEBUG and its inline StateImpl classes have

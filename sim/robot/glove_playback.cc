@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::sim {
 

@@ -1,6 +1,6 @@
 #include "sim/robot/sim_endpoint.h"
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::sim {
 

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::sim {
 

@@ -6,7 +6,7 @@
 
 #include <Simbody.h>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "sim/robot/contact_geometry.h"
 
 namespace apprentice::sim {

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "host/common/json_out.h"
-#include "host/common/files.h"
+#include "common/files.h"
 #include <google/protobuf/struct.pb.h>
 
 namespace {

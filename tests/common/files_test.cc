@@ -1,4 +1,4 @@
-#include "host/common/files.h"
+#include "common/files.h"
 
 #include <gtest/gtest.h>
 #include <google/protobuf/struct.pb.h>
@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/common/json_out.h"
 
 namespace apprentice {

@@ -14,7 +14,7 @@
 
 #include "firmware/core/firmware.h"
 #include "firmware/core/virtual_fixture.h"
-#include "firmware/link/frame.h"
+#include "wire/frame.h"
 #include "hal/fake/fake_hal.h"
 #include "proto/schema_hash.h"
 #include <pb_encode.h>
@@ -52,10 +52,10 @@ BENCHMARK(BM_Baseline_ForwardKinematics);
 
 void inject(hal::fake::FakeBoard& b, apprentice_link_Envelope e, uint32_t seq) {
   e.seq = seq;
-  uint8_t payload[kMaxEnvelopeSize], frame[kMaxFrameSize];
+  uint8_t payload[wire::kMaxEnvelopeSize], frame[wire::kMaxFrameSize];
   pb_ostream_t os = pb_ostream_from_buffer(payload, sizeof(payload));
   pb_encode(&os, apprentice_link_Envelope_fields, &e);
-  b.link.inject(frame, encodeFrame(payload, os.bytes_written, frame, sizeof(frame)));
+  b.link.inject(frame, wire::encodeFrame(payload, os.bytes_written, frame, sizeof(frame)));
 }
 
 void BM_ControlCycle_CartesianMove(benchmark::State& state) {

@@ -6,7 +6,7 @@
 #include <array>
 #include <random>
 
-#include "firmware/link/crc32.h"
+#include "wire/crc32.h"
 #include "tests/firmware/fixture_models.h"
 #include "tests/firmware/fw_harness.h"
 
@@ -296,14 +296,14 @@ TEST(Firmware, ModelUploadIsCheckedBeforeItIsStored) {
   h.init();
   h.hello();
   const auto good = testing::encodeModel(*testing::lineStatesModel({{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}));
-  auto a = upload(h, good, crc32(good.data(), good.size()));
+  auto a = upload(h, good, wire::crc32(good.data(), good.size()));
   EXPECT_EQ(a.result, apprentice_link_Result_RESULT_OK) << a.detail;
   EXPECT_EQ(h.fw->modelGeneration(), 1u);
   EXPECT_EQ(h.fw->fixture().states(), 3);
   // Corrupt image (one bit flipped in transit): refused by the CRC, the stored model stays.
   auto bad = good;
   bad[bad.size() / 2] ^= 0x40;
-  a = upload(h, bad, crc32(good.data(), good.size()));
+  a = upload(h, bad, wire::crc32(good.data(), good.size()));
   EXPECT_EQ(a.result, apprentice_link_Result_RESULT_INVALID);
   EXPECT_NE(std::string(a.detail).find("CRC"), std::string::npos) << a.detail;
   EXPECT_EQ(h.fw->modelGeneration(), 1u);
@@ -311,26 +311,26 @@ TEST(Firmware, ModelUploadIsCheckedBeforeItIsStored) {
   auto other = testing::lineStatesModel({{{1, 0, 0}}, {{0, 1, 0}}});
   other->schema_hash ^= 0x1;
   const auto foreign = testing::encodeModel(*other);
-  a = upload(h, foreign, crc32(foreign.data(), foreign.size()));
+  a = upload(h, foreign, wire::crc32(foreign.data(), foreign.size()));
   EXPECT_EQ(a.result, apprentice_link_Result_RESULT_INVALID);
   EXPECT_NE(std::string(a.detail).find("fixture model refused"), std::string::npos) << a.detail;
   // Bytes that are no FixtureModel at all.
   std::vector<uint8_t> junk(3000);
   std::mt19937 rng(1);
   for (auto& b : junk) b = static_cast<uint8_t>(rng());
-  a = upload(h, junk, crc32(junk.data(), junk.size()));
+  a = upload(h, junk, wire::crc32(junk.data(), junk.size()));
   EXPECT_EQ(a.result, apprentice_link_Result_RESULT_INVALID);
   // Too large for the store; unknown kind.
   std::vector<uint8_t> huge(200 * 1024, 1);
-  a = upload(h, huge, crc32(huge.data(), huge.size()));
+  a = upload(h, huge, wire::crc32(huge.data(), huge.size()));
   EXPECT_EQ(a.result, apprentice_link_Result_RESULT_INVALID);
-  a = upload(h, good, crc32(good.data(), good.size()), 7);
+  a = upload(h, good, wire::crc32(good.data(), good.size()), 7);
   EXPECT_EQ(a.result, apprentice_link_Result_RESULT_INVALID);
   EXPECT_EQ(h.fw->modelGeneration(), 1u);
   EXPECT_EQ(h.fw->fixture().states(), 3);  // still the first model
   // A second good model supersedes, and survives a restart.
   const auto two = testing::encodeModel(*testing::lineStatesModel({{{1, 0, 0}}, {{0, 1, 0}}}));
-  a = upload(h, two, crc32(two.data(), two.size()), 1, 256);
+  a = upload(h, two, wire::crc32(two.data(), two.size()), 1, 256);
   EXPECT_EQ(a.result, apprentice_link_Result_RESULT_OK) << a.detail;
   EXPECT_EQ(h.fw->modelGeneration(), 2u);
   auto again = std::make_unique<Firmware>(h.board.hal(), defaultFirmwareConfig());
@@ -368,7 +368,7 @@ double teleopSideways(bool use_fixture, double& forward_m) {
   h.hello();
   if (use_fixture) {
     const auto m = testing::encodeModel(*testing::lineStatesModel({{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}));
-    EXPECT_EQ(upload(h, m, crc32(m.data(), m.size())).result, apprentice_link_Result_RESULT_OK);
+    EXPECT_EQ(upload(h, m, wire::crc32(m.data(), m.size())).result, apprentice_link_Result_RESULT_OK);
   }
   const apprentice_link_CommandAck* ack = startTeleop(h, use_fixture);
   EXPECT_EQ(ack->result, apprentice_link_Result_RESULT_OK) << ack->detail;
@@ -419,7 +419,7 @@ TEST(Firmware, FixturePerSampleChoosesWhenTheStateIsEstimated) {
     h.init();
     h.hello();
     const auto m = testing::encodeModel(*testing::lineStatesModel({{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}));
-    ASSERT_EQ(upload(h, m, crc32(m.data(), m.size())).result, apprentice_link_Result_RESULT_OK);
+    ASSERT_EQ(upload(h, m, wire::crc32(m.data(), m.size())).result, apprentice_link_Result_RESULT_OK);
     apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
     e.which_body = apprentice_link_Envelope_set_param_tag;
     strcpy(e.body.set_param.name, "fixture.per_sample");

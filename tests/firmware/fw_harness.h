@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "firmware/core/firmware.h"
-#include "firmware/link/frame.h"
+#include "wire/frame.h"
 #include "tests/firmware/host_peer.h"
 #include "hal/fake/fake_hal.h"
 #include "proto/schema_hash.h"

@@ -9,13 +9,13 @@
 #include <functional>
 #include <vector>
 
-#include "firmware/link/frame.h"
+#include "wire/frame.h"
 #include "proto/link.npb.h"
 
 namespace apprentice::fw::testing {
 
 struct HostPeer {
-  FrameDecoder decoder;
+  wire::FrameDecoder decoder;
   std::vector<apprentice_link_Envelope> received;
   uint32_t host_seq = 0;
   bool keep_telemetry = true;  ///< false: drop Telemetry (long runs at 1 kHz)
@@ -23,18 +23,18 @@ struct HostPeer {
   /// The frame for env with the next host seq; sets env.seq.
   std::vector<uint8_t> frame(apprentice_link_Envelope& env) {
     env.seq = ++host_seq;
-    uint8_t payload[kMaxEnvelopeSize];
+    uint8_t payload[wire::kMaxEnvelopeSize];
     pb_ostream_t os = pb_ostream_from_buffer(payload, sizeof(payload));
     EXPECT_TRUE(pb_encode(&os, apprentice_link_Envelope_fields, &env));
-    std::vector<uint8_t> f(kMaxFrameSize);
-    f.resize(encodeFrame(payload, os.bytes_written, f.data(), f.size()));
+    std::vector<uint8_t> f(wire::kMaxFrameSize);
+    f.resize(wire::encodeFrame(payload, os.bytes_written, f.data(), f.size()));
     EXPECT_GT(f.size(), 0u);
     return f;
   }
   /// Decodes bytes the firmware wrote.
   void receive(const uint8_t* buf, size_t n) {
     for (size_t i = 0; i < n; ++i) {
-      if (decoder.push(buf[i]) != FrameEvent::kFrame) continue;
+      if (decoder.push(buf[i]) != wire::FrameEvent::kFrame) continue;
       apprentice_link_Envelope env = apprentice_link_Envelope_init_zero;
       pb_istream_t is = pb_istream_from_buffer(decoder.payload(), decoder.size());
       if (!pb_decode(&is, apprentice_link_Envelope_fields, &env)) continue;

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "firmware/core/params.h"
-#include "firmware/link/crc32.h"
+#include "wire/crc32.h"
 #include "hal/fake/fake_hal.h"
 
 namespace apprentice::fw {
@@ -80,7 +80,7 @@ TEST(DualSlotStore, RejectsBadCrcAndOversize) {
   const auto a = record(0xA1, 64);
   ASSERT_EQ(s.begin(a.size()), hal::Status::kOk);
   ASSERT_EQ(s.append(a.data(), a.size()), hal::Status::kOk);
-  EXPECT_EQ(s.commit(crc32(a.data(), a.size()) ^ 1), hal::Status::kInvalid);
+  EXPECT_EQ(s.commit(wire::crc32(a.data(), a.size()) ^ 1), hal::Status::kInvalid);
   EXPECT_EQ(s.find(), -1);
   EXPECT_EQ(s.begin(s.capacity() + 1), hal::Status::kInvalid);
   DualSlotStore outside(nv, 8192, 8192, 0x1);

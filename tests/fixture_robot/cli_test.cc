@@ -16,7 +16,7 @@
 
 #include <google/protobuf/struct.pb.h>
 
-#include "host/common/files.h"
+#include "common/files.h"
 #include "host/fixture/fixture_model.h"
 #include "host/fixture/fixture_training.h"
 #include "host/fixture/synthetic_operator.h"

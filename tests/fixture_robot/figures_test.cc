@@ -11,8 +11,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "host/common/error.h"
-#include "host/common/files.h"
+#include "common/error.h"
+#include "common/files.h"
 #include "host/fixture/fixture_training.h"
 #include "host/fixture/scenario.h"
 #include "host/fixture/synthetic_operator.h"

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <string>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/fixture/scenario.h"
 #include "host/fixture/synthetic_operator.h"
 

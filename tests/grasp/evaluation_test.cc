@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/grasp/grasp_type.h"
 
 namespace apprentice::grasp {

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::grasp {
 namespace {

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/grasp/evaluation.h"
 #include "host/grasp/intention_recognizer.h"
 #include "host/grasp/recording.h"

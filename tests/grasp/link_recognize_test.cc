@@ -15,7 +15,7 @@
 #include <google/protobuf/struct.pb.h>
 #include <gtest/gtest.h>
 
-#include "host/common/files.h"
+#include "common/files.h"
 #include "host/grasp/grasp_type.h"
 #include "host/grasp/hmm_recognizer.h"
 #include "host/link/sim_client.h"

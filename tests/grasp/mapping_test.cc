@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "host/common/error.h"
-#include "host/common/files.h"
+#include "common/error.h"
+#include "common/files.h"
 #include "host/grasp/grasp_type.h"
 
 namespace apprentice::grasp {

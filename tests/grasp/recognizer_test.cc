@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/grasp/evaluation.h"
 #include "host/grasp/final_posture_recognizer.h"
 #include "host/grasp/grasp_type.h"

@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "host/common/error.h"
-#include "host/common/files.h"
+#include "common/error.h"
+#include "common/files.h"
 #include "sim/human_hand/glove_recording.h"
 
 namespace apprentice::grasp {

@@ -6,8 +6,8 @@
 #include <mutex>
 #include <random>
 
-#include "firmware/link/frame.h"
-#include "host/common/error.h"
+#include "wire/frame.h"
+#include "common/error.h"
 #include "host/link/link_client.h"
 #include "host/link/link_url.h"
 #include "host/link/sim_client.h"

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::learning {
 namespace {

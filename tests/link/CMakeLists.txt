@@ -1,7 +1,7 @@
-# Link tests: firmware framing and endpoint (link_fw_tests), sim transports and the host
-# client (link_host_tests).
+# Link tests: the firmware endpoint (link_fw_tests), sim transports and the host client
+# (link_host_tests).
 apprentice_test(link_fw_tests
-  SOURCES cobs_test.cc crc32_test.cc frame_test.cc endpoint_test.cc
+  SOURCES endpoint_test.cc
   LIBS apprentice_fw_link apprentice_hal_fake)
 apprentice_test(link_host_tests
   SOURCES url_test.cc transport_test.cc link_client_test.cc sim_endpoint_test.cc

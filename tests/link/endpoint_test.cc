@@ -10,10 +10,11 @@
 #include <pb_decode.h>
 #include <pb_encode.h>
 
-#include "firmware/link/crc32.h"
+#include "wire/crc32.h"
 #include "hal/fake/fake_hal.h"
 
 namespace apprentice::fw {
+using namespace apprentice::wire;
 namespace {
 
 using Bytes = std::vector<uint8_t>;

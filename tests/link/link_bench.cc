@@ -11,10 +11,10 @@
 #include <pb_decode.h>
 #include <pb_encode.h>
 
-#include "firmware/link/cobs.h"
-#include "firmware/link/crc32.h"
+#include "wire/cobs.h"
+#include "wire/crc32.h"
 #include "firmware/link/endpoint.h"
-#include "firmware/link/frame.h"
+#include "wire/frame.h"
 #include "hal/fake/fake_hal.h"
 #include "host/link/framing.h"
 #include "host/link/link_client.h"
@@ -23,6 +23,7 @@
 #include "sim/link/open_firmware_link.h"
 
 namespace apprentice::fw {
+using namespace apprentice::wire;
 namespace {
 
 apprentice_link_Envelope telemetry() {

@@ -14,7 +14,7 @@
 #include <pb_encode.h>
 
 #include "firmware/link/endpoint.h"
-#include "host/common/error.h"
+#include "common/error.h"
 #include "proto/schema_hash.h"
 #include "sim/link/open_firmware_link.h"
 #include "tests/link/test_util.h"

@@ -13,7 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/common/json_out.h"
 #include "host/link/link_client.h"
 

@@ -5,8 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "host/common/error.h"
-#include "firmware/link/frame.h"
+#include "common/error.h"
+#include "wire/frame.h"
 #include "host/link/framing.h"
 #include "host/link/sim_client.h"
 #include "host/link/transport.h"
@@ -99,13 +99,13 @@ TEST(LinkSimEndpoint, BadFramesAndRequestsAreCountedAndAnswered) {
                      encodeFrame(sim::SimRequest{});
   raw->writeAll(reinterpret_cast<const uint8_t*>(junk.data()), junk.size(), 2.0);
   // Two answers come back: "not a valid SimRequest" and "has no body".
-  apprentice::fw::FrameDecoderN<4096> dec;
+  apprentice::wire::FrameDecoderN<4096> dec;
   std::vector<sim::SimResponse> got;
   ASSERT_TRUE(testing::waitFor([&] {
     uint8_t b[512];
     size_t n = raw->read(b, sizeof(b), 0.05);
     for (size_t i = 0; i < n; ++i)
-      if (dec.push(b[i]) == apprentice::fw::FrameEvent::kFrame) {
+      if (dec.push(b[i]) == apprentice::wire::FrameEvent::kFrame) {
         sim::SimResponse r;
         EXPECT_TRUE(r.ParseFromArray(dec.payload(), int(dec.size())));
         got.push_back(r);

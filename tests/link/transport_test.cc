@@ -10,7 +10,7 @@
 #include <pb_encode.h>
 
 #include "firmware/link/endpoint.h"
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/link/framing.h"
 #include "host/link/transport.h"
 #include "proto/link.pb.h"

@@ -12,8 +12,8 @@
 
 #include "firmware/core/hand_tracker.h"
 #include "firmware/core/params.h"
-#include "firmware/link/crc32.h"
-#include "host/common/error.h"
+#include "wire/crc32.h"
+#include "common/error.h"
 #include "host/fixture/dead_zone_filter.h"
 #include "host/fixture/synthetic_operator.h"
 #include "host/fixture/virtual_fixture.h"
@@ -114,7 +114,7 @@ struct ClosedLoop {
   /// Uploads a serialized FixtureModel in 256-byte chunks; returns the last ack's detail ("" if OK).
   std::string upload(const fixture::FixtureModel& model) {
     const std::string image = model.SerializeAsString();
-    const uint32_t crc = fw::crc32(reinterpret_cast<const uint8_t*>(image.data()), image.size());
+    const uint32_t crc = wire::crc32(reinterpret_cast<const uint8_t*>(image.data()), image.size());
     for (size_t off = 0; off < image.size(); off += 256) {
       apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
       e.which_body = apprentice_link_Envelope_model_chunk_tag;

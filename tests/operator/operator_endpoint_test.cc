@@ -8,7 +8,7 @@
 #include <vector>
 #include <string>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/link/sim_client.h"
 #include "host/robot/sim_process.h"
 

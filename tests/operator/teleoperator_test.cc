@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/fixture/synthetic_operator.h"
 #include "sim/operator/teleoperator.h"
 

@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "sim/robot/glove_playback.h"
 #include "sim/robot/pacer.h"
 #include "sim/robot/sim_endpoint.h"

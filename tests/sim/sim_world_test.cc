@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include "host/common/error.h"
-#include "host/common/files.h"
+#include "common/error.h"
+#include "common/files.h"
 #include "tests/sim/test_postures.h"
 
 namespace apprentice::sim {

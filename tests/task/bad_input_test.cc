@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 
-#include "host/common/error.h"
-#include "host/common/files.h"
+#include "common/error.h"
+#include "common/files.h"
 #include "host/task/task_planning.h"
 #include "proto/task.pb.h"
 

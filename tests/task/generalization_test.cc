@@ -1,7 +1,7 @@
 // State generation (eqs. 5.1, 5.2) and task generalization (section 5.4.3).
 #include <gtest/gtest.h>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/task/task_model.h"
 
 namespace apprentice::task {

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/task/bench.h"
 #include "host/task/task_planning.h"
 #include "tests/task/test_scenes.h"

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "host/common/files.h"
+#include "common/files.h"
 #include "host/task/task_planning.h"
 #include "proto/task.pb.h"
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/task/task_planning.h"
 #include "host/task_robot/imitation_experiment.h"
 #include "host/task_robot/scene_mapping.h"

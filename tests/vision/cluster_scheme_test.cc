@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::vision {
 namespace {

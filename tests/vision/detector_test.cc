@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::vision {
 namespace {

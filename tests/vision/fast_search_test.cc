@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/vision/cluster_scheme.h"
 #include "host/vision/cooccurrence_histogram.h"
 #include "host/vision/detector.h"

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/vision/camera.h"
 
 namespace apprentice::vision {

@@ -10,7 +10,7 @@
 #include "host/vision/detector.h"
 #include "host/vision/image_io.h"
 #include "host/vision/object_model.h"
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice::vision {
 namespace {

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "host/common/error.h"
+#include "common/error.h"
 #include "host/vision/alpha_beta_filter.h"
 #include "host/vision/cooccurrence_histogram.h"
 #include "host/vision/object_learning.h"

@@ -6,7 +6,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-namespace apprentice::fw {
+namespace apprentice::wire {
 
 /// Worst-case COBS encoded size of n payload bytes, not counting the 0x00 delimiter: one
 /// code byte per started run of 254 bytes (n + ceil(n / 254)), and 1 for an empty input.
@@ -27,4 +27,4 @@ size_t cobsEncode(const uint8_t* in, size_t n, uint8_t* out, size_t cap);
 /// not overlap.
 size_t cobsDecode(const uint8_t* in, size_t n, uint8_t* out, size_t cap);
 
-}  // namespace apprentice::fw
+}  // namespace apprentice::wire

@@ -1,11 +1,11 @@
-#include "firmware/link/crc32.h"
+#include "wire/crc32.h"
 
 #include <cstring>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-namespace apprentice::fw {
+namespace apprentice::wire {
 namespace {
 
 const uint8_t* u8(const char* s) { return reinterpret_cast<const uint8_t*>(s); }
@@ -42,4 +42,4 @@ TEST(LinkCrc32, DetectsEverySingleBitFlip) {
 }
 
 }  // namespace
-}  // namespace apprentice::fw
+}  // namespace apprentice::wire

@@ -1,6 +1,6 @@
-#include "firmware/link/cobs.h"
+#include "wire/cobs.h"
 
-namespace apprentice::fw {
+namespace apprentice::wire {
 
 size_t cobsEncode(const uint8_t* in, size_t n, uint8_t* out, size_t cap) {
   if (cap == 0) return 0;
@@ -53,4 +53,4 @@ size_t cobsDecode(const uint8_t* in, size_t n, uint8_t* out, size_t cap) {
   return o;
 }
 
-}  // namespace apprentice::fw
+}  // namespace apprentice::wire

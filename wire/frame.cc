@@ -1,8 +1,8 @@
-#include "firmware/link/frame.h"
+#include "wire/frame.h"
 
-#include "firmware/link/crc32.h"
+#include "wire/crc32.h"
 
-namespace apprentice::fw {
+namespace apprentice::wire {
 
 size_t encodeFrame(const uint8_t* payload, size_t n, uint8_t* out, size_t cap) {
   // The COBS state machine of cobsEncode run over payload followed by its CRC, so the
@@ -102,4 +102,4 @@ FrameEvent FrameDecoderBase::finish() {
   return ev;
 }
 
-}  // namespace apprentice::fw
+}  // namespace apprentice::wire

@@ -4,10 +4,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
-namespace apprentice::fw {
+namespace apprentice::wire {
 
 /// CRC-32 of p[0, n), continuing from crc, the CRC of the bytes before (0 to start), so
 /// crc32(b, nb, crc32(a, na)) == CRC of a followed by b, as zlib's crc32(crc, p, n).
 uint32_t crc32(const uint8_t* p, size_t n, uint32_t crc = 0);
 
-}  // namespace apprentice::fw
+}  // namespace apprentice::wire

@@ -1,13 +1,13 @@
 // COBS against the examples on Wikipedia's "Consistent Overhead Byte Stuffing" page, plus
 // round trips, bounds and malformed input.
-#include "firmware/link/cobs.h"
+#include "wire/cobs.h"
 
 #include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-namespace apprentice::fw {
+namespace apprentice::wire {
 namespace {
 
 using Bytes = std::vector<uint8_t>;
@@ -129,4 +129,4 @@ TEST(LinkCobs, DecodeRejectsMalformedAndOverflow) {
 }
 
 }  // namespace
-}  // namespace apprentice::fw
+}  // namespace apprentice::wire

@@ -1,4 +1,4 @@
-#include "host/common/files.h"
+#include "common/files.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -12,7 +12,7 @@
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
 
-#include "host/common/error.h"
+#include "common/error.h"
 
 namespace apprentice {
 

@@ -1,7 +1,7 @@
 // Framing: round trips (many zeros, the maximum size), the bounds against the generated
 // nanopb sizes, and the streaming decoder on garbage, truncated, oversize and bad-CRC input
 // with the exact counters.
-#include "firmware/link/frame.h"
+#include "wire/frame.h"
 
 #include <random>
 #include <vector>
@@ -9,9 +9,9 @@
 #include <gtest/gtest.h>
 #include <pb_encode.h>
 
-#include "firmware/link/crc32.h"
+#include "wire/crc32.h"
 
-namespace apprentice::fw {
+namespace apprentice::wire {
 namespace {
 
 using Bytes = std::vector<uint8_t>;
@@ -190,4 +190,4 @@ TEST(LinkFrame, LargerDecoderForHostMessages) {
 }
 
 }  // namespace
-}  // namespace apprentice::fw
+}  // namespace apprentice::wire

@@ -7,10 +7,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "firmware/link/cobs.h"
+#include "wire/cobs.h"
 #include "proto/link.npb.h"
 
-namespace apprentice::fw {
+namespace apprentice::wire {
 
 /// Bytes of the CRC-32 trailer inside a frame (before COBS).
 constexpr size_t kCrcSize = 4;
@@ -112,4 +112,4 @@ class FrameDecoderN final : public FrameDecoderBase {
 /// The firmware link's decoder: payloads up to one Envelope.
 using FrameDecoder = FrameDecoderN<kMaxEnvelopeSize>;
 
-}  // namespace apprentice::fw
+}  // namespace apprentice::wire

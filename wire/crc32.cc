@@ -1,6 +1,6 @@
-#include "firmware/link/crc32.h"
+#include "wire/crc32.h"
 
-namespace apprentice::fw {
+namespace apprentice::wire {
 namespace {
 
 struct Crc32Table {
@@ -23,4 +23,4 @@ uint32_t crc32(const uint8_t* p, size_t n, uint32_t crc) {
   return ~crc;
 }
 
-}  // namespace apprentice::fw
+}  // namespace apprentice::wire
