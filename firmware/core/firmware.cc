@@ -3,7 +3,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "wire/crc32.h"
+#include "firmware/core/glove_sample.h"
 #include "proto/schema_hash.h"
 
 namespace apprentice::fw {
@@ -606,16 +606,7 @@ void Firmware::taskGlove(void* p) {
   if (!f.handshaken_ || !f.glove_stream_) return;
   f.tx_ = apprentice_link_Envelope_init_zero;
   f.tx_.which_body = apprentice_link_Envelope_glove_tag;
-  auto& s = f.tx_.body.glove;
-  s.time_us = g.time_us;
-  s.sensors_count = hal::kGloveSensors;
-  for (int i = 0; i < hal::kGloveSensors; ++i) {
-    const hal::SensorPose& sp = g.sensor[i];
-    s.sensors[i] = {static_cast<float>(sp.position_m[0]), static_cast<float>(sp.position_m[1]),
-                    static_cast<float>(sp.position_m[2]), static_cast<float>(sp.quaternion[0]),
-                    static_cast<float>(sp.quaternion[1]), static_cast<float>(sp.quaternion[2]),
-                    static_cast<float>(sp.quaternion[3])};
-  }
+  toGloveSample(g, f.tx_.body.glove);
   f.link_.send(f.tx_);
 }
 

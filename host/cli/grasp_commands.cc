@@ -20,6 +20,7 @@
 #include "host/grasp/plot.h"
 #include "host/grasp/recording.h"
 #include "host/grasp/segmentation.h"
+#include "host/link/glove_stream.h"
 #include "host/link/link_client.h"
 #include "sim/human_hand/glove_recording.h"
 
@@ -172,56 +173,36 @@ GloveRecording recordFromLink(const RecognizeArgs& a) {
   std::mutex mu;
   std::condition_variable cv;
   bool complete = false;
-  const int id = client.subscribe([&](const link::Envelope& e) {
-    if (!e.has_glove()) return;
-    std::lock_guard<std::mutex> lock(mu);
-    if (complete || !failure.empty()) return;
-    const link::GloveSample& g = e.glove();
-    GloveFrame frame;
-    frame.set_time_us(g.time_us());
-    for (const auto& s : g.sensors()) {
-      SensorPose* p = frame.add_sensors();
-      p->set_x_m(s.x_m()); p->set_y_m(s.y_m()); p->set_z_m(s.z_m());
-      p->set_qw(s.qw()); p->set_qx(s.qx()); p->set_qy(s.qy()); p->set_qz(s.qz());
-    }
-    if (!segment) {
-      *rec.add_frames() = frame;
-      complete = rec.frames_size() >= a.frames;
-    } else {
-      try {
-        const StillHandSegmenter::Phase p = segmenter.add(frame);
-        if (p != shown) {
-          shown = p;
-          std::fprintf(stderr, "grasp recognize: %s\n", phaseName(p));
-          std::fflush(stderr);
-        }
-        complete = p == StillHandSegmenter::Phase::kDone;
-      } catch (const Error& err) {
-        failure = err.what();
-      }
-    }
-    if (complete || !failure.empty()) cv.notify_all();
-  });
-  link::Envelope cfg;
-  cfg.mutable_telemetry_config()->set_telemetry_hz(10);
-  cfg.mutable_telemetry_config()->set_glove(true);
-  const auto ack = client.command(cfg);
-  if (ack.result() != link::RESULT_OK)
-    throw Error(a.link + ": glove stream refused: " + ack.detail());
   if (segment) {
     std::fprintf(stderr, "grasp recognize: %s\n", phaseName(shown));
     std::fflush(stderr);
   }
   {
+    link::GloveStream glove(client, 10, [&](const link::GloveSample& sample) {
+      std::lock_guard<std::mutex> lock(mu);
+      if (complete || !failure.empty()) return;
+      if (!segment) {
+        *rec.add_frames() = sample;
+        complete = rec.frames_size() >= a.frames;
+      } else {
+        try {
+          const StillHandSegmenter::Phase p = segmenter.add(sample);
+          if (p != shown) {
+            shown = p;
+            std::fprintf(stderr, "grasp recognize: %s\n", phaseName(p));
+            std::fflush(stderr);
+          }
+          complete = p == StillHandSegmenter::Phase::kDone;
+        } catch (const Error& err) {
+          failure = err.what();
+        }
+      }
+      if (complete || !failure.empty()) cv.notify_all();
+    });
     std::unique_lock<std::mutex> lock(mu);
     cv.wait_for(lock, std::chrono::duration<double>(a.timeout_s),
                 [&] { return complete || !failure.empty(); });
   }
-  client.unsubscribe(id);
-  link::Envelope off;
-  off.mutable_telemetry_config()->set_telemetry_hz(10);
-  off.mutable_telemetry_config()->set_glove(false);
-  client.send(off);
   client.close();
   std::lock_guard<std::mutex> lock(mu);  // the reader thread is gone; for the analyser
   if (!failure.empty()) throw Error(a.link + " glove stream: " + failure);

@@ -16,6 +16,7 @@
 #include "common/error.h"
 #include "common/files.h"
 #include "host/common/json_out.h"
+#include "host/link/glove_stream.h"
 #include "host/link/link_client.h"
 #include "host/link/sim_client.h"
 #include "host/robot/demo.h"
@@ -338,21 +339,24 @@ void addTelemetry(CLI::App& root) {
     if (*rate == 0 || *rate > 1000 || 1000 % *rate != 0) throw Error("--rate must divide 1000");
     auto& l = con->open();
     robot::TelemetryLog log;
-    const int id = l.subscribe([&](const link::Envelope& e) {
-      if (e.has_glove() && *glove) *log.add_glove() = e.glove();
-    });
-    link::Envelope cfg;
-    cfg.mutable_telemetry_config()->set_telemetry_hz(*rate);
-    cfg.mutable_telemetry_config()->set_glove(*glove);
     l.startRecording();
-    const auto ack = l.command(cfg);
-    if (ack.result() != link::RESULT_OK) throw Error("telemetry configuration refused: " + ack.detail());
+    std::unique_ptr<link::GloveStream> glove_stream;
+    if (*glove) {
+      glove_stream = std::make_unique<link::GloveStream>(l, *rate);
+    } else {
+      link::Envelope cfg;
+      cfg.mutable_telemetry_config()->set_telemetry_hz(*rate);
+      const auto ack = l.command(cfg);
+      if (ack.result() != link::RESULT_OK) throw Error("telemetry configuration refused: " + ack.detail());
+    }
     const uint64_t t0 = l.waitTelemetry([](const link::Telemetry&) { return true; }, 10.0).time_us();
     const uint64_t t_end = t0 + static_cast<uint64_t>(*duration * 1e6);
     l.waitTelemetry([t_end](const link::Telemetry& t) { return t.time_us() >= t_end; },
                     *duration * 20 + 10, "telemetry until the end time");
     auto samples = l.stopRecording();
-    l.unsubscribe(id);
+    if (glove_stream)
+      for (link::GloveSample& g : glove_stream->take()) *log.add_glove() = std::move(g);
+    glove_stream.reset();
     uint64_t first = 0, last = 0;
     for (const auto& t : samples) {
       if (t.time_us() < t0 || t.time_us() > t_end) continue;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "host/link/glove_stream.h"
 #include "host/robot/model_upload.h"
 #include "host/robot/robot.h"
 
@@ -168,25 +169,19 @@ FixtureRun runTeleoperation(link::LinkClient& l, link::SimClient& sim, const Tel
   arm.moveTool(start, mo);
 
   // Telemetry (>= 50 Hz) and the glove stream, recorded from here.
-  {
-    link::Envelope cfg;
-    cfg.mutable_telemetry_config()->set_telemetry_hz(o.telemetry_hz);
-    cfg.mutable_telemetry_config()->set_glove(true);
-    commandOk(l, cfg, "telemetry configuration");
-  }
   std::mutex mu;
   std::vector<link::Telemetry> tel;
-  std::vector<link::GloveSample> glove;
   const int sub = l.subscribe([&](const link::Envelope& e) {
+    if (!e.has_telemetry()) return;
     std::lock_guard<std::mutex> g(mu);
-    if (e.has_telemetry()) tel.push_back(e.telemetry());
-    else if (e.has_glove()) glove.push_back(e.glove());
+    tel.push_back(e.telemetry());
   });
   struct Unsub {
     link::LinkClient& l;
     int id;
     ~Unsub() { l.unsubscribe(id); }
   } unsub{l, sub};
+  link::GloveStream glove_stream(l, o.telemetry_hz);
   const size_t faults_before = l.faults().size();
 
   teleop(l, true, o.use_fixture);
@@ -266,7 +261,7 @@ FixtureRun runTeleoperation(link::LinkClient& l, link::SimClient& sim, const Tel
     }
   }
   last_us = 0;
-  for (const auto& gs : glove) {
+  for (const auto& gs : glove_stream.take()) {
     if (gs.time_us() < t0 || gs.time_us() > t1 || gs.time_us() < last_us || gs.sensors_size() < 1) continue;
     last_us = gs.time_us();
     auto* h = run.add_hand();

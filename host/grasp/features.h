@@ -29,10 +29,10 @@ Eigen::Matrix3d handRotationFromEuler(double azimuth_rad, double elevation_rad, 
 Eigen::Vector3d eulerAngles(const Eigen::Matrix3d& r);
 
 /// Orientation (sensor to transmitter) of a recorded sensor, from its quaternion.
-Eigen::Matrix3d sensorRotation(const SensorPose& s);
+Eigen::Matrix3d sensorRotation(const link::SensorPose& s);
 
 /// Eq. 4.1 for one frame: thumb, index, little fingertip positions (m) in the hand frame.
-Eigen::Matrix<double, kPostureDim, 1> fingertipFeatures(const GloveFrame& frame);
+Eigen::Matrix<double, kPostureDim, 1> fingertipFeatures(const link::GloveSample& frame);
 
 /// fingertipFeatures() of every frame: T x 9.
 Eigen::MatrixXd fingertipFeatureSequence(const GloveRecording& rec);

@@ -26,15 +26,15 @@ void validateRecording(const GloveRecording& rec, const std::string& where, bool
     graspTypeIndex(rec.grasp(), where);
   }
   for (int f = 0; f < rec.frames_size(); ++f) {
-    const GloveFrame& fr = rec.frames(f);
+    const link::GloveSample& fr = rec.frames(f);
     const std::string at = where + ": frame " + std::to_string(f);
-    if (fr.sensors_size() != hal::kGloveSensors)
+    if (fr.sensors_size() != kGloveSensors)
       throw Error(at + " has " + std::to_string(fr.sensors_size()) + " sensors, expected " +
-                  std::to_string(hal::kGloveSensors) + " (back of hand, thumb, index, little)");
+                  std::to_string(kGloveSensors) + " (back of hand, thumb, index, little)");
     if (f > 0 && fr.time_us() <= rec.frames(f - 1).time_us())
       throw Error(at + ": time_us " + std::to_string(fr.time_us()) + " does not increase");
     for (int s = 0; s < fr.sensors_size(); ++s) {
-      const SensorPose& p = fr.sensors(s);
+      const link::SensorPose& p = fr.sensors(s);
       const double v[7] = {p.x_m(), p.y_m(), p.z_m(), p.qw(), p.qx(), p.qy(), p.qz()};
       for (double x : v)
         if (!std::isfinite(x))
@@ -96,22 +96,6 @@ GloveRecording firstFraction(const GloveRecording& rec, double fraction) {
   GloveRecording out = rec;
   out.mutable_frames()->DeleteSubrange(keep, n - keep);
   return out;
-}
-
-GloveFrame toFrame(const hal::GloveReading& r) {
-  GloveFrame f;
-  f.set_time_us(r.time_us);
-  for (int s = 0; s < hal::kGloveSensors; ++s) {
-    SensorPose* p = f.add_sensors();
-    p->set_x_m(r.sensor[s].position_m[0]);
-    p->set_y_m(r.sensor[s].position_m[1]);
-    p->set_z_m(r.sensor[s].position_m[2]);
-    p->set_qw(r.sensor[s].quaternion[0]);
-    p->set_qx(r.sensor[s].quaternion[1]);
-    p->set_qy(r.sensor[s].quaternion[2]);
-    p->set_qz(r.sensor[s].quaternion[3]);
-  }
-  return f;
 }
 
 }  // namespace apprentice::grasp

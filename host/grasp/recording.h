@@ -1,15 +1,16 @@
-// Glove recordings (proto GloveRecording): validation of files from outside, reading a folder
-// of them, cutting the first part of a grasp for intention recognition (4.3.6.4), and
-// conversion from the HAL's GloveReading (the firmware's GloveSample).
+// Glove recordings (proto GloveRecording, frames of link.proto's GloveSample): validation of
+// files from outside, reading a folder of them, and cutting the first part of a grasp for
+// intention recognition (4.3.6.4).
 #pragma once
 #include <string>
 #include <vector>
 
-#include "hal/glove.h"
 #include "proto/grasp.pb.h"
 
 namespace apprentice::grasp {
 
+/// The glove's sensors per sample: back of hand, thumb, index, little fingertip.
+constexpr int kGloveSensors = 4;
 /// Fewest frames a grasp recording may have (the HMMs have 5 states; a third of a second).
 constexpr int kMinRecordingFrames = 10;
 /// Fewest frames a partial grasp (a fraction of a recording) is cut to.
@@ -32,8 +33,5 @@ std::vector<GloveRecording> readRecordingFolder(const std::string& dir);
 
 /// The first `fraction` (0, 1] of the recording's frames, at least kMinPartialFrames.
 GloveRecording firstFraction(const GloveRecording& rec, double fraction);
-
-/// One HAL glove reading as a recording frame.
-GloveFrame toFrame(const hal::GloveReading& reading);
 
 }  // namespace apprentice::grasp

@@ -12,13 +12,13 @@ namespace {
 
 constexpr int kSensors = 4;
 
-Eigen::Vector3d pos(const GloveFrame& f, int s) {
-  const SensorPose& p = f.sensors(s);
+Eigen::Vector3d pos(const link::GloveSample& f, int s) {
+  const link::SensorPose& p = f.sensors(s);
   return {p.x_m(), p.y_m(), p.z_m()};
 }
 
 // Mean position of every sensor over frames [first, last].
-std::vector<Eigen::Vector3d> means(const std::vector<GloveFrame>& fr, size_t first, size_t last) {
+std::vector<Eigen::Vector3d> means(const std::vector<link::GloveSample>& fr, size_t first, size_t last) {
   std::vector<Eigen::Vector3d> m(kSensors, Eigen::Vector3d::Zero());
   for (size_t t = first; t <= last; ++t)
     for (int s = 0; s < kSensors; ++s) m[static_cast<size_t>(s)] += pos(fr[t], s);
@@ -27,7 +27,7 @@ std::vector<Eigen::Vector3d> means(const std::vector<GloveFrame>& fr, size_t fir
 }
 
 // Largest distance of any sensor in frame t from the given positions.
-double strayFrom(const GloveFrame& f, const std::vector<Eigen::Vector3d>& m) {
+double strayFrom(const link::GloveSample& f, const std::vector<Eigen::Vector3d>& m) {
   double d = 0;
   for (int s = 0; s < kSensors; ++s) d = std::max(d, (pos(f, s) - m[static_cast<size_t>(s)]).norm());
   return d;
@@ -66,7 +66,7 @@ bool StillHandSegmenter::stillAt(size_t last) const {
   return true;
 }
 
-StillHandSegmenter::Phase StillHandSegmenter::add(const GloveFrame& f) {
+StillHandSegmenter::Phase StillHandSegmenter::add(const link::GloveSample& f) {
   if (phase_ == Phase::kDone) return phase_;
   if (f.sensors_size() != kSensors)
     throw Error("glove frame has " + std::to_string(f.sensors_size()) + " sensors, expected 4");

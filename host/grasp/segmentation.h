@@ -35,7 +35,7 @@ class StillHandSegmenter {
   /// Adds the next frame of the stream (exactly four sensors); returns the phase after it.
   /// Frames after kDone are ignored. Throws Error on a frame without four sensors, or when
   /// a grasp goes on for more than max_grasp_s.
-  Phase add(const GloveFrame& frame);
+  Phase add(const link::GloveSample& frame);
   Phase phase() const { return phase_; }
   /// The segmented grasp (kDone only; throws Error before): frames as received, times
   /// unchanged, rate as given, no label.
@@ -49,7 +49,7 @@ class StillHandSegmenter {
   double rate_hz_;
   int window_;
   Phase phase_ = Phase::kWaitingForRest;
-  std::vector<GloveFrame> frames_;  // kept from the rest window before the grasp on
+  std::vector<link::GloveSample> frames_;  // kept from the rest window before the grasp on
   size_t start_ = 0, end_ = 0;      // the grasp's first and last frame in frames_
 };
 

@@ -26,9 +26,9 @@
 #include "sim/link/open_firmware_link.h"
 #include "sim/link/sim_endpoint_server.h"
 #include "sim/operator/teleoperator.h"
-#include "sim/robot/glove_playback.h"
-#include "sim/robot/pacer.h"
-#include "sim/robot/sim_hal.h"
+#include "sim/glove/glove_samples.h"
+#include "sim/board/pacer.h"
+#include "sim/board/sim_board.h"
 
 namespace {
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "sim/glove/glove_samples.h"
+
 namespace apprentice::sim {
 
 grasp::GloveRecording toRecording(const GraspTrial& trial, const std::string& user) {
@@ -12,20 +14,7 @@ grasp::GloveRecording toRecording(const GraspTrial& trial, const std::string& us
   rec.set_rate_hz(hal::kGloveRateHz);
   rec.set_object(trial.object);
   rec.set_object_size_m(trial.object_size_m);
-  for (const auto& r : trial.frames) {
-    grasp::GloveFrame* f = rec.add_frames();
-    f->set_time_us(r.time_us);
-    for (int s = 0; s < hal::kGloveSensors; ++s) {
-      grasp::SensorPose* p = f->add_sensors();
-      p->set_x_m(r.sensor[s].position_m[0]);
-      p->set_y_m(r.sensor[s].position_m[1]);
-      p->set_z_m(r.sensor[s].position_m[2]);
-      p->set_qw(r.sensor[s].quaternion[0]);
-      p->set_qx(r.sensor[s].quaternion[1]);
-      p->set_qy(r.sensor[s].quaternion[2]);
-      p->set_qz(r.sensor[s].quaternion[3]);
-    }
-  }
+  for (const hal::GloveReading& r : trial.frames) *rec.add_frames() = toProto(r);
   return rec;
 }
 

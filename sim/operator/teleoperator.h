@@ -30,7 +30,7 @@
 #include <Eigen/Dense>
 
 #include "proto/sim.pb.h"
-#include "sim/robot/sim_hal.h"
+#include "sim/glove/hand_motion.h"
 
 namespace apprentice::sim {
 

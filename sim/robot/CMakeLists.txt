@@ -1,11 +1,9 @@
-# The Simbody world (arm, gripper, table, objects), its HAL backend and the lockstep pacer.
+# The Simbody world (arm, gripper, table, objects) and the arm's and gripper's HAL devices on it.
 add_library(apprentice_sim_robot STATIC
   contact_geometry.cc
   sim_world.cc
-  sim_hal.cc
-  pacer.cc
-  sim_endpoint.cc
-  glove_playback.cc)
+  sim_arm.cc
+  sim_endpoint.cc)
 target_include_directories(apprentice_sim_robot PUBLIC ${APPRENTICE_ROOT})
 target_include_directories(apprentice_sim_robot SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
 target_link_libraries(apprentice_sim_robot

@@ -10,7 +10,7 @@
 namespace apprentice::grasp {
 namespace {
 
-void setPose(SensorPose* s, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+void setPose(link::SensorPose* s, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
   s->set_x_m(p.x());
   s->set_y_m(p.y());
   s->set_z_m(p.z());
@@ -22,9 +22,9 @@ void setPose(SensorPose* s, const Eigen::Vector3d& p, const Eigen::Quaterniond& 
 
 // A frame whose hand sits at `origin` with orientation q and whose fingertips are at the given
 // hand-frame positions.
-GloveFrame handFrame(const Eigen::Vector3d& origin, const Eigen::Quaterniond& q,
+link::GloveSample handFrame(const Eigen::Vector3d& origin, const Eigen::Quaterniond& q,
                      const Eigen::Vector3d tips[3], uint64_t t_us = 0) {
-  GloveFrame f;
+  link::GloveSample f;
   f.set_time_us(t_us);
   setPose(f.add_sensors(), origin, q);
   for (int k = 0; k < 3; ++k) setPose(f.add_sensors(), origin + q * tips[k], q);
@@ -59,7 +59,7 @@ TEST(FeaturesTest, FingertipFeaturesAreHandFramePositions) {
     EXPECT_LT((p2 - p).norm(), 1e-12);
   }
   // Wrong sensor count is rejected.
-  GloveFrame bad = handFrame({0, 0, 0}, q, tips);
+  link::GloveSample bad = handFrame({0, 0, 0}, q, tips);
   bad.mutable_sensors()->RemoveLast();
   EXPECT_THROW(fingertipFeatures(bad), Error);
 }

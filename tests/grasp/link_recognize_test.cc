@@ -44,11 +44,11 @@ std::string readAll(const std::string& path) {
 }
 
 // The hand resting at the grasp's first pose: two identical frames (the glove holds the last).
-GloveRecording restAt(const GloveFrame& f) {
+GloveRecording restAt(const link::GloveSample& f) {
   GloveRecording r;
   r.set_rate_hz(30);
   for (int i = 0; i < 2; ++i) {
-    GloveFrame* g = r.add_frames();
+    link::GloveSample* g = r.add_frames();
     *g = f;
     g->set_time_us(static_cast<uint64_t>(i) * 33333u);
   }

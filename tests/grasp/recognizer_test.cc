@@ -123,7 +123,9 @@ TEST(HmmRecognizerTest, SmoothingIsChosenByCrossValidationOnTheTrainingUsers) {
     listed = listed || (c.smoothing_m == sel.smoothing_m && c.rate == sel.cv_rate);
     EXPECT_GE(c.posterior, 0.0);
     EXPECT_LE(c.posterior, 1.0);
-    if (c.rate == best) EXPECT_LE(c.posterior, sel.cv_posterior + 1e-12);
+    if (c.rate == best) {
+      EXPECT_LE(c.posterior, sel.cv_posterior + 1e-12);
+    }
   }
   EXPECT_TRUE(listed);
   EXPECT_DOUBLE_EQ(r.emissionSmoothing(), sel.smoothing_m);

@@ -107,19 +107,5 @@ TEST(RecordingTest, FolderReadingChecksLabelsAgainstFolders) {
   EXPECT_THROW(readRecordingFolder(dir.string()), Error);
 }
 
-TEST(RecordingTest, HalReadingsConvertToFrames) {
-  hal::GloveReading r{};
-  r.time_us = 1234;
-  for (int s = 0; s < 4; ++s) {
-    r.sensor[s].position_m[0] = s;
-    r.sensor[s].quaternion[0] = 1;
-  }
-  const GloveFrame f = toFrame(r);
-  ASSERT_EQ(f.sensors_size(), 4);
-  EXPECT_EQ(f.time_us(), 1234u);
-  EXPECT_DOUBLE_EQ(f.sensors(3).x_m(), 3.0);
-  EXPECT_DOUBLE_EQ(f.sensors(2).qw(), 1.0);
-}
-
 }  // namespace
 }  // namespace apprentice::grasp

@@ -16,9 +16,9 @@ using Phase = StillHandSegmenter::Phase;
 
 // Appends frames to a stream, re-stamping them at 30 Hz after the stream's last frame.
 struct Stream {
-  std::vector<GloveFrame> frames;
+  std::vector<link::GloveSample> frames;
   std::mt19937_64 rng{5};
-  void add(GloveFrame f, double noise_m = 0) {
+  void add(link::GloveSample f, double noise_m = 0) {
     f.set_time_us(frames.empty() ? 0 : frames.back().time_us() + 33333);
     std::normal_distribution<double> n(0, noise_m > 0 ? noise_m : 1);
     if (noise_m > 0)
@@ -29,7 +29,7 @@ struct Stream {
       }
     frames.push_back(f);
   }
-  void hold(const GloveFrame& f, int n, double noise_m = 0) {
+  void hold(const link::GloveSample& f, int n, double noise_m = 0) {
     for (int i = 0; i < n; ++i) add(f, noise_m);
   }
   void play(const GloveRecording& r) {
@@ -100,7 +100,7 @@ TEST(StillHandSegmenterTest, BadOptionsAndFramesAreRejected) {
   EXPECT_THROW(StillHandSegmenter(StillHandOptions{0.3, 0.02, 0.2}), Error);
   EXPECT_THROW(StillHandSegmenter(StillHandOptions{}, 0), Error);
   StillHandSegmenter seg;
-  GloveFrame f = trial("platform", 0).frames(0);
+  link::GloveSample f = trial("platform", 0).frames(0);
   f.mutable_sensors()->RemoveLast();
   EXPECT_THROW(seg.add(f), Error);
 }

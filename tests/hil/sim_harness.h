@@ -18,7 +18,7 @@
 #include "hal/fake/fake_hal.h"
 #include "proto/schema_hash.h"
 #include "tests/firmware/host_peer.h"
-#include "sim/robot/sim_hal.h"
+#include "sim/board/sim_board.h"
 
 namespace apprentice::hil {
 

@@ -9,7 +9,7 @@ function(operator_test name)
     PROPERTIES ENVIRONMENT "APPRENTICE_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endfunction()
 
-set(OPERATOR_CLOSED_LOOP_LIBS apprentice_sim_operator apprentice_firmware apprentice_sim_robot
+set(OPERATOR_CLOSED_LOOP_LIBS apprentice_sim_operator apprentice_firmware apprentice_sim_board
   apprentice_hal_fake apprentice_fixture)
 
 # Against a kinematic end effector.

@@ -1,6 +1,6 @@
 // The simulated board's HAL devices: clock, arm, gripper, glove playback, flash-like store,
 // the board itself, and the pacer's arithmetic (never its sleeping: no timing assertions).
-#include "sim/robot/sim_hal.h"
+#include "sim/board/sim_board.h"
 
 #include <cmath>
 #include <cstdio>
@@ -11,8 +11,8 @@
 #include <unistd.h>
 
 #include "common/error.h"
-#include "sim/robot/glove_playback.h"
-#include "sim/robot/pacer.h"
+#include "sim/glove/glove_samples.h"
+#include "sim/board/pacer.h"
 #include "sim/robot/sim_endpoint.h"
 
 namespace apprentice::sim {
@@ -228,13 +228,33 @@ TEST(HalGlove, NoiseCanBeChangedWhilePlaying) {
   EXPECT_EQ(glove.noise_m(), 0.0);  // a refused setting changes nothing
 }
 
+TEST(GloveSamples, HalReadingsBecomeGloveSamplesAndBack) {
+  hal::GloveReading r{};
+  r.time_us = 1234;
+  for (int s = 0; s < 4; ++s) {
+    r.sensor[s].position_m[0] = s;
+    r.sensor[s].position_m[2] = 0.1 + 1e-9 * s;
+    r.sensor[s].quaternion[0] = 0.6;
+    r.sensor[s].quaternion[3] = 0.8;
+  }
+  const link::GloveSample g = toProto(r);
+  ASSERT_EQ(g.sensors_size(), 4);
+  EXPECT_EQ(g.time_us(), 1234u);
+  EXPECT_DOUBLE_EQ(g.sensors(3).x_m(), 3.0);
+  EXPECT_DOUBLE_EQ(g.sensors(2).qw(), 0.6);
+  EXPECT_DOUBLE_EQ(g.sensors(2).qz(), 0.8);
+  const hal::SensorPose back = fromProto(g.sensors(2));
+  EXPECT_EQ(back.position_m[2], r.sensor[2].position_m[2]);  // doubles: nothing is lost
+  EXPECT_EQ(back.quaternion[3], 0.8);
+}
+
 TEST(GlovePlayback, RecordingsBecomeKeyframesRelativeToTheFirstFrame) {
   grasp::GloveRecording rec;
   for (int i = 0; i < 3; ++i) {
-    grasp::GloveFrame* f = rec.add_frames();
+    link::GloveSample* f = rec.add_frames();
     f->set_time_us(5000000 + 33333 * static_cast<uint64_t>(i));
     for (int s = 0; s < 4; ++s) {
-      grasp::SensorPose* p = f->add_sensors();
+      link::SensorPose* p = f->add_sensors();
       p->set_x_m(0.01 * i);
       p->set_y_m(0.1 * s);
       p->set_qw(1.0);

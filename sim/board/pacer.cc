@@ -1,4 +1,4 @@
-#include "sim/robot/pacer.h"
+#include "sim/board/pacer.h"
 
 #include <cmath>
 #include <thread>

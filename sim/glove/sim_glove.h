@@ -1,0 +1,46 @@
+// The simulated data glove: a HAL glove that samples a hand motion at 30 Hz and adds sensor
+// noise.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <random>
+
+#include "hal/clock.h"
+#include "hal/glove.h"
+#include "sim/glove/hand_motion.h"
+
+namespace apprentice::sim {
+
+/// The data glove (thesis 4.1.1): samples the hand motion at 30 Hz of simulated time and adds
+/// seeded Gaussian position noise (default 1.5 cm per axis, as the magnetic trackers' 1-2 cm).
+class SimGlove final : public hal::Glove {
+ public:
+  /// Throws apprentice::Error if noise_m is negative or not finite.
+  SimGlove(const hal::Clock& clock, uint64_t seed = 1, double noise_m = 0.015);
+  /// Plays `source` from the current time on; nullptr returns to the built-in motion.
+  void load(std::unique_ptr<HandMotionSource> source);
+  /// The sensor's white position noise std per axis from the next sample on. Throws
+  /// apprentice::Error if negative or not finite.
+  void setNoise(double noise_m);
+  double noise_m() const { return noise_m_; }
+  /// The true (noise-free) pose of sensor s at the last sample taken; a new hand motion can
+  /// start from it so the glove does not jump.
+  const hal::SensorPose& lastTruePose(int s) const { return last_[s]; }
+  /// The newest sample when a 30 Hz sample instant has passed since the last read; kNoData
+  /// otherwise. Samples missed between reads are skipped (the tracker keeps no queue).
+  hal::Status read(hal::GloveReading& out) override;
+
+ private:
+  const hal::Clock& clock_;
+  std::unique_ptr<HandMotionSource> source_;
+  BuiltInHandMotion builtin_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+  double noise_m_ = 0.0;
+  uint64_t start_us_ = 0;
+  uint64_t last_read_us_ = 0;
+  uint64_t next_sample_ = 0;  // index of the next 30 Hz sample instant since start_us_
+  hal::SensorPose last_[hal::kGloveSensors]{};
+};
+
+}  // namespace apprentice::sim
