@@ -30,6 +30,7 @@ if(APPRENTICE_BUILD_BENCHMARKS)
 endif()
 
 include(cmake/Warnings.cmake)
+include(cmake/dependency_rules.cmake)
 
 # Every target includes from the repository root: #include "hal/arm.h", "host/task/planner.h".
 set(APPRENTICE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
@@ -44,3 +45,4 @@ add_subdirectory(host)      # host libraries and the apprentice CLI
 if(APPRENTICE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+apprentice_check_dependency_rules()

@@ -1,4 +1,10 @@
 // All devices of one board, passed to the firmware by reference (no global hal object).
+//
+// Every board has a clock, a link to the host and non-volatile memory. The other devices are
+// optional slots, in the manner of ArduPilot's AP_HAL: a board fills the ones it has and leaves
+// the rest null, and the firmware serves a command for an absent device with "not supported".
+// A new kind of device is one more slot here and one more part of the firmware; no other
+// device's code changes.
 #pragma once
 #include "hal/arm.h"
 #include "hal/byte_link.h"
@@ -9,13 +15,18 @@
 
 namespace apprentice::hal {
 
+/// The optional devices of a board; nullptr means the board has none.
+struct Devices {
+  Arm* arm = nullptr;          ///< the 6-DoF arm's drives and encoders
+  Gripper* gripper = nullptr;  ///< a parallel-jaw gripper on the arm's flange
+  Glove* glove = nullptr;      ///< the data glove's trackers (teleoperation, demonstrations)
+};
+
 struct Hal {
   Clock& clock;
-  Arm& arm;
-  Gripper& gripper;
-  Glove& glove;
   ByteLink& link;
   NvStore& store;
+  Devices devices;
   const char* board;  ///< name reported in Hello, e.g. "sim-ur5"
 };
 

@@ -177,7 +177,8 @@ struct FakeBoard {
   FakeGlove glove;
   FakeByteLink link;
   FakeNvStore store;
-  Hal hal() { return Hal{clock, arm, gripper, glove, link, store, "fake"}; }
+  /// The HAL with every device present.
+  Hal hal() { return Hal{clock, link, store, {&arm, &gripper, &glove}, "fake"}; }
   /// Advances fake time and the fake devices by dt_us.
   void advance(uint64_t dt_us) {
     clock.now_us += dt_us;

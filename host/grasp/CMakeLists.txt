@@ -14,5 +14,5 @@ add_library(apprentice_grasp STATIC
 target_include_directories(apprentice_grasp PUBLIC ${APPRENTICE_ROOT}
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(apprentice_grasp PUBLIC apprentice_learning apprentice_common
-  apprentice_proto_host apprentice_hal Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs)
+  apprentice_proto_host Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs)
 apprentice_warnings(apprentice_grasp)

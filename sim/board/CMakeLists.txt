@@ -1,7 +1,9 @@
-# The simulated board: its devices on one SimWorld, its flash store in a file, and the pacer
-# that runs the lockstep loop at a multiple of wall time.
-add_library(apprentice_sim_board STATIC sim_board.cc sim_nv_store.cc pacer.cc)
+# The simulated board: world, monotonic firmware clock, the HAL devices it has, the flash
+# store in a file, the firmware, the pacer and the sim endpoint's requests, in one class that
+# apprentice-firmware and the tests build alike.
+add_library(apprentice_sim_board STATIC simulated_board.cc sim_nv_store.cc pacer.cc)
 target_include_directories(apprentice_sim_board PUBLIC ${APPRENTICE_ROOT})
-target_link_libraries(apprentice_sim_board PUBLIC apprentice_sim_robot apprentice_sim_glove
-  apprentice_hal apprentice_common)
+target_link_libraries(apprentice_sim_board PUBLIC apprentice_firmware apprentice_sim_robot
+  apprentice_sim_glove apprentice_sim_operator apprentice_sim_link apprentice_hal
+  apprentice_proto_host apprentice_common)
 apprentice_warnings(apprentice_sim_board)

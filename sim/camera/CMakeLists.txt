@@ -1,6 +1,5 @@
 # Simulated camera: pinhole renderer of textured tabletop objects and the CODID-like detection
-# benchmark generator (issue 5). OpenCV and Eigen only; SimulatedCamera implements the host's
-# header-only vision::Camera interface (host/vision/camera.h), nothing of the host is linked.
+# benchmark generator. OpenCV and Eigen only; nothing of the host is included or linked.
 add_library(apprentice_sim_camera STATIC pinhole_renderer.cc codid_benchmark.cc simulated_camera.cc)
 target_include_directories(apprentice_sim_camera PUBLIC ${APPRENTICE_ROOT})
 target_link_libraries(apprentice_sim_camera PUBLIC opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen)

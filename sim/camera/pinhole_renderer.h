@@ -1,4 +1,4 @@
-// Simulated pinhole camera for the table scene (issue 5): textured boxes and cylinders with
+// Simulated pinhole camera for the table scene: textured boxes and cylinders with
 // poses, occlusion by a z-buffer, Lambertian shading under a named lighting condition, sensor
 // blur and noise. OpenCV and Eigen only (no Simbody), so the robot simulator can feed it the
 // poses of its bodies.

@@ -90,6 +90,15 @@ bool KeyframeHandMotion::poseAt(double t_s, hal::SensorPose out[hal::kGloveSenso
   return true;
 }
 
+RestingHand::RestingHand(const hal::SensorPose pose[hal::kGloveSensors]) {
+  std::copy(pose, pose + hal::kGloveSensors, pose_);
+}
+
+bool RestingHand::poseAt(double, hal::SensorPose out[hal::kGloveSensors]) {
+  std::copy(pose_, pose_ + hal::kGloveSensors, out);
+  return true;
+}
+
 bool BuiltInHandMotion::poseAt(double t, hal::SensorPose out[hal::kGloveSensors]) {
   constexpr double kPi = 3.14159265358979323846;
   // Back of the hand: a slow figure-eight 25 cm above the table in front of the robot.

@@ -37,6 +37,16 @@ class KeyframeHandMotion final : public HandMotionSource {
   std::vector<HandKeyframe> frames_;
 };
 
+/// A hand holding still at one pose (a person who stopped moving).
+class RestingHand final : public HandMotionSource {
+ public:
+  explicit RestingHand(const hal::SensorPose pose[hal::kGloveSensors]);
+  bool poseAt(double t_s, hal::SensorPose out[hal::kGloveSensors]) override;
+
+ private:
+  hal::SensorPose pose_[hal::kGloveSensors];
+};
+
 /// The built-in motion played when nothing is loaded: a relaxed hand, palm down, sweeping
 /// slowly over the table in front of the robot (period 8 s) while the fingers open and close
 /// (period 4 s); it never ends.

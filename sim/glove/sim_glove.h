@@ -26,6 +26,8 @@ class SimGlove final : public hal::Glove {
   /// The true (noise-free) pose of sensor s at the last sample taken; a new hand motion can
   /// start from it so the glove does not jump.
   const hal::SensorPose& lastTruePose(int s) const { return last_[s]; }
+  /// All four of them, in sensor order.
+  const hal::SensorPose* lastTruePoses() const { return last_; }
   /// The newest sample when a 30 Hz sample instant has passed since the last read; kNoData
   /// otherwise. Samples missed between reads are skipped (the tracker keeps no queue).
   hal::Status read(hal::GloveReading& out) override;

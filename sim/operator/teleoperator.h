@@ -1,4 +1,4 @@
-// The closed-loop simulated operator of thesis ch. 2 (issue 3): a person who watches the end
+// The closed-loop simulated operator of thesis ch. 2: a person who watches the end
 // effector (EE) and steers it along a path by moving the data glove's back-of-hand sensor.
 // The firmware maps hand displacement to EE velocity (Teleop), so this person closes the loop
 // through their eyes: they see the EE a reaction delay late, aim a little ahead along the

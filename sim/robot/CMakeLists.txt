@@ -2,8 +2,7 @@
 add_library(apprentice_sim_robot STATIC
   contact_geometry.cc
   sim_world.cc
-  sim_arm.cc
-  sim_endpoint.cc)
+  sim_arm.cc)
 target_include_directories(apprentice_sim_robot PUBLIC ${APPRENTICE_ROOT})
 target_include_directories(apprentice_sim_robot SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
 target_link_libraries(apprentice_sim_robot

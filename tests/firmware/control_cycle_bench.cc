@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "firmware/core/firmware.h"
+#include "firmware/core/ik.h"
 #include "firmware/core/virtual_fixture.h"
 #include "wire/frame.h"
 #include "hal/fake/fake_hal.h"
@@ -67,7 +68,8 @@ void BM_ControlCycle_CartesianMove(benchmark::State& state) {
   uint32_t seq = 0;
   apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
   e.which_body = apprentice_link_Envelope_hello_tag;
-  e.body.hello = {proto::kProtocolVersion, proto::kSchemaHash, "bench", false, ""};
+  e.body.hello.protocol_version = proto::kProtocolVersion;
+  e.body.hello.schema_hash = proto::kSchemaHash;
   inject(board, e, ++seq);
   fw.tick();
   std::vector<double> ns;

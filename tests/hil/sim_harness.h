@@ -1,51 +1,40 @@
-// The firmware on the simulated board in one process: Firmware + SimWorld in lockstep, with a
-// host side that speaks real frames through a fake byte link (no sockets, no threads), so
-// closed-loop behaviour on the Simbody arm is tested deterministically in firmware time.
+// The firmware on the simulated board in one process: the production SimulatedBoard (world,
+// clock, devices, store, firmware) in lockstep, with a host side that speaks real frames
+// through an in-memory byte link (no sockets, no threads), so closed-loop behaviour on the
+// Simbody arm is tested deterministically in firmware time.
 #pragma once
 #include <gtest/gtest.h>
 #include <pb_decode.h>
 #include <pb_encode.h>
 
-#include <cstdio>
 #include <functional>
-#include <memory>
-#include <string>
-#include <unistd.h>
-#include <vector>
 
-#include "firmware/core/firmware.h"
-#include "wire/frame.h"
 #include "hal/fake/fake_hal.h"
 #include "proto/schema_hash.h"
+#include "sim/board/simulated_board.h"
 #include "tests/firmware/host_peer.h"
-#include "sim/board/sim_board.h"
+#include "wire/frame.h"
 
 namespace apprentice::hil {
 
+inline sim::BoardOptions boardOptions(const sim::Scene& scene) {
+  sim::BoardOptions o;
+  o.scene = scene;
+  return o;
+}
+
 struct SimHarness : fw::testing::HostPeer {
-  sim::SimWorld world;
-  std::string store_path;
-  std::unique_ptr<sim::SimBoard> board;
   hal::fake::FakeByteLink link;
-  std::unique_ptr<fw::Firmware> fw;
+  sim::SimulatedBoard board;
+  sim::SimWorld& world;
+  fw::Firmware* fw;
   uint64_t heartbeat_every_ticks = 50;
 
-  explicit SimHarness(const sim::Scene& scene = sim::defaultScene()) {
-    world.loadScene(scene);
-    char tmpl[] = "/tmp/apprentice-hil-nv-XXXXXX";
-    int fd = mkstemp(tmpl);
-    close(fd);
-    unlink(tmpl);
-    store_path = tmpl;
-    sim::SimBoardOptions o;
-    o.nv_store_path = store_path;
-    o.nv_store_size = fw::StoreLayout::kMinimumSize;
-    board = std::make_unique<sim::SimBoard>(world, o);
-    fw = std::make_unique<fw::Firmware>(board->hal(link), fw::defaultFirmwareConfig());
-    EXPECT_EQ(fw->init(), hal::Status::kOk);
+  explicit SimHarness(const sim::Scene& scene = sim::defaultScene()) : SimHarness(boardOptions(scene)) {}
+  explicit SimHarness(const sim::BoardOptions& options)
+      : board(link, options), world(board.world()), fw(&board.firmware()) {
     keep_telemetry = false;
   }
-  ~SimHarness() { unlink(store_path.c_str()); }
 
   uint32_t send(apprentice_link_Envelope env) {
     const auto f = frame(env);
@@ -58,8 +47,7 @@ struct SimHarness : fw::testing::HostPeer {
       hb.which_body = apprentice_link_Envelope_heartbeat_tag;
       send(hb);
     }
-    fw->tick();
-    world.step();
+    board.tick();
     uint8_t buf[4096];
     size_t n;
     while ((n = link.drain(buf, sizeof(buf))) > 0) receive(buf, n);

@@ -1,6 +1,7 @@
 // The simulated operator steering the simulated arm through the firmware's teleoperation, in
-// one process and in firmware time (tests/hil/sim_harness.h): Firmware + SimWorld + SimGlove
-// playing a Teleoperator. Shared by the closed-loop tests and the tuning report.
+// one process and in firmware time (tests/hil/sim_harness.h): the simulated board with its
+// operator on the glove, started as the sim endpoint's start_operator starts it. Shared by the
+// closed-loop tests and the tuning report.
 #pragma once
 #include <cmath>
 #include <cstring>
@@ -23,7 +24,7 @@
 
 namespace apprentice::op_test {
 
-/// The obstacle scenario's detour as the lead fixed it: a lift over a box on the first +y line.
+/// The obstacle scenario's detour: a lift over a box on the first +y line.
 inline std::vector<Eigen::Vector3d> obstacleDetour() {
   return {{0.40, -0.20, 0.10}, {0.40, -0.10, 0.10}, {0.40, -0.10, 0.18}, {0.40, 0.00, 0.18}, {0.40, 0.00, 0.10},
           {0.40, 0.10, 0.10},  {0.40, 0.10, 0.30},  {0.65, 0.10, 0.30},  {0.65, 0.10, 0.10}};
@@ -161,25 +162,16 @@ struct ClosedLoop {
   /// `intended`. The tool must already be at path[0] and Teleop enabled.
   RunResult run(const std::vector<Eigen::Vector3d>& path, const std::vector<Eigen::Vector3d>& intended,
                 uint64_t seed, const sim::TeleoperatorOptions& options = {}) {
-    const hal::SensorPose& hand = h.board->glove().lastTruePose(0);
-    auto owned = std::make_unique<sim::Teleoperator>(
-        path, options, seed,
-        [this] {
-          const sim::RigidPose tcp = h.world.toolPose();
-          return Eigen::Vector3d(tcp.position_m[0], tcp.position_m[1], tcp.position_m[2]);
-        },
-        Eigen::Vector3d(hand.position_m[0], hand.position_m[1], hand.position_m[2]));
-    sim::Teleoperator* op = owned.get();
-    h.board->glove().setNoise(options.glove_noise_m);
-    h.board->glove().load(std::move(owned));
-    const uint64_t t0 = h.world.time_us();
+    h.board.startOperator(path, options, seed);
+    const sim::Teleoperator* op = h.board.activeOperator();
+    const uint64_t t0 = h.board.clock().micros();
     RunResult r;
     double sum2 = 0.0;
     const int max_ticks = static_cast<int>((op->timeout_s() + 1.0) * 1000);
     for (int i = 0; i < max_ticks && !op->done(); ++i) {
       h.tick();
       if (i % 20 == 0) {
-        RunSample s{(h.world.time_us() - t0) * 1e-6, h.fw->toolPose().translation(),
+        RunSample s{(h.board.clock().micros() - t0) * 1e-6, h.fw->toolPose().translation(),
                     h.fw->fixture().fixturingFactor(), h.fw->fixture().state(), op->hand_m(),
                     op->seenEe_m(), op->desiredVelocity_m_s(), op->responsiveness()};
         const double d = fixture::distanceToPath_m(intended, s.ee_m);
@@ -190,7 +182,7 @@ struct ClosedLoop {
     }
     r.done = op->done();
     r.timed_out = op->timedOut();
-    r.duration_s = op->done() ? op->endTime_s() : (h.world.time_us() - t0) * 1e-6;
+    r.duration_s = op->done() ? op->endTime_s() : (h.board.clock().micros() - t0) * 1e-6;
     r.segment_start_s = op->segmentStartTimes_s();
     r.rms_deviation_m = r.samples.empty() ? 0.0 : std::sqrt(sum2 / r.samples.size());
     r.faults = h.fw->faults();
@@ -212,7 +204,7 @@ inline RunResult teleoperatedRun(const std::vector<Eigen::Vector3d>& path,
   ClosedLoop c;
   c.setParam("teleop.filter_alpha", static_cast<float>(filterAlpha()));
   c.setParam("fixture.per_sample", stateUpdate() == fixture::StateUpdate::kPerSample ? 1.0f : 0.0f);
-  c.h.board->glove().setNoise(options.glove_noise_m);
+  c.h.board.glove().setNoise(options.glove_noise_m);
   c.moveTo(path.front());
   if (model) {
     const std::string err = c.upload(*model);

@@ -1,6 +1,9 @@
 // The simulated board's HAL devices: clock, arm, gripper, glove playback, flash-like store,
-// the board itself, and the pacer's arithmetic (never its sleeping: no timing assertions).
-#include "sim/board/sim_board.h"
+// and the pacer's arithmetic (never its sleeping: no timing assertions).
+#include "hal/hal.h"
+#include "sim/board/sim_nv_store.h"
+#include "sim/glove/sim_glove.h"
+#include "sim/robot/sim_arm.h"
 
 #include <cmath>
 #include <cstdio>
@@ -13,7 +16,6 @@
 #include "common/error.h"
 #include "sim/glove/glove_samples.h"
 #include "sim/board/pacer.h"
-#include "sim/robot/sim_endpoint.h"
 
 namespace apprentice::sim {
 namespace {
@@ -335,26 +337,6 @@ TEST(HalNvStore, BehavesLikeNorFlashAndPersists) {
   std::remove(path.c_str());
 }
 
-TEST(HalBoard, HandsOutTheHal) {
-  const std::string path = tempPath("board.bin");
-  std::remove(path.c_str());
-  SimWorld w;
-  SimBoardOptions o;
-  o.nv_store_path = path;
-  SimBoard board(w, o);
-  NullLink link;
-  hal::Hal h = board.hal(link);
-  EXPECT_STREQ(h.board, "sim-ur5");
-  EXPECT_EQ(&h.link, &link);
-  EXPECT_EQ(&h.arm, &board.arm());
-  EXPECT_EQ(h.store.size(), o.nv_store_size);
-  w.step();
-  EXPECT_EQ(h.clock.micros(), 1000u);
-  hal::GloveReading r;
-  EXPECT_EQ(h.glove.read(r), hal::Status::kOk);  // sample 0 at t = 0 is due
-  std::remove(path.c_str());
-}
-
 TEST(Pacing, DeadlinesScaleWithTheSpeedup) {
   Pacer unpaced(0.0);
   EXPECT_FALSE(unpaced.paced());
@@ -377,18 +359,20 @@ TEST(Pacing, DeadlinesScaleWithTheSpeedup) {
 // The firmware's view: only the hal::Hal it is handed. A joint PD with gravity compensation
 // written against the HAL, in lockstep with the world, moves the wrist 0.3 rad and holds it;
 // a grip command through the HAL closes the jaws. Unpaced (speedup 0), as tests run.
-TEST(HalBoard, LockstepServoThroughTheHal) {
+TEST(HalDevices, LockstepServoThroughTheHal) {
   const std::string path = tempPath("lockstep.bin");
   std::remove(path.c_str());
   SimWorld w;
-  SimBoardOptions o;
-  o.nv_store_path = path;
-  SimBoard board(w, o);
+  SimClock clock(w);
+  SimArm arm(w);
+  SimGripper gripper(w);
+  SimGlove glove(clock);
+  SimNvStore store(path);
   NullLink link;
-  hal::Hal h = board.hal(link);
+  hal::Hal h{clock, link, store, {&arm, &gripper, &glove}, "sim-ur5"};
   Pacer pacer(0.0);
   hal::JointState js;
-  ASSERT_EQ(h.arm.read(js), hal::Status::kOk);
+  ASSERT_EQ(h.devices.arm->read(js), hal::Status::kOk);
   double target[6];
   for (int i = 0; i < 6; ++i) target[i] = js.position_rad[i];
   target[5] += 0.3;
@@ -396,74 +380,25 @@ TEST(HalBoard, LockstepServoThroughTheHal) {
   int glove_samples = 0;
   while (h.clock.micros() < 1500000) {
     // firmware.tick()
-    ASSERT_EQ(h.arm.read(js), hal::Status::kOk);
+    ASSERT_EQ(h.devices.arm->read(js), hal::Status::kOk);
     double g[6], tau[6];
     w.gravityTorques(js.position_rad, g);  // stands in for the firmware's own model
     for (int i = 0; i < 6; ++i)
       tau[i] = kp[i] * (target[i] - js.position_rad[i]) - kd[i] * js.velocity_rad_s[i] + g[i];
-    ASSERT_EQ(h.arm.writeTorques(tau), hal::Status::kOk);
-    ASSERT_EQ(h.gripper.writeForce(-20), hal::Status::kOk);
+    ASSERT_EQ(h.devices.arm->writeTorques(tau), hal::Status::kOk);
+    ASSERT_EQ(h.devices.gripper->writeForce(-20), hal::Status::kOk);
     hal::GloveReading gr;
-    if (h.glove.read(gr) == hal::Status::kOk) ++glove_samples;
+    if (h.devices.glove->read(gr) == hal::Status::kOk) ++glove_samples;
     w.step();
     pacer.wait(w.time_us());
   }
-  ASSERT_EQ(h.arm.read(js), hal::Status::kOk);
+  ASSERT_EQ(h.devices.arm->read(js), hal::Status::kOk);
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(js.position_rad[i], target[i], 5e-3) << i;
   hal::GripperReading gr;
-  ASSERT_EQ(h.gripper.read(gr), hal::Status::kOk);
+  ASSERT_EQ(h.devices.gripper->read(gr), hal::Status::kOk);
   EXPECT_LT(gr.width_m, 1e-3);
   EXPECT_EQ(glove_samples, 45);  // 1.5 s at 30 Hz
   std::remove(path.c_str());
-}
-
-TEST(SimEndpoint, LoadsScenesAndReportsGroundTruth) {
-  SimWorld w;
-  SimRequest req;
-  req.set_id(7);
-  Scene* s = req.mutable_load_scene();
-  *s = defaultScene();
-  SceneObject* o = s->add_objects();
-  o->set_name("cube");
-  o->mutable_size_m()->set_x(0.04);
-  o->mutable_size_m()->set_y(0.04);
-  o->mutable_size_m()->set_z(0.04);
-  o->set_mass_kg(0.1);
-  o->mutable_pose()->mutable_position_m()->set_x(-0.5);
-  o->mutable_pose()->mutable_position_m()->set_z(0.02);
-  o->mutable_pose()->set_qw(1);
-  SimResponse r = serveSimRequest(w, req);
-  EXPECT_TRUE(r.ok()) << r.error();
-  EXPECT_EQ(r.id(), 7u);
-  ASSERT_EQ(r.poses_size(), 1);
-  EXPECT_EQ(r.poses(0).name(), "cube");
-  EXPECT_NEAR(r.poses(0).pose().position_m().x(), -0.5, 1e-9);
-  for (int k = 0; k < 5; ++k) w.step();
-  SimRequest t;
-  t.set_id(8);
-  t.set_get_time(true);
-  r = serveSimRequest(w, t);
-  EXPECT_TRUE(r.ok());
-  EXPECT_EQ(r.time_us(), 5000u);
-  EXPECT_EQ(r.poses_size(), 0);
-  // A bad scene is refused with the reason; the world keeps its cube.
-  o->set_mass_kg(0);
-  req.set_id(9);
-  r = serveSimRequest(w, req);
-  EXPECT_FALSE(r.ok());
-  EXPECT_NE(r.error().find("mass_kg"), std::string::npos) << r.error();
-  EXPECT_EQ(r.poses_size(), 0);
-  SimRequest p;
-  p.set_id(10);
-  p.set_get_poses(true);
-  r = serveSimRequest(w, p);
-  EXPECT_TRUE(r.ok());
-  ASSERT_EQ(r.poses_size(), 1);
-  EXPECT_EQ(r.time_us(), 5000u);
-  SimRequest empty;
-  r = serveSimRequest(w, empty);
-  EXPECT_FALSE(r.ok());
-  EXPECT_NE(r.error().find("no body"), std::string::npos);
 }
 
 }  // namespace

@@ -1,71 +1,50 @@
-// Firmware: teleoperation from the glove's back-of-hand sensor, shaped by the virtual fixture
-// (thesis 2.5, eqs. 2.1-2.7).
-#include <math.h>
-#include <string.h>
+#include "firmware/core/teleoperation.h"
 
-#include "firmware/core/firmware.h"
-#include "wire/crc32.h"
+#include <math.h>
+
+#include "firmware/core/ik.h"
+#include "firmware/core/scheduler.h"
 
 namespace apprentice::fw {
 
 namespace {
 constexpr double kDt_s = 1.0 / Scheduler::kTickRateHz;
+/// A glove that went quiet this long (two samples missed) means no motion.
+constexpr uint64_t kGloveSilence_us = 100000;
 bool finite(float v) { return isfinite(v); }
 }  // namespace
 
-// ---- teleoperation (thesis 2.5) ------------------------------------------------------------
-
-void Firmware::onTeleop(uint32_t seq, const apprentice_link_Teleop& t) {
-  if (!t.enable) {
-    if (motion_ == apprentice_link_MotionState_MOTION_TELEOP) {
-      motion_ = apprentice_link_MotionState_MOTION_IDLE;
-      motion_result_ = apprentice_link_Result_RESULT_OK;
-      qd_ref_.setZero();
-    }
-    ack(seq, apprentice_link_Result_RESULT_OK, "");
-    return;
-  }
-  if (!acceptingMotion(seq)) return;
-  if (motion_ != apprentice_link_MotionState_MOTION_IDLE) {
-    ack(seq, apprentice_link_Result_RESULT_REJECTED, "a motion is running: Stop it first");
-    return;
-  }
+CommandResult Teleoperation::start(const apprentice_link_Teleop& t, const Vector6d& q_ref) {
   if (!finite(t.scale) || !finite(t.max_speed_m_s) || t.scale < 0.0f || t.scale > 10.0f ||
-      t.max_speed_m_s < 0.0f || t.max_speed_m_s > 1.0f) {
-    ack(seq, apprentice_link_Result_RESULT_INVALID, "scale must be in [0, 10], max speed in [0, 1] m/s");
-    return;
-  }
-  if (t.use_fixture && !fixture_.loaded()) {
-    ack(seq, apprentice_link_Result_RESULT_REJECTED, "no fixture model uploaded");
-    return;
-  }
-  teleop_scale_ = t.scale == 0.0f ? 1.0 : t.scale;
-  teleop_max_speed_ = t.max_speed_m_s == 0.0f ? 0.3 : t.max_speed_m_s;
-  teleop_fixture_ = t.use_fixture;
+      t.max_speed_m_s < 0.0f || t.max_speed_m_s > 1.0f)
+    return refused(apprentice_link_Result_RESULT_INVALID, "scale must be in [0, 10], max speed in [0, 1] m/s");
+  if (t.use_fixture && !fixture_.loaded())
+    return refused(apprentice_link_Result_RESULT_REJECTED, "no fixture model uploaded");
+  scale_ = t.scale == 0.0f ? 1.0 : t.scale;
+  max_speed_m_s_ = t.max_speed_m_s == 0.0f ? 0.3 : t.max_speed_m_s;
+  use_fixture_ = t.use_fixture;
   Kinematics k;
-  forwardKinematics(model_, q_ref_, k);
-  teleop_ref_ = k.tool;
+  forwardKinematics(model_, q_ref, k);
+  ref_ = k.tool;
   hand_valid_ = false;
   v_user_.setZero();
   fixture_.restart();
-  motion_seq_ = seq;
-  motion_ = apprentice_link_MotionState_MOTION_TELEOP;
-  ack(seq, apprentice_link_Result_RESULT_OK, "");
+  return accepted();
 }
 
-void Firmware::teleopGlove(const hal::GloveReading& g) {
+void Teleoperation::onGlove(const hal::GloveReading& g) {
   const hal::SensorPose& hand = g.sensor[static_cast<int>(hal::GloveSensor::kBackOfHand)];
   const Eigen::Vector3d h(hand.position_m[0], hand.position_m[1], hand.position_m[2]);
   if (!h.allFinite()) return;
   if (hand_valid_ && g.time_us > hand_prev_us_) {
     // Hand motion mapped to robot motion: the operator's desired tool velocity.
     const double dt = (g.time_us - hand_prev_us_) * 1e-6;
-    Eigen::Vector3d v = hand_tracker_.update(h, dt, params_.get(Param::kTeleopFilterAlpha)) * teleop_scale_;
+    Eigen::Vector3d v = hand_tracker_.update(h, dt, params_.get(Param::kTeleopFilterAlpha)) * scale_;
     const double speed = v.norm();
-    if (speed > teleop_max_speed_) v *= teleop_max_speed_ / speed;
+    if (speed > max_speed_m_s_) v *= max_speed_m_s_ / speed;
     v_user_ = v;
     v_user_us_ = g.time_us;
-    if (teleop_fixture_) observeHand(h);
+    if (use_fixture_) observeHand(h);
   } else {
     hand_stored_m_ = h;
     hand_tracker_.reset(h);
@@ -74,7 +53,7 @@ void Firmware::teleopGlove(const hal::GloveReading& g) {
   hand_valid_ = true;
 }
 
-void Firmware::observeHand(const Eigen::Vector3d& h) {
+void Teleoperation::observeHand(const Eigen::Vector3d& h) {
   const double dz = fixture_.loaded() ? fixture_.model().dead_zone_m : 0.02;
   const double delta = dz > 0.0 ? dz : 0.02;
   const Eigen::Vector3d moved = h - hand_stored_m_;
@@ -92,52 +71,52 @@ void Firmware::observeHand(const Eigen::Vector3d& h) {
   }
 }
 
-void Firmware::teleopStep() {
-  // A glove that went quiet (two samples missed) means no motion.
-  Eigen::Vector3d v = hal_.clock.micros() - v_user_us_ > 100000 ? Eigen::Vector3d::Zero() : v_user_;
-  if (teleop_fixture_) {
+void Teleoperation::step(uint64_t now_us, const Vector6d& q_ref, Vector6d& q_next, Vector6d& qd_next) {
+  Eigen::Vector3d v = now_us - v_user_us_ > kGloveSilence_us ? Eigen::Vector3d::Zero() : v_user_;
+  if (use_fixture_) {
     const float in[3] = {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
     float out[3];
     fixture_.apply(in, out);
     v = Eigen::Vector3d(out[0], out[1], out[2]);
   }
-  Eigen::Vector3d p = teleop_ref_.translation() + v * kDt_s;
+  Eigen::Vector3d p = ref_.translation() + v * kDt_s;
   // The reference never leaves the workspace: it slides along its walls.
   p.x() = fmin(fmax(p.x(), params_.get(Param::kWorkspaceXMin_m)), params_.get(Param::kWorkspaceXMax_m));
   p.y() = fmin(fmax(p.y(), params_.get(Param::kWorkspaceYMin_m)), params_.get(Param::kWorkspaceYMax_m));
   p.z() = fmin(fmax(p.z(), params_.get(Param::kWorkspaceZMin_m)), params_.get(Param::kWorkspaceZMax_m));
-  Eigen::Isometry3d target = teleop_ref_;
+  Eigen::Isometry3d target = ref_;
   target.translation() = p;
-  Vector6d q = q_ref_;
+  Vector6d q = q_ref;
   IkOptions opt;
   opt.max_iterations = 4;
-  const IkResult r = solveIk(model_, target, q_min_, q_max_, q, opt);
+  const IkResult r = solveIk(model_, target, arm_.qMin(), arm_.qMax(), q, opt);
   if (r.position_error_m > 0.002 || r.orientation_error_rad > 0.02) {
     // Out of reach in that direction: hold and keep listening to the operator.
-    qd_ref_.setZero();
+    q_next = q_ref;
+    qd_next.setZero();
     return;
   }
   // Near a singularity (the edge of the reach, over the base) a small tool step takes a large
   // joint step: slow the step down so no joint goes past its share of the velocity limit
   // (the servo would fault on it), and keep listening, so the operator can back out. The
   // reference then follows where the slowed step really takes the tool.
-  Vector6d step = q - q_ref_;
+  Vector6d step = q - q_ref;
   const double share = params_.get(Param::kJointVelScale);
   double slow = 1.0;
   for (int i = 0; i < kJoints; ++i) {
-    const double most = share * v_max_[i] * kDt_s;
+    const double most = share * arm_.vMax()[i] * kDt_s;
     if (fabs(step[i]) > most) slow = fmin(slow, most / fabs(step[i]));
   }
   if (slow < 1.0) {
     step *= slow;
-    q = q_ref_ + step;
+    q = q_ref + step;
     Kinematics reached;
     forwardKinematics(model_, q, reached);
     target.translation() = reached.tool.translation();
   }
-  qd_ref_ = step / kDt_s;
-  q_ref_ = q;
-  teleop_ref_ = target;
+  qd_next = step / kDt_s;
+  q_next = q;
+  ref_ = target;
 }
 
 }  // namespace apprentice::fw

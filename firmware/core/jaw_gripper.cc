@@ -1,0 +1,58 @@
+#include "firmware/core/jaw_gripper.h"
+
+#include <math.h>
+
+namespace apprentice::fw {
+
+namespace {
+bool finite(float v) { return isfinite(v); }
+}  // namespace
+
+void JawGripper::init(hal::Gripper* gripper) {
+  gripper_ = gripper;
+  hal::GripperLimits gl;
+  if (gripper_ && gripper_->limits(gl) == hal::Status::kOk) control_.configure(gl);
+}
+
+bool JawGripper::sense(double dt_s) {
+  if (!gripper_ || gripper_->read(reading_) != hal::Status::kOk) return false;
+  // A first-order filter of the width's differences; the backend's own speed is not trusted.
+  if (width_valid_) {
+    const double raw = (reading_.width_m - width_prev_m_) / dt_s;
+    speed_m_s_ += 0.2 * (raw - speed_m_s_);
+  }
+  width_prev_m_ = reading_.width_m;
+  width_valid_ = true;
+  reading_.velocity_m_s = speed_m_s_;
+  return true;
+}
+
+void JawGripper::update(double dt_s) {
+  if (gripper_) gripper_->writeForce(control_.update(reading_, dt_s));
+}
+
+CommandResult JawGripper::command(uint32_t seq, const apprentice_link_GripperCommand& g, const ParamTable& params) {
+  if (!gripper_) return refused(apprentice_link_Result_RESULT_NOT_SUPPORTED, "this board has no gripper");
+  if (!finite(g.width_m) || !finite(g.force_n) || g.force_n < 0.0f)
+    return refused(apprentice_link_Result_RESULT_INVALID, "width and force must be finite, force >= 0");
+  const double force = g.force_n == 0.0f ? params.get(Param::kGripForce_n) : g.force_n;
+  switch (g.mode) {
+    case apprentice_link_GripperCommand_Mode_MODE_OPEN:
+      control_.open();
+      break;
+    case apprentice_link_GripperCommand_Mode_MODE_CLOSE:
+      control_.close(force);
+      break;
+    case apprentice_link_GripperCommand_Mode_MODE_POSITION:
+      if (g.width_m < 0.0f || g.width_m > 0.2f)
+        return refused(apprentice_link_Result_RESULT_INVALID, "width out of range");
+      control_.position(g.width_m, force);
+      break;
+    default:
+      return refused(apprentice_link_Result_RESULT_INVALID, "unknown gripper mode");
+  }
+  seq_ = seq;
+  return accepted();
+}
+
+}  // namespace apprentice::fw

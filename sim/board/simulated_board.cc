@@ -1,0 +1,211 @@
+#include "sim/board/simulated_board.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <utility>
+
+#include "common/error.h"
+#include "firmware/core/board_storage.h"
+#include "sim/glove/glove_samples.h"
+#include "sim/link/sim_endpoint_server.h"
+
+namespace apprentice::sim {
+
+namespace {
+
+/// The firmware's static storage holds one board's firmware at a time.
+bool g_static_firmware_in_use = false;
+
+/// Plays a shared operator on the glove, so the board can still ask the operator for its
+/// status while the glove owns the source.
+class SharedOperatorMotion final : public HandMotionSource {
+ public:
+  explicit SharedOperatorMotion(std::shared_ptr<Teleoperator> op) : op_(std::move(op)) {}
+  bool poseAt(double t_s, hal::SensorPose out[hal::kGloveSensors]) override { return op_->poseAt(t_s, out); }
+
+ private:
+  std::shared_ptr<Teleoperator> op_;
+};
+
+std::string newStorePath() {
+  char tmpl[] = "/tmp/apprentice-nv-XXXXXX";
+  const int fd = mkstemp(tmpl);
+  if (fd < 0) throw Error("cannot create a temporary store file in /tmp");
+  close(fd);
+  unlink(tmpl);  // SimNvStore creates it fresh (fully erased)
+  return tmpl;
+}
+
+uint64_t micros(double t_s) { return static_cast<uint64_t>(std::llround(t_s * 1e6)); }
+
+}  // namespace
+
+SimulatedBoard::SimulatedBoard(hal::ByteLink& link, const BoardOptions& o)
+    : clock_(world_),
+      arm_(world_),
+      gripper_(world_),
+      glove_(clock_, o.glove_seed, o.glove_noise_m),
+      store_path_(o.store_path.empty() ? newStorePath() : o.store_path),
+      temp_store_(o.store_path.empty()),
+      store_(std::make_unique<SimNvStore>(store_path_, fw::StoreLayout::kMinimumSize)),
+      hal_{clock_, link, *store_,
+           {o.devices.arm ? &arm_ : nullptr, o.devices.gripper ? &gripper_ : nullptr,
+            o.devices.glove ? &glove_ : nullptr},
+           kBoardName},
+      pacer_(o.speedup) {
+  world_.loadScene(o.scene);
+  if (o.static_firmware) {
+    if (g_static_firmware_in_use) throw Error("the static firmware storage is in use by another board");
+    firmware_ = &fw::constructBoardFirmware(hal_, o.firmware);
+    g_static_firmware_in_use = static_firmware_ = true;
+  } else {
+    owned_firmware_ = std::make_unique<fw::Firmware>(hal_, o.firmware);
+    firmware_ = owned_firmware_.get();
+  }
+  if (firmware_->init() != hal::Status::kOk) {
+    if (static_firmware_) g_static_firmware_in_use = false;
+    throw Error("firmware init failed: the board's devices did not answer");
+  }
+}
+
+SimulatedBoard::~SimulatedBoard() {
+  if (static_firmware_) {
+    firmware_->~Firmware();
+    g_static_firmware_in_use = false;
+  }
+  store_.reset();
+  if (temp_store_) unlink(store_path_.c_str());
+}
+
+void SimulatedBoard::tick() {
+  firmware_->tick();
+  world_.step();
+}
+
+void SimulatedBoard::run(SimEndpointServer* endpoint, const volatile sig_atomic_t* stop, double duration_s) {
+  const uint64_t end_us = duration_s > 0 ? micros(duration_s) : 0;
+  const SimRequestHandler handler = [this](const SimRequest& r) { return handle(r); };
+  while (!*stop) {
+    if (endpoint) endpoint->poll(handler);
+    tick();
+    if (end_us != 0 && clock_.micros() >= end_us) break;
+    pacer_.wait(world_.time_us());
+  }
+}
+
+SimResponse SimulatedBoard::handle(const SimRequest& request) {
+  SimResponse r;
+  try {
+    serve(request, r);
+    r.set_ok(true);
+    for (const ObjectPose& p : world_.objectPoses()) *r.add_poses() = p;
+  } catch (const std::exception& e) {
+    r.Clear();
+    r.set_ok(false);
+    r.set_error(e.what());
+  }
+  r.set_id(request.id());
+  r.set_time_us(clock_.micros());
+  return r;
+}
+
+void SimulatedBoard::serve(const SimRequest& req, SimResponse& resp) {
+  switch (req.body_case()) {
+    case SimRequest::kLoadScene:
+      loadScene(req.load_scene());
+      break;
+    case SimRequest::kGetPoses:
+    case SimRequest::kGetTime:
+      break;
+    case SimRequest::kStartOperator: {
+      const StartOperator& so = req.start_operator();
+      std::vector<Eigen::Vector3d> path;
+      for (const auto& p : so.path_m()) path.emplace_back(p.x(), p.y(), p.z());
+      startOperator(std::move(path), TeleoperatorOptions::fromProto(so.options()), so.seed());
+      *resp.mutable_operator_status() = operatorStatus();
+      break;
+    }
+    case SimRequest::kGetOperator:
+      *resp.mutable_operator_status() = operatorStatus();
+      break;
+    case SimRequest::kStopOperator:
+      stopOperator();
+      *resp.mutable_operator_status() = operatorStatus();
+      break;
+    case SimRequest::kPlayGlove:
+      playGlove(req.play_glove());
+      break;
+    case SimRequest::kGloveNoiseM:
+      glove_.setNoise(req.glove_noise_m());
+      break;
+    case SimRequest::BODY_NOT_SET:
+      throw Error("sim request " + std::to_string(req.id()) + ": no body");
+    default:
+      throw Error("sim request " + std::to_string(req.id()) + ": not supported by this simulator");
+  }
+}
+
+void SimulatedBoard::loadScene(const Scene& scene) {
+  const uint64_t before = world_.time_us();
+  world_.loadScene(scene);  // throws on a bad scene: the old world stays
+  clock_.worldRestarted(before);
+  firmware_->holdCurrentPosition();
+  pacer_.reset();
+}
+
+void SimulatedBoard::startOperator(std::vector<Eigen::Vector3d> path_m, const TeleoperatorOptions& options,
+                                   uint64_t seed) {
+  // Everything is checked before anything changes: a bad request leaves the glove, its noise
+  // and any running operator as they were. The hand starts where the glove last saw it, so
+  // the firmware sees no jump.
+  const hal::SensorPose& hand = glove_.lastTruePose(0);
+  auto next = std::make_shared<Teleoperator>(
+      std::move(path_m), options, seed,
+      [this] {
+        const RigidPose tcp = world_.toolPose();
+        return Eigen::Vector3d(tcp.position_m[0], tcp.position_m[1], tcp.position_m[2]);
+      },
+      Eigen::Vector3d(hand.position_m[0], hand.position_m[1], hand.position_m[2]));
+  if (operator_) operator_->stop();
+  glove_.setNoise(options.glove_noise_m);
+  glove_.load(std::make_unique<SharedOperatorMotion>(next));
+  operator_ = std::move(next);
+  operator_on_glove_ = true;
+  operator_start_us_ = clock_.micros();
+}
+
+void SimulatedBoard::stopOperator() {
+  // The hand rests where it is, whether the operator was playing or not.
+  if (operator_ && operator_on_glove_) operator_->stop();
+  else glove_.load(std::make_unique<RestingHand>(glove_.lastTruePoses()));
+}
+
+void SimulatedBoard::playGlove(const grasp::GloveRecording& recording) {
+  if (recording.frames_size() == 0)
+    glove_.load(nullptr);
+  else  // throws on a bad recording: the glove plays on as before
+    glove_.load(std::make_unique<KeyframeHandMotion>(keyframesFromRecording(recording)));
+  if (operator_) operator_->stop();  // the glove no longer plays the operator
+  operator_on_glove_ = false;
+}
+
+OperatorStatus SimulatedBoard::operatorStatus() const {
+  OperatorStatus s;
+  if (!operator_) return s;
+  const Teleoperator& op = *operator_;
+  s.set_active(op.active());
+  s.set_done(op.done());
+  s.set_timed_out(op.timedOut());
+  s.set_stopped(op.stopped());
+  s.set_segment(static_cast<uint32_t>(op.segment()));
+  for (double t : op.segmentStartTimes_s()) s.add_segment_start_us(operator_start_us_ + micros(t));
+  s.set_start_us(operator_start_us_);
+  if (op.done()) s.set_end_us(operator_start_us_ + micros(op.endTime_s()));
+  s.set_progress_m(op.progress_m());
+  s.set_path_length_m(op.pathLength_m());
+  return s;
+}
+
+}  // namespace apprentice::sim

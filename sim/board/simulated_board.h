@@ -1,0 +1,144 @@
+// The simulated board: the one assembly of the robot in simulation, used by apprentice-firmware
+// and by every test that runs the firmware on the simulator. It owns the Simbody world, the
+// firmware's monotonic clock, the HAL devices the board has (optional slots: arm, parallel
+// jaw, glove), the flash store, the firmware itself, the pacer that runs the lockstep loop at
+// a multiple of wall time, and the sim endpoint's requests (scenes, ground truth, the
+// simulated operator, glove playback and noise). The link to the host is the caller's: a TCP
+// socket or pty in apprentice-firmware, an in-memory byte link in tests.
+//
+//                       +------------------- SimulatedBoard --------------------+
+//   host --link--> ByteLink --> Firmware --hal::Hal--> clock, store, devices:   |
+//                        |                              arm + jaw (SimWorld)    |
+//   host --sim endpoint--+-> handle(SimRequest)         glove (SimGlove)        |
+//                        |     scenes, poses, operator    <- Teleoperator,      |
+//                        |     glove playback, noise         recordings         |
+//                       +--------------------------------------------------------+
+#pragma once
+#include <signal.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "firmware/core/firmware.h"
+#include "hal/hal.h"
+#include "proto/sim.pb.h"
+#include "sim/board/pacer.h"
+#include "sim/board/sim_nv_store.h"
+#include "sim/glove/sim_glove.h"
+#include "sim/operator/teleoperator.h"
+#include "sim/robot/sim_arm.h"
+#include "sim/robot/sim_world.h"
+
+namespace apprentice::sim {
+
+class SimEndpointServer;
+
+/// Which optional devices the simulated board has (hal::Devices); all by default.
+struct BoardDevices {
+  bool arm = true;      ///< the UR5-like arm
+  bool gripper = true;  ///< the parallel-jaw gripper on it
+  bool glove = true;    ///< the data glove
+};
+
+struct BoardOptions {
+  /// The world at power-up (validated as SimWorld::loadScene does).
+  Scene scene = defaultScene();
+  BoardDevices devices;
+  /// File behind the flash store; empty: a new temporary file, removed with the board.
+  std::string store_path;
+  /// Seed and white position noise (m per axis) of the glove's sensors.
+  uint64_t glove_seed = 1;
+  double glove_noise_m = 0.015;
+  /// Simulated time per wall time for run(); <= 0 runs unpaced.
+  double speedup = 1.0;
+  fw::FirmwareConfig firmware = fw::defaultFirmwareConfig();
+  /// Constructs the firmware in the one static storage of a board (its RAM shows in .bss, as
+  /// on a microcontroller; one such board per process at a time). Otherwise on the heap.
+  bool static_firmware = false;
+};
+
+class SimulatedBoard {
+ public:
+  static constexpr const char* kBoardName = "sim-ur5";
+
+  /// Builds the world, the devices and the store, then constructs and initializes the firmware
+  /// on link (which must outlive the board). Throws apprentice::Error on a bad scene or store,
+  /// or when the firmware does not start.
+  SimulatedBoard(hal::ByteLink& link, const BoardOptions& options = {});
+  ~SimulatedBoard();
+  SimulatedBoard(const SimulatedBoard&) = delete;
+  SimulatedBoard& operator=(const SimulatedBoard&) = delete;
+
+  /// One lockstep tick: the firmware's control tick, then one control period of the world.
+  void tick();
+  /// Runs the lockstep loop, paced at the speedup, answering the endpoint's requests (if
+  /// given) before every tick, until *stop is set or, if duration_s > 0, that much firmware
+  /// time has passed.
+  void run(SimEndpointServer* endpoint, const volatile sig_atomic_t* stop, double duration_s = 0.0);
+
+  /// Serves one sim-endpoint request. Never throws: a bad request is answered ok = false
+  /// with the reason and changes nothing. Every answer carries the request's id, firmware
+  /// time and the objects' ground-truth poses (after the request), and for the operator
+  /// requests the operator's status.
+  SimResponse handle(const SimRequest& request);
+
+  /// Replaces the world by scene; firmware time goes on and the firmware holds the arm where
+  /// it now is. Throws apprentice::Error on a bad scene (the old world stays).
+  void loadScene(const Scene& scene);
+  /// Starts the simulated operator (thesis ch. 2) on the glove from where the hand is now,
+  /// replacing any running one; the glove's noise becomes options.glove_noise_m. Throws
+  /// apprentice::Error on a bad path or options (nothing changes then).
+  void startOperator(std::vector<Eigen::Vector3d> path_m, const TeleoperatorOptions& options, uint64_t seed);
+  /// The operator's status, in firmware time.
+  OperatorStatus operatorStatus() const;
+  /// The operator started last, for in-process observers; nullptr before the first.
+  const Teleoperator* activeOperator() const { return operator_.get(); }
+
+  SimWorld& world() { return world_; }
+  fw::Firmware& firmware() { return *firmware_; }
+  const hal::Clock& clock() const { return clock_; }
+  /// The glove device (whether or not the board's HAL hands it to the firmware).
+  SimGlove& glove() { return glove_; }
+  SimNvStore& store() { return *store_; }
+  const hal::Hal& hal() const { return hal_; }
+
+ private:
+  /// Firmware time: the world's time plus that of every earlier world (a scene load restarts
+  /// the world's clock, firmware time must not go back).
+  class MonotonicClock final : public hal::Clock {
+   public:
+    explicit MonotonicClock(const SimWorld& world) : world_(world) {}
+    uint64_t micros() const override { return offset_us_ + world_.time_us(); }
+    void worldRestarted(uint64_t old_world_time_us) { offset_us_ += old_world_time_us; }
+
+   private:
+    const SimWorld& world_;
+    uint64_t offset_us_ = 0;
+  };
+  void serve(const SimRequest& request, SimResponse& response);
+  void stopOperator();
+  void playGlove(const grasp::GloveRecording& recording);
+
+  SimWorld world_;
+  MonotonicClock clock_;
+  SimArm arm_;
+  SimGripper gripper_;
+  SimGlove glove_;
+  std::string store_path_;
+  bool temp_store_ = false;
+  std::unique_ptr<SimNvStore> store_;
+  hal::Hal hal_;
+  std::unique_ptr<fw::Firmware> owned_firmware_;
+  fw::Firmware* firmware_ = nullptr;
+  bool static_firmware_ = false;
+  Pacer pacer_;
+  std::shared_ptr<Teleoperator> operator_;
+  bool operator_on_glove_ = false;  // the glove plays operator_ (not a recording or a resting hand)
+  uint64_t operator_start_us_ = 0;
+};
+
+}  // namespace apprentice::sim

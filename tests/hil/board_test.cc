@@ -1,0 +1,200 @@
+// The simulated board as apprentice-firmware assembles it: its sim-endpoint requests (the one
+// handler: scenes, ground truth, the operator, glove playback and noise), firmware time across
+// scene loads, the optional device slots as the firmware sees them, and the one static
+// firmware storage.
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "tests/hil/sim_harness.h"
+
+namespace apprentice::hil {
+namespace {
+
+sim::Scene sceneWithCube(double mass_kg = 0.1) {
+  sim::Scene s = sim::defaultScene();
+  sim::SceneObject* o = s.add_objects();
+  o->set_name("cube");
+  o->mutable_size_m()->set_x(0.04);
+  o->mutable_size_m()->set_y(0.04);
+  o->mutable_size_m()->set_z(0.04);
+  o->set_mass_kg(mass_kg);
+  o->mutable_pose()->mutable_position_m()->set_x(-0.5);
+  o->mutable_pose()->mutable_position_m()->set_z(0.02);
+  o->mutable_pose()->set_qw(1);
+  return s;
+}
+
+TEST(SimBoard, ServesScenesAndGroundTruthInFirmwareTime) {
+  SimHarness h;
+  h.run(5);
+  sim::SimRequest req;
+  req.set_id(7);
+  *req.mutable_load_scene() = sceneWithCube();
+  sim::SimResponse r = h.board.handle(req);
+  EXPECT_TRUE(r.ok()) << r.error();
+  EXPECT_EQ(r.id(), 7u);
+  ASSERT_EQ(r.poses_size(), 1);
+  EXPECT_EQ(r.poses(0).name(), "cube");
+  EXPECT_NEAR(r.poses(0).pose().position_m().x(), -0.5, 1e-9);
+  // The world starts over, firmware time does not: 5 ms before the load, 5 after.
+  EXPECT_EQ(r.time_us(), 5000u);
+  h.run(5);
+  sim::SimRequest t;
+  t.set_id(8);
+  t.set_get_time(true);
+  r = h.board.handle(t);
+  EXPECT_TRUE(r.ok());
+  EXPECT_EQ(r.time_us(), 10000u);
+  EXPECT_EQ(h.world.time_us(), 5000u);
+  // A bad scene is refused with the reason; the world keeps its cube.
+  *req.mutable_load_scene() = sceneWithCube(0.0);
+  req.set_id(9);
+  r = h.board.handle(req);
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.id(), 9u);
+  EXPECT_NE(r.error().find("mass_kg"), std::string::npos) << r.error();
+  EXPECT_EQ(r.poses_size(), 0);
+  sim::SimRequest p;
+  p.set_get_poses(true);
+  r = h.board.handle(p);
+  EXPECT_TRUE(r.ok());
+  ASSERT_EQ(r.poses_size(), 1);
+  EXPECT_EQ(r.poses(0).name(), "cube");
+  r = h.board.handle(sim::SimRequest{});
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("no body"), std::string::npos) << r.error();
+}
+
+TEST(SimBoard, OperatorAndGloveRequestsChangeNothingWhenRefused) {
+  SimHarness h;
+  sim::SimRequest noise;
+  noise.set_glove_noise_m(0.004);
+  ASSERT_TRUE(h.board.handle(noise).ok());
+  EXPECT_EQ(h.board.glove().noise_m(), 0.004);
+  noise.set_glove_noise_m(-1.0);
+  EXPECT_FALSE(h.board.handle(noise).ok());
+  EXPECT_EQ(h.board.glove().noise_m(), 0.004);
+
+  // A path of one point is refused; nothing starts, the noise stays.
+  sim::SimRequest start;
+  auto* so = start.mutable_start_operator();
+  auto* v = so->add_path_m();
+  v->set_x(0.4);
+  so->mutable_options()->set_glove_noise_m(0.002);
+  sim::SimResponse r = h.board.handle(start);
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(h.board.activeOperator(), nullptr);
+  EXPECT_EQ(h.board.glove().noise_m(), 0.004);
+
+  v = so->add_path_m();
+  v->set_x(0.4);
+  v->set_y(0.1);
+  h.run(3);
+  r = h.board.handle(start);
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_TRUE(r.operator_status().active());
+  EXPECT_EQ(r.operator_status().start_us(), 3000u);
+  EXPECT_NEAR(r.operator_status().path_length_m(), 0.1, 1e-12);
+  EXPECT_EQ(h.board.glove().noise_m(), 0.002);
+  ASSERT_NE(h.board.activeOperator(), nullptr);
+
+  // A recording with a frame of three sensors is refused: the operator plays on.
+  sim::SimRequest play;
+  auto* f = play.mutable_play_glove()->add_frames();
+  for (int s = 0; s < 3; ++s) f->add_sensors()->set_qw(1.0);
+  r = h.board.handle(play);
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("sensors"), std::string::npos) << r.error();
+  sim::SimRequest get;
+  get.set_get_operator(true);
+  EXPECT_TRUE(h.board.handle(get).operator_status().active());
+  // An empty recording returns the glove to its built-in motion and ends the operator.
+  play.mutable_play_glove()->clear_frames();
+  ASSERT_TRUE(h.board.handle(play).ok());
+  EXPECT_TRUE(h.board.handle(get).operator_status().stopped());
+  sim::SimRequest stop;
+  stop.set_stop_operator(true);
+  EXPECT_TRUE(h.board.handle(stop).ok());
+}
+
+// The Hello names the devices the board has; a command for a device it lacks is "not
+// supported", and the rest of the board serves as before.
+TEST(SimBoard, DevicesAreOptionalSlots) {
+  {
+    SimHarness h;
+    h.hello();
+    const auto* hello = h.last(apprentice_link_Envelope_hello_tag);
+    ASSERT_NE(hello, nullptr);
+    EXPECT_EQ(hello->body.hello.devices, (1u << apprentice_link_Device_DEVICE_ARM) |
+                                             (1u << apprentice_link_Device_DEVICE_GRIPPER) |
+                                             (1u << apprentice_link_Device_DEVICE_GLOVE));
+  }
+  sim::BoardOptions o;
+  o.devices.glove = false;
+  o.devices.gripper = false;
+  SimHarness h(o);
+  EXPECT_EQ(h.board.hal().devices.glove, nullptr);
+  EXPECT_EQ(h.board.hal().devices.gripper, nullptr);
+  ASSERT_NE(h.board.hal().devices.arm, nullptr);
+  h.hello();
+  EXPECT_EQ(h.last(apprentice_link_Envelope_hello_tag)->body.hello.devices,
+            1u << apprentice_link_Device_DEVICE_ARM);
+  apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+  e.which_body = apprentice_link_Envelope_gripper_tag;
+  e.body.gripper.mode = apprentice_link_GripperCommand_Mode_MODE_CLOSE;
+  uint32_t seq = h.send(e);
+  h.tick();
+  ASSERT_NE(h.ackFor(seq), nullptr);
+  EXPECT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_NOT_SUPPORTED);
+  e = apprentice_link_Envelope_init_zero;
+  e.which_body = apprentice_link_Envelope_teleop_tag;
+  e.body.teleop.enable = true;
+  seq = h.send(e);
+  h.tick();
+  EXPECT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_NOT_SUPPORTED);
+  e = apprentice_link_Envelope_init_zero;
+  e.which_body = apprentice_link_Envelope_telemetry_config_tag;
+  e.body.telemetry_config.telemetry_hz = 100;
+  e.body.telemetry_config.glove = true;
+  seq = h.send(e);
+  h.tick();
+  EXPECT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_NOT_SUPPORTED);
+  EXPECT_STREQ(h.ackFor(seq)->detail, "this board has no glove");
+  e.body.telemetry_config.glove = false;
+  seq = h.send(e);
+  h.keep_telemetry = true;
+  h.run(20);
+  EXPECT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_OK);
+  const auto* t = h.last(apprentice_link_Envelope_telemetry_tag);
+  ASSERT_NE(t, nullptr);
+  EXPECT_FALSE(t->body.telemetry.has_gripper);
+  EXPECT_TRUE(t->body.telemetry.has_tool);
+  // The arm still moves.
+  Eigen::Isometry3d goal = h.fw->toolPose();
+  goal.translation().z() -= 0.05;
+  h.moveTool(goal);
+  EXPECT_LT((h.fw->toolPose().translation() - goal.translation()).norm(), 3e-3);
+  EXPECT_EQ(h.count(apprentice_link_Envelope_glove_tag), 0u);
+}
+
+TEST(SimBoard, OneBoardAtATimeHoldsTheStaticFirmware) {
+  hal::fake::FakeByteLink link1, link2;
+  sim::BoardOptions o;
+  o.static_firmware = true;
+  {
+    sim::SimulatedBoard first(link1, o);
+    EXPECT_THROW(sim::SimulatedBoard(link2, o), Error);
+    o.static_firmware = false;
+    sim::SimulatedBoard beside(link2, o);  // on the heap, beside it
+    beside.tick();
+    first.tick();
+    EXPECT_EQ(first.firmware().ticks(), 1u);
+    o.static_firmware = true;
+  }
+  sim::SimulatedBoard again(link1, o);
+  again.tick();
+  EXPECT_EQ(again.firmware().ticks(), 1u);
+}
+
+}  // namespace
+}  // namespace apprentice::hil
