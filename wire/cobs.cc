@@ -2,33 +2,38 @@
 
 namespace apprentice::wire {
 
-size_t cobsEncode(const uint8_t* in, size_t n, uint8_t* out, size_t cap) {
-  if (cap == 0) return 0;
-  size_t code_idx = 0;  // where the current block's code byte goes
-  size_t o = 1;         // next output byte
-  uint8_t code = 1;     // 1 + data bytes in the current block
-  for (size_t i = 0; i < n; ++i) {
-    if (in[i] == 0) {
-      out[code_idx] = code;
-      if (o >= cap) return 0;
-      code_idx = o++;
-      code = 1;
-    } else {
-      if (o >= cap) return 0;
-      out[o++] = in[i];
-      ++code;
-      // A full block (254 data bytes) ends without an implied zero; start a new block only
-      // if input remains, so input ending in a full block gets no trailing 0x01.
-      if (code == 0xFF && i + 1 < n) {
-        out[code_idx] = code;
-        if (o >= cap) return 0;
-        code_idx = o++;
-        code = 1;
-      }
-    }
+bool CobsEncoder::push(uint8_t byte, bool more) {
+  if (byte != 0) {
+    if (!room()) return false;
+    out_[o_++] = byte;
+    ++code_;
+    // A full block (254 data bytes) ends without an implied zero; start a new block only if
+    // input remains, so input ending in a full block gets no trailing 0x01.
+    if (code_ < 0xFF || !more) return true;
   }
-  out[code_idx] = code;
-  return o;
+  if (!room()) return false;
+  out_[code_idx_] = code_;
+  code_idx_ = o_++;
+  code_ = 1;
+  return true;
+}
+
+size_t CobsEncoder::finish() {
+  if (full_ || cap_ == 0) return 0;
+  out_[code_idx_] = code_;
+  return o_;
+}
+
+bool CobsEncoder::room() {
+  if (o_ >= cap_) full_ = true;
+  return !full_;
+}
+
+size_t cobsEncode(const uint8_t* in, size_t n, uint8_t* out, size_t cap) {
+  CobsEncoder e(out, cap);
+  for (size_t i = 0; i < n; ++i)
+    if (!e.push(in[i], i + 1 < n)) return 0;
+  return e.finish();
 }
 
 size_t cobsDecode(const uint8_t* in, size_t n, uint8_t* out, size_t cap) {

@@ -5,36 +5,18 @@
 namespace apprentice::wire {
 
 size_t encodeFrame(const uint8_t* payload, size_t n, uint8_t* out, size_t cap) {
-  // The COBS state machine of cobsEncode run over payload followed by its CRC, so the
-  // payload is never copied into a scratch buffer.
+  // COBS over payload followed by its CRC, so the payload is never copied into a scratch
+  // buffer; the last byte of out is kept for the delimiter.
   const uint32_t crc = crc32(payload, n);
   const uint8_t tail[kCrcSize] = {uint8_t(crc), uint8_t(crc >> 8), uint8_t(crc >> 16),
                                   uint8_t(crc >> 24)};
-  const size_t total = n + kCrcSize;
   if (cap < 2) return 0;
-  size_t code_idx = 0, o = 1;
-  uint8_t code = 1;
-  for (size_t i = 0; i < total; ++i) {
-    const uint8_t b = i < n ? payload[i] : tail[i - n];
-    if (b == 0) {
-      out[code_idx] = code;
-      if (o >= cap) return 0;
-      code_idx = o++;
-      code = 1;
-    } else {
-      if (o >= cap) return 0;
-      out[o++] = b;
-      ++code;
-      if (code == 0xFF && i + 1 < total) {
-        out[code_idx] = code;
-        if (o >= cap) return 0;
-        code_idx = o++;
-        code = 1;
-      }
-    }
-  }
-  out[code_idx] = code;
-  if (o >= cap) return 0;
+  CobsEncoder e(out, cap - 1);
+  const size_t total = n + kCrcSize;
+  for (size_t i = 0; i < total; ++i)
+    if (!e.push(i < n ? payload[i] : tail[i - n], i + 1 < total)) return 0;
+  size_t o = e.finish();
+  if (o == 0) return 0;
   out[o++] = 0x00;
   return o;
 }

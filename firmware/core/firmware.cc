@@ -17,13 +17,7 @@ uint32_t deviceBits(const hal::Devices& d) {
 
 void toPose(const Eigen::Isometry3d& T, apprentice_link_Pose& p) {
   const Eigen::Quaterniond q(T.linear());
-  p.x_m = static_cast<float>(T.translation().x());
-  p.y_m = static_cast<float>(T.translation().y());
-  p.z_m = static_cast<float>(T.translation().z());
-  p.qw = static_cast<float>(q.w());
-  p.qx = static_cast<float>(q.x());
-  p.qy = static_cast<float>(q.y());
-  p.qz = static_cast<float>(q.z());
+  p = {T.translation().x(), T.translation().y(), T.translation().z(), q.w(), q.x(), q.y(), q.z()};
 }
 }  // namespace
 

@@ -59,10 +59,10 @@ CommandResult MotionSupervisor::startJointMove(uint32_t seq, const apprentice_li
 CommandResult MotionSupervisor::startCartesianMove(uint32_t seq, const apprentice_link_CartesianMove& m,
                                                    double now_s) {
   const auto& t = m.target;
-  const float vals[] = {t.x_m, t.y_m, t.z_m, t.qw, t.qx, t.qy, t.qz, m.max_velocity_m_s,
-                        m.max_acceleration_m_s2};
-  for (float v : vals)
-    if (!finite(v)) return refused(apprentice_link_Result_RESULT_INVALID, "pose is not finite");
+  const double vals[] = {t.x_m, t.y_m, t.z_m, t.qw, t.qx, t.qy, t.qz, m.max_velocity_m_s,
+                         m.max_acceleration_m_s2};
+  for (double v : vals)
+    if (!isfinite(v)) return refused(apprentice_link_Result_RESULT_INVALID, "pose is not finite");
   Eigen::Quaterniond qt(t.qw, t.qx, t.qy, t.qz);
   if (fabs(qt.norm() - 1.0) > 0.01)
     return refused(apprentice_link_Result_RESULT_INVALID, "quaternion is not unit length");

@@ -22,14 +22,14 @@ Eigen::Vector3d eulerAngles(const Eigen::Matrix3d& r) {
   return {std::atan2(r(1, 0), r(0, 0)), psi, std::atan2(r(2, 1), r(2, 2))};
 }
 
-Eigen::Matrix3d sensorRotation(const link::SensorPose& s) {
+Eigen::Matrix3d sensorRotation(const link::Pose& s) {
   Eigen::Quaterniond q(s.qw(), s.qx(), s.qy(), s.qz());
   q.normalize();
   return q.toRotationMatrix();
 }
 
 namespace {
-Eigen::Vector3d position(const link::SensorPose& s) { return {s.x_m(), s.y_m(), s.z_m()}; }
+Eigen::Vector3d position(const link::Pose& s) { return {s.x_m(), s.y_m(), s.z_m()}; }
 void requireSensors(const link::GloveSample& f) {
   if (f.sensors_size() != 4)
     throw Error("glove frame has " + std::to_string(f.sensors_size()) + " sensors, expected 4");
@@ -61,7 +61,7 @@ Eigen::MatrixXd armStateTrajectory(const GloveRecording& rec) {
   const Eigen::Vector3d pf = position(rec.frames(n - 1).sensors(0));
   Eigen::MatrixXd s(n, kArmStateDim);
   for (int t = 0; t < n; ++t) {
-    const link::SensorPose& b = rec.frames(t).sensors(0);
+    const link::Pose& b = rec.frames(t).sensors(0);
     s.block<1, 3>(t, 0) = (rf.transpose() * (position(b) - pf)).transpose();
     Eigen::Vector3d e = eulerAngles(rf.transpose() * sensorRotation(b));
     if (t > 0)  // unwrap so a turn through +-pi stays continuous

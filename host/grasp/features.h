@@ -29,7 +29,7 @@ Eigen::Matrix3d handRotationFromEuler(double azimuth_rad, double elevation_rad, 
 Eigen::Vector3d eulerAngles(const Eigen::Matrix3d& r);
 
 /// Orientation (sensor to transmitter) of a recorded sensor, from its quaternion.
-Eigen::Matrix3d sensorRotation(const link::SensorPose& s);
+Eigen::Matrix3d sensorRotation(const link::Pose& s);
 
 /// Eq. 4.1 for one frame: thumb, index, little fingertip positions (m) in the hand frame.
 Eigen::Matrix<double, kPostureDim, 1> fingertipFeatures(const link::GloveSample& frame);

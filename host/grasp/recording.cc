@@ -34,7 +34,7 @@ void validateRecording(const GloveRecording& rec, const std::string& where, bool
     if (f > 0 && fr.time_us() <= rec.frames(f - 1).time_us())
       throw Error(at + ": time_us " + std::to_string(fr.time_us()) + " does not increase");
     for (int s = 0; s < fr.sensors_size(); ++s) {
-      const link::SensorPose& p = fr.sensors(s);
+      const link::Pose& p = fr.sensors(s);
       const double v[7] = {p.x_m(), p.y_m(), p.z_m(), p.qw(), p.qx(), p.qy(), p.qz()};
       for (double x : v)
         if (!std::isfinite(x))

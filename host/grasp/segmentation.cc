@@ -13,7 +13,7 @@ namespace {
 constexpr int kSensors = 4;
 
 Eigen::Vector3d pos(const link::GloveSample& f, int s) {
-  const link::SensorPose& p = f.sensors(s);
+  const link::Pose& p = f.sensors(s);
   return {p.x_m(), p.y_m(), p.z_m()};
 }
 

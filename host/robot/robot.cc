@@ -28,13 +28,13 @@ Eigen::Isometry3d toIsometry(const link::Pose& p) {
 link::Pose toLinkPose(const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.linear());
   link::Pose p;
-  p.set_x_m(static_cast<float>(T.translation().x()));
-  p.set_y_m(static_cast<float>(T.translation().y()));
-  p.set_z_m(static_cast<float>(T.translation().z()));
-  p.set_qw(static_cast<float>(q.w()));
-  p.set_qx(static_cast<float>(q.x()));
-  p.set_qy(static_cast<float>(q.y()));
-  p.set_qz(static_cast<float>(q.z()));
+  p.set_x_m(T.translation().x());
+  p.set_y_m(T.translation().y());
+  p.set_z_m(T.translation().z());
+  p.set_qw(q.w());
+  p.set_qx(q.x());
+  p.set_qy(q.y());
+  p.set_qz(q.z());
   return p;
 }
 

@@ -6,8 +6,8 @@
 
 namespace apprentice::sim {
 
-link::SensorPose toProto(const hal::SensorPose& p) {
-  link::SensorPose s;
+link::Pose toProto(const hal::SensorPose& p) {
+  link::Pose s;
   s.set_x_m(p.position_m[0]);
   s.set_y_m(p.position_m[1]);
   s.set_z_m(p.position_m[2]);
@@ -18,7 +18,7 @@ link::SensorPose toProto(const hal::SensorPose& p) {
   return s;
 }
 
-hal::SensorPose fromProto(const link::SensorPose& s) {
+hal::SensorPose fromProto(const link::Pose& s) {
   return hal::SensorPose{{s.x_m(), s.y_m(), s.z_m()}, {s.qw(), s.qx(), s.qy(), s.qz()}};
 }
 

@@ -1,4 +1,4 @@
-// The simulated glove's samples in the schema's one shape (link.proto SensorPose and
+// The simulated glove's samples in the schema's one shape (link.proto Pose and
 // GloveSample): the conversions between the HAL's glove types and it, and glove recordings
 // (proto/grasp.proto) as a hand motion the simulated glove can play.
 #pragma once
@@ -12,8 +12,8 @@
 namespace apprentice::sim {
 
 /// A HAL sensor pose in the schema's shape, and back.
-link::SensorPose toProto(const hal::SensorPose& pose);
-hal::SensorPose fromProto(const link::SensorPose& pose);
+link::Pose toProto(const hal::SensorPose& pose);
+hal::SensorPose fromProto(const link::Pose& pose);
 /// A HAL glove reading (four sensors) as a glove sample.
 link::GloveSample toProto(const hal::GloveReading& reading);
 

@@ -260,20 +260,43 @@ class WorldForces : public SimTK::Force::Custom::Implementation {
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
+  /// One probe-set/target pair in Ground at the cached kinematics: the probes' body frame,
+  /// the target's body and solid frames, whether their bounding spheres touch, and the
+  /// pair's Coulomb coefficient.
+  struct PairFrames {
+    const Pair& pair;
+    const ProbeSet& probes;
+    const Target& target;
+    const SimTK::Transform& X_GA;
+    const SimTK::Transform& X_GT;
+    SimTK::Transform X_GS;
+    bool near;
+    double mu;
+  };
+  PairFrames pairFrames(size_t pi) const {
+    const Pair& pr = pairs[pi];
+    const ProbeSet& ps = probe_sets[pr.probes];
+    const Target& tg = targets[pr.target];
+    const SimTK::Transform& X_GA = X_[ps.body];
+    const SimTK::Transform& X_GT = X_[tg.body];
+    const SimTK::Transform X_GS = X_GT * tg.X_BS;
+    const bool near = (X_GA.p() - X_GS.p()).norm() <= ps.radius_m + tg.solid.boundingRadius_m();
+    return {pr, ps, tg, X_GA, X_GT, X_GS, near, std::sqrt(ps.friction * tg.friction)};
+  }
+
   /// Evaluates every contact; adds forces to body_forces and/or sums pad normal forces.
   void contacts(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>* body_forces,
                 double pad_normal_n[2]) const {
     using namespace SimTK;
     cacheKinematics(s);
     for (size_t pi = 0; pi < pairs.size(); ++pi) {
-      const Pair& pr = pairs[pi];
-      const ProbeSet& ps = probe_sets[pr.probes];
-      const Target& tg = targets[pr.target];
-      const Transform& X_GA = X_[ps.body];
-      const Transform& X_GT = X_[tg.body];
-      const Transform X_GS = X_GT * tg.X_BS;
-      if ((X_GA.p() - X_GS.p()).norm() > ps.radius_m + tg.solid.boundingRadius_m()) continue;
-      const double mu = std::sqrt(ps.friction * tg.friction);
+      const PairFrames f = pairFrames(pi);
+      if (!f.near) continue;
+      const Pair& pr = f.pair;
+      const ProbeSet& ps = f.probes;
+      const Target& tg = f.target;
+      const Transform &X_GA = f.X_GA, &X_GT = f.X_GT, &X_GS = f.X_GS;
+      const double mu = f.mu;
       for (size_t k = 0; k < ps.points_B.size(); ++k) {
         const SimTK::Vec3 p_G = X_GA * ps.points_B[k];
         const Penetration pen = penetrate(tg.solid, ~X_GS * p_G);
@@ -308,15 +331,13 @@ class WorldForces : public SimTK::Force::Custom::Implementation {
     using namespace SimTK;
     cacheKinematics(s);
     for (size_t pi = 0; pi < pairs.size(); ++pi) {
-      const Pair& pr = pairs[pi];
-      const ProbeSet& ps = probe_sets[pr.probes];
-      const Target& tg = targets[pr.target];
-      const Transform& X_GA = X_[ps.body];
-      const Transform& X_GT = X_[tg.body];
-      const Transform X_GS = X_GT * tg.X_BS;
-      const bool near =
-          (X_GA.p() - X_GS.p()).norm() <= ps.radius_m + tg.solid.boundingRadius_m();
-      const double mu = std::sqrt(ps.friction * tg.friction);
+      const PairFrames f = pairFrames(pi);
+      const Pair& pr = f.pair;
+      const ProbeSet& ps = f.probes;
+      const Target& tg = f.target;
+      const Transform &X_GA = f.X_GA, &X_GT = f.X_GT, &X_GS = f.X_GS;
+      const bool near = f.near;
+      const double mu = f.mu;
       for (size_t k = 0; k < ps.points_B.size(); ++k) {
         Anchor& an = anchors[pi][k];
         if (!near) {

@@ -7,6 +7,7 @@
 #include <new>
 
 #include "firmware/core/virtual_fixture.h"
+#include "tests/firmware/fixture_models.h"
 #include "tests/firmware/fw_harness.h"
 
 extern "C" void* __libc_malloc(size_t);
@@ -109,29 +110,9 @@ namespace apprentice::fw {
 namespace {
 
 TEST(FirmwareAllocation, FixtureStepDoesNotAllocate) {
-  static apprentice_fixture_FixtureModel m;
-  m = apprentice_fixture_FixtureModel_init_zero;
-  m.schema_hash = proto::kFixtureSchemaHash;
-  m.kernel_sigma = 2.0f;
-  m.sigmoid_sigma = 0.5f;
-  m.xi = 0.8f;
-  m.states_count = 2;
-  for (int i = 0; i < 2; ++i) {
-    auto& s = m.states[i];
-    s.direction_count = 3;
-    s.direction[i] = 1.0f;
-    s.coefficients_count = 1;
-    s.coefficients[0] = 1.0f;
-    s.support_vectors_count = 3;
-    s.support_vectors[i] = 1.0f;
-  }
-  m.transition_count = 4;
-  m.transition[0] = m.transition[3] = 0.7f;
-  m.transition[1] = m.transition[2] = 0.3f;
-  m.initial_count = 2;
-  m.initial[0] = m.initial[1] = 0.5f;
+  const auto m = testing::lineStatesModel({{{1, 0, 0}}, {{0, 1, 0}}});
   static VirtualFixture vf;
-  ASSERT_EQ(vf.set(m, proto::kFixtureSchemaHash), hal::Status::kOk);
+  ASSERT_EQ(vf.set(*m, proto::kFixtureSchemaHash), hal::Status::kOk);
   float x[3] = {1, 0, 0}, v[3] = {0.1f, 0.02f, 0}, out[3];
   g_allocations = 0;
   g_counting = true;

@@ -15,6 +15,7 @@
 #include "firmware/core/firmware.h"
 #include "firmware/core/ik.h"
 #include "firmware/core/virtual_fixture.h"
+#include "tests/firmware/fixture_models.h"
 #include "wire/frame.h"
 #include "hal/fake/fake_hal.h"
 #include "proto/schema_hash.h"
@@ -112,18 +113,13 @@ void BM_ControlCycle_CartesianMove(benchmark::State& state) {
 }
 BENCHMARK(BM_ControlCycle_CartesianMove)->MinTime(2.0);
 
-// Issue 3's firmware fixture step: 8 line states with 256 support vectors each, 3-D inputs:
+// The firmware's fixture step: 8 line states with 256 support vectors each, 3-D inputs:
 // eqs. 2.4-2.7 for one new observation plus eqs. 2.1-2.2 on the operator's velocity. Arg 0:
 // a dead-zone step (observe); arg 1: the estimate at a glove sample in between (preview,
 // the weighted step).
 void BM_FixtureStep_8States256Sv(benchmark::State& state) {
   static apprentice_fixture_FixtureModel m;
-  m = apprentice_fixture_FixtureModel_init_zero;
-  m.schema_hash = proto::kFixtureSchemaHash;
-  m.kernel_sigma = 2.0f;
-  m.sigmoid_sigma = 0.5f;
-  m.xi = 0.8f;
-  m.states_count = 8;
+  testing::setModelHeader(m, 8);
   uint32_t r = 12345;
   auto rnd = [&r] { r = r * 1664525u + 1013904223u; return (r >> 8) * (1.0f / 16777216.0f) * 2.0f - 1.0f; };
   for (int i = 0; i < 8; ++i) {
@@ -139,10 +135,6 @@ void BM_FixtureStep_8States256Sv(benchmark::State& state) {
     for (int k = 0; k < 256; ++k) st.coefficients[k] = rnd();
     st.bias = 0.0f;
   }
-  m.transition_count = 64;
-  for (int i = 0; i < 64; ++i) m.transition[i] = (i % 9 == 0) ? 0.7f : 0.3f / 7.0f;
-  m.initial_count = 8;
-  for (int i = 0; i < 8; ++i) m.initial[i] = 0.125f;
   static VirtualFixture vf;
   if (vf.set(m, proto::kFixtureSchemaHash) != hal::Status::kOk) {
     state.SkipWithError("model rejected");

@@ -56,8 +56,7 @@ TEST(Firmware, AnswersHelloAndRefusesMismatchedSchema) {
 
 TEST(Firmware, JointMoveReachesTargetAndReportsCompletion) {
   Harness h;
-  h.init();
-  h.hello();
+  h.start();
   Vector6d target = home();
   target[0] += 0.8;
   target[1] += 0.3;
@@ -84,8 +83,7 @@ TEST(Firmware, JointMoveReachesTargetAndReportsCompletion) {
 
 TEST(Firmware, CartesianMoveFollowsAStraightLine) {
   Harness h;
-  h.init();
-  h.hello();
+  h.start();
   const Eigen::Isometry3d start = h.fw->toolPose();
   Eigen::Isometry3d goal = start;
   goal.translation() += Eigen::Vector3d(0.10, 0.15, -0.12);
@@ -107,8 +105,7 @@ TEST(Firmware, CartesianMoveFollowsAStraightLine) {
 
 TEST(Firmware, RejectsTargetsOutsideLimitsAndWorkspace) {
   Harness h;
-  h.init();
-  h.hello();
+  h.start();
   Vector6d bad = home();
   bad[2] = 3.5;  // elbow limit is pi
   uint32_t s1 = h.jointMove(bad);
@@ -131,8 +128,7 @@ TEST(Firmware, RejectsTargetsOutsideLimitsAndWorkspace) {
 
 TEST(Firmware, WatchdogStopsAMoveWhenTheLinkGoesSilent) {
   Harness h;
-  h.init();
-  h.hello();
+  h.start();
   Vector6d target = home();
   target[0] += 2.5;  // a long move: ~3 s at half speed
   const uint32_t seq = h.jointMove(target);
@@ -170,8 +166,7 @@ TEST(Firmware, WatchdogStopsAMoveWhenTheLinkGoesSilent) {
 
 TEST(Firmware, EStopHoldsAndLatches) {
   Harness h;
-  h.init();
-  h.hello();
+  h.start();
   Vector6d target = home();
   target[0] += 1.0;
   h.jointMove(target);
@@ -193,8 +188,7 @@ TEST(Firmware, EStopHoldsAndLatches) {
 
 TEST(Firmware, TorqueIsClampedAndPersistentSaturationIsAFault) {
   Harness h;
-  h.init();
-  h.hello();
+  h.start();
   h.board.arm.disturbance_nm[1] = 0;
   h.emulate_gravity = false;
   for (int i = 0; i < 6; ++i) h.board.arm.disturbance_nm[i] = 0.0;
@@ -206,8 +200,7 @@ TEST(Firmware, TorqueIsClampedAndPersistentSaturationIsAFault) {
 
 TEST(Firmware, GripperClosesToForceOnAnObjectAndOpens) {
   Harness h;
-  h.init();
-  h.hello();
+  h.start();
   h.board.gripper.object_width_m = 0.05;
   apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
   e.which_body = apprentice_link_Envelope_gripper_tag;
@@ -244,8 +237,7 @@ TEST(Firmware, GripperClosesToForceOnAnObjectAndOpens) {
 
 TEST(Firmware, ParametersSetGetPersist) {
   Harness h;
-  h.init();
-  h.hello();
+  h.start();
   apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
   e.which_body = apprentice_link_Envelope_set_param_tag;
   strcpy(e.body.set_param.name, "watchdog_ms");
@@ -293,8 +285,7 @@ apprentice_link_CommandAck upload(Harness& h, const std::vector<uint8_t>& image,
 
 TEST(Firmware, ModelUploadIsCheckedBeforeItIsStored) {
   Harness h;
-  h.init();
-  h.hello();
+  h.start();
   const auto good = testing::encodeModel(*testing::lineStatesModel({{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}));
   auto a = upload(h, good, wire::crc32(good.data(), good.size()));
   EXPECT_EQ(a.result, apprentice_link_Result_RESULT_OK) << a.detail;
@@ -364,8 +355,7 @@ void pushHand(Harness& h, const Eigen::Vector3d& p) {
 /// left from before the fixture took hold does not count.
 double teleopSideways(bool use_fixture, double& forward_m) {
   Harness h;
-  h.init();
-  h.hello();
+  h.start();
   if (use_fixture) {
     const auto m = testing::encodeModel(*testing::lineStatesModel({{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}));
     EXPECT_EQ(upload(h, m, wire::crc32(m.data(), m.size())).result, apprentice_link_Result_RESULT_OK);
@@ -464,8 +454,7 @@ TEST(Firmware, TeleoperationHoldsAtTheEdgeOfTheReachInsteadOfFaulting) {
   // changed-workspace path faulted): the firmware slows down and holds there, never drives a
   // joint past its velocity limit, and follows the hand back out.
   Harness h;
-  h.init();
-  h.hello();
+  h.start();
   const apprentice_link_CommandAck* ack = startTeleop(h, false);
   ASSERT_EQ(ack->result, apprentice_link_Result_RESULT_OK) << ack->detail;
   const Eigen::Vector3d start = h.fw->toolPose().translation();
@@ -493,8 +482,7 @@ TEST(Firmware, TeleoperationHoldsAtTheEdgeOfTheReachInsteadOfFaulting) {
 
 TEST(Firmware, SurvivesRandomAndCorruptedFramesAndCountsThem) {
   Harness h;
-  h.init();
-  h.hello();
+  h.start();
   std::mt19937 rng(42);
   for (int i = 0; i < 10000; ++i) {
     std::vector<uint8_t> junk(1 + rng() % 400);

@@ -12,17 +12,28 @@
 
 namespace apprentice::fw::testing {
 
+/// The parts of a model of n states that are not its SVMs: the tests' kernel and sigmoid
+/// widths, xi and dead zone, A with 0.7 on the diagonal and the rest shared evenly, pi uniform.
+inline void setModelHeader(apprentice_fixture_FixtureModel& m, int n, float xi = 0.8f) {
+  m = apprentice_fixture_FixtureModel_init_zero;
+  m.schema_hash = proto::kFixtureSchemaHash;
+  m.kernel_sigma = 2.0f;
+  m.sigmoid_sigma = 0.5f;
+  m.xi = xi;
+  m.dead_zone_m = 0.02f;
+  m.states_count = static_cast<pb_size_t>(n);
+  m.transition_count = static_cast<pb_size_t>(n * n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) m.transition[i * n + j] = i == j ? 0.7f : 0.3f / (n - 1);
+  m.initial_count = static_cast<pb_size_t>(n);
+  for (int i = 0; i < n; ++i) m.initial[i] = 1.0f / n;
+}
+
 inline std::unique_ptr<apprentice_fixture_FixtureModel> lineStatesModel(
     const std::vector<std::array<float, 3>>& dirs, float xi = 0.8f) {
   auto m = std::make_unique<apprentice_fixture_FixtureModel>();
-  *m = apprentice_fixture_FixtureModel_init_zero;
   const int n = static_cast<int>(dirs.size());
-  m->schema_hash = proto::kFixtureSchemaHash;
-  m->kernel_sigma = 2.0f;
-  m->sigmoid_sigma = 0.5f;
-  m->xi = xi;
-  m->dead_zone_m = 0.02f;
-  m->states_count = static_cast<pb_size_t>(n);
+  setModelHeader(*m, n, xi);
   for (int i = 0; i < n; ++i) {
     auto& s = m->states[i];
     s.direction_count = 3;
@@ -35,11 +46,6 @@ inline std::unique_ptr<apprentice_fixture_FixtureModel> lineStatesModel(
     }
     s.bias = 0.0f;
   }
-  m->transition_count = static_cast<pb_size_t>(n * n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) m->transition[i * n + j] = i == j ? 0.7f : 0.3f / (n - 1);
-  m->initial_count = static_cast<pb_size_t>(n);
-  for (int i = 0; i < n; ++i) m->initial[i] = 1.0f / n;
   return m;
 }
 

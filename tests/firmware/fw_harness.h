@@ -36,6 +36,12 @@ struct Harness : HostPeer {
   }
 
   void init() { ASSERT_EQ(fw->init(), hal::Status::kOk); }
+  /// init() and a Hello the firmware accepts.
+  void start() {
+    init();
+    hello();
+    ASSERT_TRUE(fw->handshaken());
+  }
 
   /// Sends one envelope as the host would; returns its seq.
   uint32_t send(apprentice_link_Envelope env) {

@@ -13,16 +13,11 @@ namespace {
 
 constexpr double kDt = 0.001;
 
-struct MotionTest : ::testing::Test {
-  hal::fake::FakeArm fake;
-  ArmModel model = ArmModel::ur5();
-  ArmIo arm{model};
-  ParamTable params;
+struct MotionTest : testing::ArmOnFakeHal {
   MotionSupervisor motion{model, arm, params};
   double t = 0.0;
   void SetUp() override {
-    testing::setUpArm(fake);
-    ASSERT_EQ(arm.init(&fake), hal::Status::kOk);
+    ArmOnFakeHal::SetUp();
     motion.init();
   }
   apprentice_link_JointMove jointMove(const Vector6d& q) {

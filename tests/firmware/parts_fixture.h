@@ -1,10 +1,14 @@
 // What the firmware parts' unit tests share: an arm on the fake HAL with UR5-sized limits at
-// the home posture, and a FaultReporter that records what it is told.
+// the home posture, the firmware's view of it, and a FaultReporter that records what it is
+// told.
 #pragma once
+#include <gtest/gtest.h>
+
 #include <vector>
 
 #include "firmware/core/arm_io.h"
 #include "firmware/core/command_result.h"
+#include "firmware/core/params.h"
 #include "hal/fake/fake_hal.h"
 
 namespace apprentice::fw::testing {
@@ -34,6 +38,18 @@ struct RecordingReporter final : FaultReporter {
   std::vector<RaisedFault> raised;
   void raise(apprentice_link_FaultCode code, int joint, double value, const char*) override {
     raised.push_back({code, joint, value});
+  }
+};
+
+/// A test with the firmware's view of a fake arm at home: its model, sensing and parameters.
+struct ArmOnFakeHal : ::testing::Test {
+  hal::fake::FakeArm fake;
+  ArmModel model = ArmModel::ur5();
+  ArmIo arm{model};
+  ParamTable params;
+  void SetUp() override {
+    setUpArm(fake);
+    ASSERT_EQ(arm.init(&fake), hal::Status::kOk);
   }
 };
 

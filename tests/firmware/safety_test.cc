@@ -9,17 +9,9 @@
 namespace apprentice::fw {
 namespace {
 
-struct SafetyTest : ::testing::Test {
-  hal::fake::FakeArm fake;
-  ArmModel model = ArmModel::ur5();
-  ArmIo arm{model};
-  ParamTable params;
+struct SafetyTest : testing::ArmOnFakeHal {
   Safety safety;
   testing::RecordingReporter report;
-  void SetUp() override {
-    testing::setUpArm(fake);
-    ASSERT_EQ(arm.init(&fake), hal::Status::kOk);
-  }
 };
 
 TEST_F(SafetyTest, EachFaultIsLatchedAndReportedOnceUntilReset) {

@@ -11,18 +11,13 @@
 namespace apprentice::fw {
 namespace {
 
-struct TeleopTest : ::testing::Test {
-  hal::fake::FakeArm fake;
-  ArmModel model = ArmModel::ur5();
-  ArmIo arm{model};
-  ParamTable params;
+struct TeleopTest : testing::ArmOnFakeHal {
   VirtualFixture fixture;
   Teleoperation teleop{model, arm, params, fixture};
   Vector6d q_ref;
   uint64_t now_us = 0;
   void SetUp() override {
-    testing::setUpArm(fake);
-    ASSERT_EQ(arm.init(&fake), hal::Status::kOk);
+    ArmOnFakeHal::SetUp();
     q_ref = arm.q();
   }
   apprentice_link_Teleop command(float scale = 1.0f, bool use_fixture = false) {

@@ -92,13 +92,19 @@ TEST(VirtualFixture, StateProbabilityEq25) {
   EXPECT_NEAR(p[1], g1 * (1 - g0), 1e-6);
 }
 
-TEST(VirtualFixture, StateUpdateEq27AndFixturingFactor) {
+/// The two-state model, and its observation probabilities P(x | i) of two directions.
+struct VirtualFixtureTwoStates : ::testing::Test {
   VirtualFixture vf;
-  ASSERT_EQ(vf.set(*twoStateModel(), kHash), hal::Status::kOk);
   const float x[3] = {0.6f, 0.8f, 0.0f}, y[3] = {1, 0, 0};
   float b1[8], b2[8];
-  vf.stateGivenObservation(x, b1);
-  vf.stateGivenObservation(y, b2);
+  void SetUp() override {
+    ASSERT_EQ(vf.set(*twoStateModel(), kHash), hal::Status::kOk);
+    vf.stateGivenObservation(x, b1);
+    vf.stateGivenObservation(y, b2);
+  }
+};
+
+TEST_F(VirtualFixtureTwoStates, StateUpdateEq27AndFixturingFactor) {
   // First observation: p_i ~ pi_i b_i(x).
   vf.observe(x);
   double h0 = 0.5 * b1[0], h1 = 0.5 * b1[1];
@@ -121,13 +127,8 @@ TEST(VirtualFixture, StateUpdateEq27AndFixturingFactor) {
   EXPECT_FLOAT_EQ(vf.fixturingFactor(), 0.5f);
 }
 
-TEST(VirtualFixture, WeightedStateUpdateIsAFractionOfEq27) {
-  VirtualFixture vf;
-  ASSERT_EQ(vf.set(*twoStateModel(), kHash), hal::Status::kOk);
-  const float x[3] = {0.6f, 0.8f, 0.0f}, y[3] = {1, 0, 0};
-  float bx[8], by[8];
-  vf.stateGivenObservation(x, bx);
-  vf.stateGivenObservation(y, by);
+TEST_F(VirtualFixtureTwoStates, WeightedStateUpdateIsAFractionOfEq27) {
+  const float *bx = b1, *by = b2;
   // A weighted first observation: p_i ~ pi_i b_i(x)^w.
   vf.observe(x, 0.25f);
   double h0 = 0.5 * std::pow(bx[0], 0.25), h1 = 0.5 * std::pow(bx[1], 0.25);

@@ -10,7 +10,7 @@
 namespace apprentice::grasp {
 namespace {
 
-void setPose(link::SensorPose* s, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+void setPose(link::Pose* s, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
   s->set_x_m(p.x());
   s->set_y_m(p.y());
   s->set_z_m(p.z());

@@ -6,21 +6,14 @@
 
 #include "common/error.h"
 #include "tests/hil/sim_harness.h"
+#include "tests/sim/test_objects.h"
 
 namespace apprentice::hil {
 namespace {
 
 sim::Scene sceneWithCube(double mass_kg = 0.1) {
   sim::Scene s = sim::defaultScene();
-  sim::SceneObject* o = s.add_objects();
-  o->set_name("cube");
-  o->mutable_size_m()->set_x(0.04);
-  o->mutable_size_m()->set_y(0.04);
-  o->mutable_size_m()->set_z(0.04);
-  o->set_mass_kg(mass_kg);
-  o->mutable_pose()->mutable_position_m()->set_x(-0.5);
-  o->mutable_pose()->mutable_position_m()->set_z(0.02);
-  o->mutable_pose()->set_qw(1);
+  *s.add_objects() = sim::testing::restingObject("cube", sim::SceneObject::SHAPE_BOX, -0.5, 0, 0.04, 0.04, 0.04, mass_kg);
   return s;
 }
 

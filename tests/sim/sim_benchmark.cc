@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "sim/robot/sim_world.h"
+#include "tests/sim/test_objects.h"
 #include "tests/sim/test_postures.h"
 
 namespace apprentice::sim {
@@ -15,18 +16,7 @@ namespace {
 
 SceneObject object(const std::string& name, SceneObject::Shape shape, double x, double y,
                    double sx, double sz, double mass) {
-  SceneObject o;
-  o.set_name(name);
-  o.set_shape(shape);
-  o.mutable_size_m()->set_x(sx);
-  o.mutable_size_m()->set_y(shape == SceneObject::SHAPE_BOX ? sx : 0);
-  o.mutable_size_m()->set_z(sz);
-  o.set_mass_kg(mass);
-  o.mutable_pose()->mutable_position_m()->set_x(x);
-  o.mutable_pose()->mutable_position_m()->set_y(y);
-  o.mutable_pose()->mutable_position_m()->set_z(sz / 2);
-  o.mutable_pose()->set_qw(1);
-  return o;
+  return testing::restingObject(name, shape, x, y, sx, shape == SceneObject::SHAPE_BOX ? sx : 0, sz, mass);
 }
 
 void holdStep(SimWorld& w, const double q_ref[6], double grip_n) {

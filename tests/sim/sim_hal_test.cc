@@ -256,7 +256,7 @@ TEST(GlovePlayback, RecordingsBecomeKeyframesRelativeToTheFirstFrame) {
     link::GloveSample* f = rec.add_frames();
     f->set_time_us(5000000 + 33333 * static_cast<uint64_t>(i));
     for (int s = 0; s < 4; ++s) {
-      link::SensorPose* p = f->add_sensors();
+      link::Pose* p = f->add_sensors();
       p->set_x_m(0.01 * i);
       p->set_y_m(0.1 * s);
       p->set_qw(1.0);

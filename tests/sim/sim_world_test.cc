@@ -1,6 +1,7 @@
 // SimWorld built up piece by piece: the arm alone (kinematics, gravity, free motion), the
 // gripper, the table and objects, scene validation.
 #include "sim/robot/sim_world.h"
+#include "tests/sim/test_objects.h"
 
 #include <cmath>
 #include <cstdio>
@@ -43,18 +44,7 @@ void dhForward(const double q[6], double T[4][4]) {
 
 SceneObject box(const std::string& name, double x, double y, double sx, double sy, double sz,
                 double mass) {
-  SceneObject o;
-  o.set_name(name);
-  o.set_shape(SceneObject::SHAPE_BOX);
-  o.mutable_size_m()->set_x(sx);
-  o.mutable_size_m()->set_y(sy);
-  o.mutable_size_m()->set_z(sz);
-  o.set_mass_kg(mass);
-  o.mutable_pose()->mutable_position_m()->set_x(x);
-  o.mutable_pose()->mutable_position_m()->set_y(y);
-  o.mutable_pose()->mutable_position_m()->set_z(sz / 2);
-  o.mutable_pose()->set_qw(1);
-  return o;
+  return testing::restingObject(name, SceneObject::SHAPE_BOX, x, y, sx, sy, sz, mass);
 }
 
 TEST(WorldArm, HomeToolPoseMatchesTheIssue) {

@@ -7,17 +7,16 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/wire/bytes.h"
+
 namespace apprentice::wire {
 namespace {
 
-using Bytes = std::vector<uint8_t>;
+using testing::Bytes;
 
 Bytes encode(const Bytes& in) {
-  Bytes out(cobsMaxEncodedSize(in.size()));
-  size_t n = cobsEncode(in.data(), in.size(), out.data(), out.size());
-  EXPECT_GT(n, 0u);
-  out.resize(n);
-  return out;
+  return testing::written(cobsMaxEncodedSize(in.size()),
+                          [&](uint8_t* out, size_t cap) { return cobsEncode(in.data(), in.size(), out, cap); });
 }
 
 Bytes decode(const Bytes& in) {

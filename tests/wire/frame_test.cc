@@ -9,19 +9,18 @@
 #include <gtest/gtest.h>
 #include <pb_encode.h>
 
+#include "tests/wire/bytes.h"
 #include "wire/crc32.h"
 
 namespace apprentice::wire {
 namespace {
 
-using Bytes = std::vector<uint8_t>;
+using testing::Bytes;
 
 Bytes frameOf(const Bytes& payload) {
-  Bytes out(maxFrameSizeFor(payload.size()));
-  size_t n = encodeFrame(payload.data(), payload.size(), out.data(), out.size());
-  EXPECT_GT(n, 0u);
-  out.resize(n);
-  return out;
+  return testing::written(maxFrameSizeFor(payload.size()), [&](uint8_t* out, size_t cap) {
+    return encodeFrame(payload.data(), payload.size(), out, cap);
+  });
 }
 
 template <typename D>
