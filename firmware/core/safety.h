@@ -12,13 +12,6 @@ namespace apprentice::fw {
 
 class Safety {
  public:
-  /// A joint beyond this share of its speed limit is a fault.
-  static constexpr double kVelocityFaultFactor = 1.25;
-  /// Consecutive saturated ticks of one joint that make a torque fault (0.2 s at 1 kHz).
-  static constexpr uint32_t kSaturationFaultTicks = 200;
-  /// The tool may stray this far outside the workspace before it is a fault (m).
-  static constexpr double kWorkspaceMargin_m = 0.01;
-
   /// Latches code; true when it was not latched yet (then it is to be reported).
   bool latch(apprentice_link_FaultCode code);
   /// Bit set of the latched FaultCodes (Status.faults).
@@ -37,6 +30,13 @@ class Safety {
              FaultReporter& report);
   /// Counts, per joint, the ticks its torque has been clipped (bit i of saturated_bits).
   void countSaturation(unsigned saturated_bits, const Vector6d& tau_nm, FaultReporter& report);
+
+  /// A joint beyond this share of its speed limit is a fault.
+  static constexpr double kVelocityFaultFactor = 1.25;
+  /// Consecutive saturated ticks of one joint that make a torque fault (0.2 s at 1 kHz).
+  static constexpr uint32_t kSaturationFaultTicks = 200;
+  /// The tool may stray this far outside the workspace before it is a fault (m).
+  static constexpr double kWorkspaceMargin_m = 0.01;
 
  private:
   uint32_t faults_ = 0;

@@ -13,12 +13,6 @@ namespace apprentice::fw {
 
 class LinkEndpoint {
  public:
-  /// Bytes read from the link per ByteLink::read call.
-  static constexpr size_t kRxChunk = 512;
-  /// ByteLink::read calls per poll() at most, so one poll() handles at most
-  /// kRxChunk * kMaxReadsPerPoll bytes (2 KiB: 2 MB/s at a 1 kHz tick).
-  static constexpr int kMaxReadsPerPoll = 4;
-
   /// The link must outlive the endpoint.
   explicit LinkEndpoint(hal::ByteLink& link);
   LinkEndpoint(const LinkEndpoint&) = delete;
@@ -53,6 +47,12 @@ class LinkEndpoint {
   /// 1 after the first poll on an always-connected UART). The core compares it with the
   /// value it last saw to notice a new session that must send Hello again.
   uint32_t connections() const { return connections_; }
+
+  /// Bytes read from the link per ByteLink::read call.
+  static constexpr size_t kRxChunk = 512;
+  /// ByteLink::read calls per poll() at most, so one poll() handles at most
+  /// kRxChunk * kMaxReadsPerPoll bytes (2 KiB: 2 MB/s at a 1 kHz tick).
+  static constexpr int kMaxReadsPerPoll = 4;
 
  private:
   bool decodeFrame(apprentice_link_Envelope& out);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include <opencv2/core.hpp>
 
@@ -109,20 +110,13 @@ ClusterChoice chooseReferences(const std::vector<const Sample*>& cluster,
       d.push_back(s->p - Eigen::Vector2d(r.x_m, r.y_m));  // world-frame difference
       a.push_back(wrapAngle_deg(s->theta_deg - r.theta_deg));
     }
+    // The reference whose spread is smallest (ties keep the earlier one), for the position
+    // and for the orientation separately.
     Eigen::Vector2d m;
-    const double pv = positionSpread(d, &m);
-    if (pv < best.pos_var - kTie) {
-      best.pos_var = pv;
-      best.pos = m;
-      best.pos_ref = j;
-    }
     double mt;
-    const double av = angleSpread(a, &mt);
-    if (av < best.ori_var - kTie) {
-      best.ori_var = av;
-      best.theta_deg = mt;
-      best.ori_ref = j;
-    }
+    const double pv = positionSpread(d, &m), av = angleSpread(a, &mt);
+    if (pv < best.pos_var - kTie) std::tie(best.pos_var, best.pos, best.pos_ref) = std::tie(pv, m, j);
+    if (av < best.ori_var - kTie) std::tie(best.ori_var, best.theta_deg, best.ori_ref) = std::tie(av, mt, j);
   }
   return best;
 }

@@ -254,30 +254,15 @@ Eigen::Vector2d PinholeCamera::project(const Eigen::Vector3d& p_world, double* z
 }
 
 Lighting Lighting::ceilingFluorescent() {
-  Lighting l;
-  l.name = "ceiling-fluorescent";
-  l.ambient_rgb = {0.42, 0.42, 0.44};
-  Light top;
-  top.type = Light::Type::kDirectional;
-  top.vector_m = {0.15, 0.35, -1.0};
-  top.rgb = {0.62, 0.64, 0.66};
-  l.lights.push_back(top);
-  return l;
+  const Light top{Light::Type::kDirectional, {0.15, 0.35, -1.0}, {0.62, 0.64, 0.66}};
+  return {"ceiling-fluorescent", {0.42, 0.42, 0.44}, {top}};
 }
 
 Lighting Lighting::sideBulb() {
-  Lighting l;
-  l.name = "side-bulb";
-  l.ambient_rgb = {0.17, 0.155, 0.135};
-  Light bulb;
-  bulb.type = Light::Type::kPoint;
-  bulb.vector_m = {0.45, -0.30, 0.30};
   // Incandescent light is red-heavy and blue-poor; the camera's auto white balance takes out
   // part of it, leaving this warm cast.
-  bulb.rgb = {1.30, 1.14, 0.92};
-  bulb.range_m = 0.55;
-  l.lights.push_back(bulb);
-  return l;
+  const Light bulb{Light::Type::kPoint, {0.45, -0.30, 0.30}, {1.30, 1.14, 0.92}, 0.55};
+  return {"side-bulb", {0.17, 0.155, 0.135}, {bulb}};
 }
 
 RenderOutput render(const RenderScene& scene, const PinholeCamera& cam, const Lighting& lighting, const RenderOptions& opt) {

@@ -29,19 +29,15 @@ namespace apprentice::sim {
 /// the metacarpophalangeal (MCP) and proximal interphalangeal (PIP) joints; the distal joint
 /// follows the PIP at 2/3 (the usual DIP-PIP coupling).
 struct FingerPosture {
-  double abduction_rad = 0;
-  double mcp_flexion_rad = 0;
-  double pip_flexion_rad = 0;
+  double abduction_rad = 0, mcp_flexion_rad = 0, pip_flexion_rad = 0;
 };
 
 /// The thumb: its carpometacarpal joint places it radially (in the palm plane, from the
 /// distal axis towards the radial side) and palmarly (out of the palm plane, towards the
 /// palm side); MCP and IP flexion curl it towards the fingers.
 struct ThumbPosture {
-  double radial_rad = 0;
-  double palmar_rad = 0;
-  double mcp_flexion_rad = 0;
-  double ip_flexion_rad = 0;
+  double radial_rad = 0, palmar_rad = 0;          ///< the carpometacarpal joint
+  double mcp_flexion_rad = 0, ip_flexion_rad = 0;  ///< the curl
 };
 
 /// The hand's posture as the glove can see it.

@@ -5,7 +5,7 @@ apprentice_test(link_fw_tests
   LIBS apprentice_fw_link apprentice_hal_fake)
 apprentice_test(link_host_tests
   SOURCES url_test.cc transport_test.cc link_client_test.cc sim_endpoint_test.cc
-  LIBS apprentice_link_host apprentice_sim_link apprentice_fw_link)
+  LIBS apprentice_link_host apprentice_sim_board apprentice_sim_link apprentice_fw_link)
 if(APPRENTICE_BUILD_BENCHMARKS)
   add_executable(link_bench link_bench.cc)
   target_link_libraries(link_bench PRIVATE apprentice_link_host apprentice_sim_link

@@ -1,4 +1,5 @@
-// SimEndpointServer (sim) with SimClient (host): requests, answers, errors and bad frames.
+// SimEndpointServer (sim) with SimClient (host), serving the simulated board's requests:
+// answers, errors and bad frames.
 #include <atomic>
 #include <thread>
 
@@ -10,7 +11,10 @@
 #include "host/link/framing.h"
 #include "host/link/sim_client.h"
 #include "host/link/transport.h"
+#include "hal/fake/fake_hal.h"
+#include "sim/board/simulated_board.h"
 #include "sim/link/sim_endpoint_server.h"
+#include "tests/sim/test_objects.h"
 #include "tests/link/test_util.h"
 
 namespace apprentice::link {
@@ -40,60 +44,47 @@ class ServerThread {
   std::thread thread_;
 };
 
-sim::SimResponse fakeWorld(const sim::SimRequest& req, sim::Scene& scene) {
-  sim::SimResponse r;
-  r.set_ok(true);
-  switch (req.body_case()) {
-    case sim::SimRequest::kLoadScene:
-      if (req.load_scene().objects_size() == 0) throw Error("scene has no objects");
-      scene = req.load_scene();
-      break;
-    case sim::SimRequest::kGetPoses:
-      for (const auto& o : scene.objects()) {
-        auto* p = r.add_poses();
-        p->set_name(o.name());
-        *p->mutable_pose() = o.pose();
-      }
-      break;
-    case sim::SimRequest::kGetTime: r.set_time_us(123456); break;
-    default: break;
+/// The simulated board's handler behind the server (the board does not tick: time stands).
+struct BoardHandler {
+  hal::fake::FakeByteLink link;
+  sim::SimulatedBoard board{link};
+  sim::SimRequestHandler handler() {
+    return [this](const sim::SimRequest& q) { return board.handle(q); };
   }
-  return r;
-}
+};
 
 TEST(LinkSimEndpoint, LoadSceneAndReadGroundTruth) {
-  sim::Scene world;  // touched only by the server thread after start
-  ServerThread st([&](const sim::SimRequest& q) { return fakeWorld(q, world); });
+  BoardHandler b;
+  ServerThread st(b.handler());
   SimClient client(st.server_.url());
-  sim::Scene scene;
-  scene.set_name("two boxes");
+  sim::Scene scene = sim::defaultScene();
+  scene.set_name("a grid of cubes");
   for (int i = 0; i < 200; ++i) {  // large enough to need several TCP reads
-    auto* o = scene.add_objects();
-    o->set_name("box" + std::to_string(i));
-    o->mutable_pose()->mutable_position_m()->set_x(0.01 * i);
-    o->mutable_pose()->set_qw(1.0);
+    *scene.add_objects() = sim::testing::restingObject("box" + std::to_string(i), sim::SceneObject::SHAPE_BOX,
+                                                      -0.75 + 0.03 * (i % 20), -0.3 + 0.05 * (i / 20), 0.02,
+                                                      0.02, 0.02, 0.01);
   }
   client.loadScene(scene);
   auto poses = client.getPoses();
   ASSERT_EQ(poses.size(), 200u);
   EXPECT_EQ(poses[7].name(), "box7");
-  EXPECT_DOUBLE_EQ(poses[7].pose().position_m().x(), 0.07);
-  EXPECT_DOUBLE_EQ(client.getPose("box199").position_m().x(), 1.99);
-  EXPECT_EQ(client.getTime_us(), 123456u);
+  EXPECT_NEAR(poses[7].pose().position_m().x(), -0.75 + 0.21, 1e-9);
+  EXPECT_NEAR(client.getPose("box199").position_m().y(), 0.15, 1e-9);
+  EXPECT_EQ(client.getTime_us(), 0u);
   EXPECT_THAT([&] { client.getPose("cylinder"); },
               ::testing::ThrowsMessage<Error>(HasSubstr("no object named 'cylinder'")));
-  // The handler's exception comes back as a refusal with its message.
-  EXPECT_THAT([&] { client.loadScene(sim::Scene{}); },
-              ::testing::ThrowsMessage<Error>(HasSubstr("scene has no objects")));
+  // The board's refusal comes back with its message; the world stays.
+  scene.mutable_objects(3)->set_mass_kg(0);
+  EXPECT_THAT([&] { client.loadScene(scene); }, ::testing::ThrowsMessage<Error>(HasSubstr("mass_kg")));
   // Two clients at once.
   SimClient second(st.server_.url());
   EXPECT_EQ(second.getPoses().size(), 200u);
-  EXPECT_EQ(client.getTime_us(), 123456u);
+  EXPECT_EQ(client.getTime_us(), 0u);
 }
 
 TEST(LinkSimEndpoint, BadFramesAndRequestsAreCountedAndAnswered) {
-  sim::Scene world;
-  ServerThread st([&](const sim::SimRequest& q) { return fakeWorld(q, world); });
+  BoardHandler b;
+  ServerThread st(b.handler());
   auto raw = openTcp(parseLinkUrl(st.server_.url()), 5.0);
   std::string junk = std::string("\x05\x11\x00", 3) + encodeFrame(std::string("\xff\xff", 2)) +
                      encodeFrame(sim::SimRequest{});
@@ -117,7 +108,8 @@ TEST(LinkSimEndpoint, BadFramesAndRequestsAreCountedAndAnswered) {
   EXPECT_THAT(got[1].error(), HasSubstr("has no body"));
   // The connection still serves a good request.
   SimClient client(st.server_.url());
-  EXPECT_EQ(client.getTime_us(), 123456u);
+  EXPECT_EQ(client.getTime_us(), 0u);
+  EXPECT_EQ(st.server_.counters().bad_requests, 2u);
 }
 
 TEST(LinkSimEndpoint, UrlMustBeTcp) {

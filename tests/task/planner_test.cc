@@ -10,9 +10,7 @@
 
 namespace apprentice::task {
 namespace {
-using testing::boxType;
-using testing::object;
-using testing::roomyWorkspace;
+using namespace testing;  // the shared test scenes
 
 SearchOptions with(SearchMethod m) {
   SearchOptions o;
@@ -74,14 +72,7 @@ TEST(TaskPlanner, GivesUpAtTheStateLimit) {
 
 // Two cubes that must swap places in a strip with room for one more on the right.
 Scene swapScene(int free_locations) {
-  Scene s;
-  s.types = {boxType("cube", 0.04, 0.04, 0.05)};
-  s.workspace = roomyWorkspace();
-  s.workspace.x_min_m = 0;
-  s.workspace.x_max_m = 0.25;
-  s.workspace.y_min_m = 0;
-  s.workspace.y_max_m = 0.10;
-  s.free_space.max_locations = free_locations;
+  Scene s = cubeScene(free_locations, true);
   // 8 cm apart: the fingers (reaching 4.2 cm from a cube's centre) clear the neighbour.
   s.objects = {object("a", 0, Pose2{0.03, 0.05, 0}, Pose2{0.11, 0.05, 0}),
                object("b", 0, Pose2{0.11, 0.05, 0}, Pose2{0.03, 0.05, 0})};
@@ -131,12 +122,7 @@ TEST(TaskPlanner, ValidatorChecksEveryPrecondition) {
 
 TEST(TaskPlanner, MustOccurBeforeOrdersPutDowns) {
   // Independent objects; "b first" forces b's putDown at its target before a's.
-  Scene s;
-  s.types = {boxType("cube", 0.04, 0.04, 0.05)};
-  s.workspace = roomyWorkspace();
-  s.free_space.max_locations = 0;
-  s.objects = {object("a", 0, Pose2{0, 0, 0}, Pose2{0.2, 0, 0}),
-               object("b", 0, Pose2{0, 0.2, 0}, Pose2{0.2, 0.2, 0})};
+  const Scene s = twoCubesScene(0);
   const auto orders = parseAdvice(s, "b first");
   ASSERT_EQ(orders.size(), 1u);
   const PlanningProblem p(s, orders);
@@ -152,12 +138,7 @@ TEST(TaskPlanner, MustOccurBeforeOrdersPutDowns) {
 }
 
 TEST(TaskPlanner, NoPlanReasonsNameTheProblem) {
-  Scene s;
-  s.types = {boxType("cube", 0.04, 0.04, 0.05)};
-  s.workspace = roomyWorkspace();
-  s.free_space.max_locations = 1;
-  s.objects = {object("a", 0, Pose2{0, 0, 0}, Pose2{0.2, 0, 0}),
-               object("b", 0, Pose2{0, 0.2, 0}, Pose2{0.2, 0.2, 0})};
+  Scene s = twoCubesScene(1);
   // Contradictory advice.
   std::vector<ObjectOrder> orders = parseAdvice(s, "a before b; b before a");
   const TaskPlan contra = planTask(s, orders, {});

@@ -8,9 +8,7 @@
 
 namespace apprentice::task {
 namespace {
-using testing::boxType;
-using testing::object;
-using testing::roomyWorkspace;
+using namespace testing;  // the shared test scenes
 
 Scene pair(bool camera, double neighbour_height, Pose2 neighbour) {
   Scene s;
@@ -71,14 +69,7 @@ TEST(TaskPredicates, GraspableFollowsReachAndWristLimit) {
 }
 
 TEST(TaskPredicates, FreeSpaceSearchPicksFewestCollisions) {
-  Scene s;
-  s.types = {boxType("cube", 0.04, 0.04, 0.05)};
-  s.workspace = roomyWorkspace();
-  s.workspace.x_min_m = 0;
-  s.workspace.x_max_m = 0.25;
-  s.workspace.y_min_m = 0;
-  s.workspace.y_max_m = 0.10;
-  s.free_space.max_locations = 2;
+  Scene s = cubeScene(2, true);
   s.objects = {object("a", 0, Pose2{0.03, 0.05, 0}, Pose2{0.09, 0.05, 0}),
                object("b", 0, Pose2{0.09, 0.05, 0}, Pose2{0.03, 0.05, 0})};
   const PlanningProblem p(s, {});

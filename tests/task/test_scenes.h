@@ -49,4 +49,28 @@ inline SceneObject object(const std::string& name, int type, Pose2 pose,
   return o;
 }
 
+/// Cubes (4 x 4 x 5 cm) in a roomy workspace with up to free_locations free-space locations,
+/// objects to be added; narrow: the workspace a 25 x 10 cm strip from the origin instead.
+inline Scene cubeScene(int free_locations, bool narrow = false) {
+  Scene s;
+  s.types = {boxType("cube", 0.04, 0.04, 0.05)};
+  s.workspace = roomyWorkspace();
+  if (narrow) {
+    s.workspace.x_min_m = 0;
+    s.workspace.x_max_m = 0.25;
+    s.workspace.y_min_m = 0;
+    s.workspace.y_max_m = 0.10;
+  }
+  s.free_space.max_locations = free_locations;
+  return s;
+}
+
+/// Two independent cubes a and b, each to be moved 20 cm along x.
+inline Scene twoCubesScene(int free_locations) {
+  Scene s = cubeScene(free_locations);
+  s.objects = {object("a", 0, Pose2{0, 0, 0}, Pose2{0.2, 0, 0}),
+               object("b", 0, Pose2{0, 0.2, 0}, Pose2{0.2, 0.2, 0})};
+  return s;
+}
+
 }  // namespace apprentice::task::testing
