@@ -1,13 +1,28 @@
 # The apprentice executable: main.cc plus one <area>_commands.cc per area, each linked to its
-# area's library. It is the one host target that may link the simulator's synthetic-data
-# generators it offers as commands (glove synth, vision make-benchmark/bench).
+# area's library. host/cli is the one host folder that may link the simulator's
+# synthetic-data generators it offers as commands (glove synth, grasp eval's emulated users,
+# vision make-benchmark/bench), through apprentice_synthetic_sources.
+
+# How every command prints its report message (JSON or text); tests print reports with it too.
+add_library(apprentice_report_output STATIC report_output.cc)
+target_include_directories(apprentice_report_output PUBLIC ${APPRENTICE_ROOT})
+target_link_libraries(apprentice_report_output PUBLIC apprentice_common apprentice_proto_host)
+apprentice_warnings(apprentice_report_output)
+
+# The simulator's synthetic-data generators as the grasp and vision experiments' sources.
+add_library(apprentice_synthetic_sources STATIC synthetic_sources.cc)
+target_include_directories(apprentice_synthetic_sources PUBLIC ${APPRENTICE_ROOT})
+target_link_libraries(apprentice_synthetic_sources PUBLIC apprentice_grasp apprentice_vision
+  apprentice_sim_human_hand apprentice_sim_camera apprentice_common)
+apprentice_warnings(apprentice_synthetic_sources)
+
 add_executable(apprentice
   main.cc bench_link_commands.cc fixture_commands.cc grasp_commands.cc robot_commands.cc
   task_commands.cc task_run_commands.cc vision_commands.cc)
 target_link_libraries(apprentice PRIVATE
-  apprentice_host_common apprentice_link_host apprentice_robot apprentice_task
-  apprentice_task_robot apprentice_vision apprentice_grasp apprentice_fixture
-  apprentice_fixture_robot
+  apprentice_report_output apprentice_synthetic_sources apprentice_host_common
+  apprentice_link_host apprentice_robot apprentice_task apprentice_task_robot apprentice_vision
+  apprentice_grasp apprentice_fixture apprentice_fixture_robot
   apprentice_sim_human_hand apprentice_sim_camera
   CLI11::CLI11)
 apprentice_warnings(apprentice)

@@ -14,14 +14,15 @@
 
 #include "wire/frame.h"
 #include "host/cli/registry.h"
+#include "host/cli/report_output.h"
 #include "common/error.h"
-#include "host/common/json_out.h"
 #include "host/link/framing.h"
 #include "host/link/link_client.h"
 #include "host/link/link_url.h"
 #include "host/link/transport.h"
 #include "host/robot/sim_process.h"
 #include "proto/link.pb.h"
+#include "proto/robot_report.pb.h"
 #include "proto/schema_hash.h"
 
 namespace apprentice::cli {
@@ -29,12 +30,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-struct Stats {
-  double median_us = 0, p99_us = 0;
-};
-Stats stats(std::vector<double> us) {
+/// Median and 99th percentile of round trips (us).
+robot::LatencyReport latency(std::vector<double> us) {
   std::sort(us.begin(), us.end());
-  return {us[us.size() / 2], us[std::min(us.size() - 1, us.size() * 99 / 100)]};
+  robot::LatencyReport r;
+  r.set_median_us(us[us.size() / 2]);
+  r.set_p99_us(us[std::min(us.size() - 1, us.size() * 99 / 100)]);
+  return r;
 }
 
 /// Hello -> firmware Hello round trips on a fresh raw transport, microseconds each.
@@ -125,28 +127,22 @@ CommandRegistrar reg([](CLI::App& root) {
   c->callback([] {
     if (hellos < 10) throw Error("--hellos must be >= 10");
     if (!(telemetry_s > 0)) throw Error("--telemetry-s must be > 0");
-    json::Object o;
+    robot::LinkBenchReport o;
     std::ostringstream t;
-    const Stats base = stats(tcpEchoRoundTrips(hellos));
-    json::Object b;
-    json::set(b, "median_us", json::number(base.median_us));
-    json::set(b, "p99_us", json::number(base.p99_us));
-    json::set(o, "baseline_tcp_echo", json::object(b));
-    t << "baseline raw TCP echo of a Hello frame: median " << base.median_us << " us, p99 " << base.p99_us << " us\n";
+    const robot::LatencyReport base = latency(tcpEchoRoundTrips(hellos));
+    *o.mutable_baseline_tcp_echo() = base;
+    t << "baseline raw TCP echo of a Hello frame: median " << base.median_us() << " us, p99 " << base.p99_us() << " us\n";
     for (const std::string spec : {"tcp://127.0.0.1:0", "serial:pty"}) {
       robot::SimProcessOptions po;
       po.link_spec = spec;
       po.speedup = 1.0;  // firmware ticks at its real 1 kHz
       robot::SimProcess sim(po);
-      const Stats s = stats(helloRoundTrips(sim.linkUrl(), hellos));
-      json::Object r;
-      json::set(r, "median_us", json::number(s.median_us));
-      json::set(r, "p99_us", json::number(s.p99_us));
-      json::set(r, "ratio_to_baseline", json::number(s.median_us / base.median_us));
-      const std::string key = spec.rfind("tcp", 0) == 0 ? "hello_tcp" : "hello_pty";
-      json::set(o, key, json::object(r));
-      t << key << ": median " << s.median_us << " us, p99 " << s.p99_us << " us ("
-        << s.median_us / base.median_us << "x baseline)\n";
+      const bool tcp = spec.rfind("tcp", 0) == 0;
+      robot::LatencyReport& s = *(tcp ? o.mutable_hello_tcp() : o.mutable_hello_pty());
+      s = latency(helloRoundTrips(sim.linkUrl(), hellos));
+      s.set_ratio_to_baseline(s.median_us() / base.median_us());
+      t << (tcp ? "hello_tcp" : "hello_pty") << ": median " << s.median_us() << " us, p99 " << s.p99_us() << " us ("
+        << s.ratio_to_baseline() << "x baseline)\n";
     }
     robot::SimProcessOptions po;
     po.speedup = 0.0;
@@ -168,18 +164,17 @@ CommandRegistrar reg([](CLI::App& root) {
     uint64_t gaps = 0;
     for (size_t i = 1; i < rec.size(); ++i) gaps += rec[i].time_us() - rec[i - 1].time_us() != 1000;
     const auto st = client.status();
-    json::Object tl;
-    json::set(tl, "firmware_s", json::number(telemetry_s));
-    json::set(tl, "received", json::number(static_cast<double>(rec.size())));
-    json::set(tl, "time_gaps", json::number(static_cast<double>(gaps)));
-    json::set(tl, "seq_gaps", json::number(static_cast<double>(client.counters().seq_gaps)));
-    json::set(tl, "tx_dropped", json::number(st.link().tx_dropped()));
-    json::set(tl, "wall_s", json::number(wall));
-    json::set(o, "telemetry_1khz", json::object(tl));
+    robot::TelemetryLossReport& tl = *o.mutable_telemetry_1khz();
+    tl.set_firmware_s(telemetry_s);
+    tl.set_received(static_cast<uint32_t>(rec.size()));
+    tl.set_time_gaps(static_cast<uint32_t>(gaps));
+    tl.set_seq_gaps(static_cast<uint32_t>(client.counters().seq_gaps));
+    tl.set_tx_dropped(st.link().tx_dropped());
+    tl.set_wall_s(wall);
     t << "1 kHz telemetry: " << rec.size() << " frames over " << telemetry_s << " s of firmware time ("
       << wall << " s wall), " << gaps << " time gaps, " << client.counters().seq_gaps << " seq gaps, "
       << st.link().tx_dropped() << " dropped by the firmware";
-    emit(json, json::print(o), t.str());
+    printReport(o, json, t.str());
   });
 });
 

@@ -1,6 +1,5 @@
 // apprentice: the host command line. Subcommands come from host/cli/*_commands.cc.
 #include <cstdio>
-#include <iostream>
 
 #include <CLI/CLI.hpp>
 
@@ -20,13 +19,6 @@ CLI::App* subcommandGroup(CLI::App& parent, const std::string& name, const std::
   CLI::App* sub = parent.add_subcommand(name, help);
   sub->require_subcommand(1);
   return sub;
-}
-
-void emit(bool json, const std::string& json_text, const std::string& text) {
-  std::cout << (json ? json_text : text);
-  if (!(json ? json_text : text).empty() && (json ? json_text : text).back() != '\n')
-    std::cout << '\n';
-  std::cout.flush();
 }
 
 }  // namespace apprentice::cli

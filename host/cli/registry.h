@@ -22,8 +22,4 @@ struct CommandRegistrar {
 /// has added it yet: for groups several areas share, such as `bench`.
 CLI::App* subcommandGroup(CLI::App& parent, const std::string& name, const std::string& help);
 
-/// Prints a result: pretty JSON when json is true, else the text. Every command's output
-/// goes through here so --json output is always one JSON document on stdout.
-void emit(bool json, const std::string& json_text, const std::string& text);
-
 }  // namespace apprentice::cli

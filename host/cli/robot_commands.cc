@@ -13,15 +13,16 @@
 #include <thread>
 
 #include "host/cli/registry.h"
+#include "host/cli/report_output.h"
 #include "common/error.h"
 #include "common/files.h"
-#include "host/common/json_out.h"
 #include "host/link/glove_stream.h"
 #include "host/link/link_client.h"
 #include "host/link/sim_client.h"
 #include "host/robot/demo.h"
 #include "host/robot/sim_process.h"
 #include "proto/robot.pb.h"
+#include "proto/robot_report.pb.h"
 
 namespace apprentice::cli {
 namespace {
@@ -87,14 +88,14 @@ std::vector<double> parseList(const std::string& text, const std::string& what, 
   return v;
 }
 
-json::Value poseJson(const Eigen::Isometry3d& T) {
-  json::Object o;
-  json::set(o, "x_m", json::number(T.translation().x()));
-  json::set(o, "y_m", json::number(T.translation().y()));
-  json::set(o, "z_m", json::number(T.translation().z()));
+robot::PoseReport poseReport(const Eigen::Isometry3d& T) {
+  robot::PoseReport o;
+  o.set_x_m(T.translation().x());
+  o.set_y_m(T.translation().y());
+  o.set_z_m(T.translation().z());
   const Eigen::Quaterniond q(T.linear());
-  json::set(o, "quaternion_wxyz", json::numbers({q.w(), q.x(), q.y(), q.z()}));
-  return json::object(o);
+  for (double c : {q.w(), q.x(), q.y(), q.z()}) o.add_quaternion_wxyz(c);
+  return o;
 }
 
 std::string motionName(link::MotionState m) {
@@ -141,26 +142,23 @@ void addStatus(CLI::App& root) {
   c->callback([con] {
     auto& l = con->open();
     const link::Status s = l.status();
-    json::Object o;
-    json::set(o, "time_s", json::number(s.time_us() * 1e-6));
-    json::set(o, "motion", json::string(motionName(s.motion())));
-    json::set(o, "faults", json::string(faultNames(s.faults())));
-    json::set(o, "handshaken", json::boolean(s.handshaken()));
-    json::set(o, "ticks", json::number(static_cast<double>(s.ticks())));
-    json::set(o, "control_overruns", json::number(s.control_overruns()));
-    json::Object lc;
+    robot::StatusReport o;
+    o.set_time_s(s.time_us() * 1e-6);
+    o.set_motion(motionName(s.motion()));
+    o.set_faults(faultNames(s.faults()));
+    o.set_handshaken(s.handshaken());
+    o.set_ticks(static_cast<double>(s.ticks()));
+    o.set_control_overruns(s.control_overruns());
+    *o.mutable_link() = s.link();
     const auto* d = link::LinkCounters::descriptor();
     const auto* r = s.link().GetReflection();
-    for (int i = 0; i < d->field_count(); ++i)
-      json::set(lc, d->field(i)->name(), json::number(r->GetUInt32(s.link(), d->field(i))));
-    json::set(o, "link", json::object(lc));
     std::ostringstream t;
     t << "url " << l.url() << "\nmotion " << motionName(s.motion()) << "\nfaults " << faultNames(s.faults())
       << "\nfirmware time " << s.time_us() * 1e-6 << " s, " << s.ticks() << " ticks, "
       << s.control_overruns() << " overruns\nlink";
     for (int i = 0; i < d->field_count(); ++i)
       t << " " << d->field(i)->name() << "=" << r->GetUInt32(s.link(), d->field(i));
-    emit(con->json, json::print(o), t.str());
+    printReport(o, con->json, t.str());
   });
 }
 
@@ -204,12 +202,12 @@ void addMove(CLI::App& root) {
       r.moveTool(T, mo);
     }
     const link::Telemetry t = r.telemetry();
-    json::Object o;
-    json::set(o, "joints_rad", json::numbers({t.position_rad().begin(), t.position_rad().end()}));
-    json::set(o, "tool", poseJson(robot::toIsometry(t.tool())));
+    robot::MoveReport o;
+    for (float q : t.position_rad()) o.add_joints_rad(q);
+    *o.mutable_tool() = poseReport(robot::toIsometry(t.tool()));
     std::ostringstream s;
     s << "reached: tool at (" << t.tool().x_m() << ", " << t.tool().y_m() << ", " << t.tool().z_m() << ") m";
-    emit(con->json, json::print(o), s.str());
+    printReport(o, con->json, s.str());
   });
 }
 
@@ -232,14 +230,14 @@ void addGrip(CLI::App& root) {
     else if (*action == "close") r.closeGripper(*force);
     else r.gripperWidth(*width);
     const link::Telemetry t = r.telemetry();
-    json::Object o;
-    json::set(o, "width_m", json::number(t.gripper().width_m()));
-    json::set(o, "force_n", json::number(t.gripper().force_n()));
-    json::set(o, "contact", json::boolean(t.gripper().contact()));
+    robot::GripReport o;
+    o.set_width_m(t.gripper().width_m());
+    o.set_force_n(t.gripper().force_n());
+    o.set_contact(t.gripper().contact());
     std::ostringstream s;
     s << "gripper width " << t.gripper().width_m() << " m, force " << t.gripper().force_n() << " N, "
       << (t.gripper().contact() ? "holding" : "no contact");
-    emit(con->json, json::print(o), s.str());
+    printReport(o, con->json, s.str());
   });
 }
 
@@ -249,16 +247,16 @@ robot::TablePose parseTarget(double x, double y, double theta_deg) {
   return {x, y, theta_deg * M_PI / 180.0};
 }
 
-json::Object placeJson(const robot::PlaceResult& r, const std::string& object, const robot::TablePose& t) {
-  json::Object o;
-  json::set(o, "success", json::boolean(r.success));
-  json::set(o, "object", json::string(object));
-  json::set(o, "position_error_m", json::number(r.position_error_m));
-  json::set(o, "orientation_error_deg", json::number(r.orientation_error_deg));
-  json::set(o, "target", json::numbers({t.x_m, t.y_m, t.theta_rad * 180.0 / M_PI}));
-  json::set(o, "final", json::numbers({r.final_position_m.x(), r.final_position_m.y(),
-                                       r.final_position_m.z(), r.final_theta_deg}));
-  json::set(o, "sim_time_s", json::number(r.sim_time_s));
+robot::PlaceReport placeReport(const robot::PlaceResult& r, const std::string& object, const robot::TablePose& t) {
+  robot::PlaceReport o;
+  o.set_success(r.success);
+  o.set_object(object);
+  o.set_position_error_m(r.position_error_m);
+  o.set_orientation_error_deg(r.orientation_error_deg);
+  for (double x : {t.x_m, t.y_m, t.theta_rad * 180.0 / M_PI}) o.add_target(x);
+  for (double x : {r.final_position_m.x(), r.final_position_m.y(), r.final_position_m.z(), r.final_theta_deg})
+    o.add_final(x);
+  o.set_sim_time_s(r.sim_time_s);
   return o;
 }
 
@@ -294,11 +292,11 @@ void addPickPlace(CLI::App& root) {
     robot::PickPlace pp(r);
     pp.pick(robot::findObject(scene, *object), robot::toIsometry(sim.getPose(*object)));
     const auto p = robot::toIsometry(sim.getPose(*object));
-    json::Object o;
-    json::set(o, "object", json::string(*object));
-    json::set(o, "held", json::boolean(r.telemetry().gripper().contact()));
-    json::set(o, "pose", poseJson(p));
-    emit(con->json, json::print(o), "holding " + *object);
+    robot::PickReport o;
+    o.set_object(*object);
+    o.set_held(r.telemetry().gripper().contact());
+    *o.mutable_pose() = poseReport(p);
+    printReport(o, con->json, "holding " + *object);
   });
 
   auto* pl = root.add_subcommand("place", "pick a named object and place it at --x --y --theta-deg");
@@ -317,7 +315,7 @@ void addPickPlace(CLI::App& root) {
     if (con2->process) sim.loadScene(scene);
     const auto target = parseTarget(*x, *y, *th);
     const auto r = robot::pickAndPlace(l, sim, scene, *obj2, target);
-    emit(con2->json, json::print(placeJson(r, *obj2, target)), placeText(r, *obj2));
+    printReport(placeReport(r, *obj2, target), con2->json, placeText(r, *obj2));
     if (!r.success) throw Error("placement outside tolerance");
   });
 }
@@ -366,11 +364,11 @@ void addTelemetry(CLI::App& root) {
     }
     const auto counters = l.counters();
     if (!out->empty()) writeProtoFile(*out, log);
-    json::Object o;
-    json::set(o, "samples", json::number(log.telemetry_size()));
-    json::set(o, "glove_samples", json::number(log.glove_size()));
-    json::set(o, "span_s", json::number((last - first) * 1e-6));
-    json::set(o, "seq_gaps", json::number(static_cast<double>(counters.seq_gaps)));
+    robot::TelemetryReport o;
+    o.set_samples(static_cast<uint32_t>(log.telemetry_size()));
+    o.set_glove_samples(static_cast<uint32_t>(log.glove_size()));
+    o.set_span_s((last - first) * 1e-6);
+    o.set_seq_gaps(static_cast<uint32_t>(counters.seq_gaps));
     std::ostringstream s;
     if (out->empty()) {
       for (const auto& t : log.telemetry()) {
@@ -382,7 +380,7 @@ void addTelemetry(CLI::App& root) {
     }
     s << log.telemetry_size() << " telemetry samples over " << (last - first) * 1e-6 << " s, "
       << counters.seq_gaps << " lost" << (out->empty() ? "" : ", written to " + *out);
-    emit(con->json, json::print(o), s.str());
+    printReport(o, con->json, s.str());
   });
 }
 
@@ -406,9 +404,9 @@ void addDemo(CLI::App& root) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = robot::pickAndPlace(l, sim, scene, *object, target);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    json::Object o = placeJson(r, *object, target);
-    json::set(o, "wall_time_s", json::number(wall));
-    emit(con->json, json::print(o), placeText(r, *object));
+    robot::PlaceReport o = placeReport(r, *object, target);
+    o.set_wall_time_s(wall);
+    printReport(o, con->json, placeText(r, *object));
     if (!r.success) throw Error("placement outside tolerance (1 cm, 5 deg)");
   });
 }
@@ -436,10 +434,10 @@ void addSafety(CLI::App& root) {
       link::Envelope env;
       fill(env);
       const link::CommandAck a = l.command(env);
-      json::Object o;
-      json::set(o, "result", json::string(robot::resultName(a.result())));
-      json::set(o, "detail", json::string(a.detail()));
-      emit(con->json, json::print(o), name + ": " + robot::resultName(a.result()) +
+      robot::CommandReport o;
+      o.set_result(robot::resultName(a.result()));
+      o.set_detail(a.detail());
+      printReport(o, con->json, name + ": " + robot::resultName(a.result()) +
                                           (a.detail().empty() ? "" : " (" + a.detail() + ")"));
       if (a.result() != link::RESULT_OK) throw Error(name + " refused");
     });
@@ -484,12 +482,12 @@ void addSafety(CLI::App& root) {
     l.unsubscribe(id);
     if (!ok) throw Error("param " + *name + ": no answer from the firmware");
     if (!got->found()) throw Error("param: the firmware has no parameter '" + *name + "'");
-    json::Object o;
-    json::set(o, "name", json::string(got->name()));
-    json::set(o, "value", json::number(got->value()));
+    robot::ParamReport o;
+    o.set_name(got->name());
+    o.set_value(got->value());
     std::ostringstream t;
     t << got->name() << " = " << got->value();
-    emit(con->json, json::print(o), t.str());
+    printReport(o, con->json, t.str());
   });
 }
 

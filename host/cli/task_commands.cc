@@ -7,13 +7,15 @@
 #include <CLI/CLI.hpp>
 
 #include "host/cli/registry.h"
+#include "host/cli/report_output.h"
 #include "common/error.h"
 #include "common/files.h"
-#include "host/common/json_out.h"
+#include "host/common/report_values.h"
 #include "host/task/bench.h"
 #include "host/task/pddl.h"
 #include "host/task/task_planning.h"
 #include "proto/task.pb.h"
+#include "proto/task_report.pb.h"
 
 namespace apprentice::cli {
 namespace {
@@ -55,26 +57,25 @@ void learn(const std::string& path, bool as_json, const std::string& out, double
   opt.min_cluster_distance_m = min_dist_m;
   const TaskModel task = learnTask(demonstrationsFromSpec(spec, path), opt);
   const google::protobuf::Struct doc = taskToJson(task);
-  if (!out.empty()) writeFileAtomic(out, json::print(doc));
-  emit(as_json, json::print(doc), taskText(task) + (out.empty() ? "" : "written to " + out + "\n"));
+  if (!out.empty()) writeFileAtomic(out, reportJson(doc));
+  printReport(doc, as_json, taskText(task) + (out.empty() ? "" : "written to " + out + "\n"));
+}
+
+std::vector<std::vector<std::string>> pairRows(const std::vector<std::pair<std::string, std::string>>& pairs) {
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& [a, b] : pairs) rows.push_back({a, b});
+  return rows;
 }
 
 void generalize(const std::string& path, bool as_json) {
   google::protobuf::Struct doc;
   readJsonStruct(path, doc);
   const Generalization g = generalizeTask(labelledSequencesFromJson(doc, path), true);
-  json::Object o;
-  std::vector<json::Value> cons, contra, goal, sup;
-  for (const auto& c : g.constraints)
-    cons.push_back(json::array({json::string(c.first), json::string(c.second)}));
-  for (const auto& c : g.contradictions)
-    contra.push_back(json::array({json::string(c.first), json::string(c.second)}));
-  for (const auto& s : g.goal) goal.push_back(json::string(s));
-  for (const auto& s : g.superseded) sup.push_back(json::string(s));
-  json::set(o, "constraints", json::array(cons));
-  json::set(o, "contradictions_removed", json::array(contra));
-  json::set(o, "goal", json::array(goal));
-  json::set(o, "superseded", json::array(sup));
+  GeneralizationReport o;
+  *o.mutable_constraints() = report::stringRows(pairRows(g.constraints));
+  *o.mutable_contradictions_removed() = report::stringRows(pairRows(g.contradictions));
+  for (const auto& s : g.goal) o.add_goal(s);
+  for (const auto& s : g.superseded) o.add_superseded(s);
   std::ostringstream t;
   t << "constraints (" << g.constraints.size() << "):";
   for (const auto& c : g.constraints) t << " " << c.first << "<" << c.second;
@@ -83,7 +84,7 @@ void generalize(const std::string& path, bool as_json) {
   t << "\ngoal:";
   for (const auto& s : g.goal) t << " " << s;
   t << "\n";
-  emit(as_json, json::print(o), t.str());
+  printReport(o, as_json, t.str());
 }
 
 struct PlanArgs {
@@ -118,16 +119,16 @@ void validateCommand(const PlanArgs& a, const std::string& plan_path) {
   readJsonStruct(plan_path, doc);
   const std::vector<PlanStep> steps = planStepsFromJson(p, doc, plan_path);
   const Validation v = validatePlan(p, steps);
-  json::Object o;
-  json::set(o, "valid", json::boolean(v.valid));
-  json::set(o, "length", json::number(static_cast<double>(steps.size())));
-  json::set(o, "failed_step", v.valid ? json::null() : json::number(v.failed_step));
-  json::set(o, "reason", v.valid ? json::null() : json::string(v.reason));
+  PlanValidationReport o;
+  o.set_valid(v.valid);
+  o.set_length(static_cast<uint32_t>(steps.size()));
   if (!v.valid) {
-    if (a.json) emit(true, json::print(o), "");
+    o.mutable_failed_step()->set_value(v.failed_step);
+    o.mutable_reason()->set_value(v.reason);
+    if (a.json) printReport(o, true, "");
     throw Error("plan invalid: " + v.reason);
   }
-  emit(a.json, json::print(o), "valid plan of " + std::to_string(steps.size()) + " steps\n");
+  printReport(o, a.json, "valid plan of " + std::to_string(steps.size()) + " steps\n");
 }
 
 void planCommand(const PlanArgs& a) {
@@ -140,7 +141,8 @@ void planCommand(const PlanArgs& a) {
   opt.method = parseSearchMethod(a.search);
   opt.weight = a.weight;
   if (!(a.weight >= 1.0) || !std::isfinite(a.weight)) throw Error("--weight must be >= 1");
-  if (a.max_states < 1) throw Error("--max-states must be positive");
+  if (a.max_states < 1 || a.max_states > UINT32_MAX)
+    throw Error("--max-states must be in [1, " + std::to_string(UINT32_MAX) + "]");
   opt.max_states = a.max_states;
   const TaskPlan tp = planTask(scene, orders, opt);
   const PlanningProblem& p = *tp.problem;
@@ -151,100 +153,68 @@ void planCommand(const PlanArgs& a) {
     if (tp.result.found) writeFileAtomic(a.emit_pddl + "/plan.pddl", pddlPlan(p, tp.result.steps));
   }
 
-  json::Object o;
+  TaskPlanReport o;
   std::ostringstream text;
-  std::vector<json::Value> frees;
   for (int l : p.freeLocations()) {
-    json::Object f;
     const Location& loc = p.locations()[l];
-    json::set(f, "name", json::string(loc.name));
-    json::set(f, "x", json::number(loc.pose.x_m));
-    json::set(f, "y", json::number(loc.pose.y_m));
-    json::set(f, "theta_deg", json::number(radToDeg(loc.pose.theta_rad)));
-    frees.push_back(json::object(f));
+    LocationReport* f = o.add_free_locations();
+    f->set_name(loc.name);
+    f->set_x(loc.pose.x_m);
+    f->set_y(loc.pose.y_m);
+    f->set_theta_deg(radToDeg(loc.pose.theta_rad));
   }
-  json::set(o, "free_locations", json::array(frees));
-  std::vector<json::Value> cons;
+  std::vector<std::vector<std::string>> cons;
   for (const MustOccurBefore& m : p.constraints())
-    cons.push_back(json::array({json::string(scene.objects[m.object_before].name),
-                                json::string(p.locations()[m.location_before].name),
-                                json::string(scene.objects[m.object_after].name),
-                                json::string(p.locations()[m.location_after].name)}));
-  json::set(o, "must_occur_before", json::array(cons));
-  json::set(o, "search", tp.searched ? json::string(searchMethodName(tp.result.method)) : json::null());
-  json::set(o, "expanded_states", json::number(static_cast<double>(tp.result.expanded_states)));
-  json::set(o, "search_time_ms", json::number(tp.result.search_time_ms));
-  json::set(o, "grounding_time_ms", json::number(tp.grounding_time_ms));
+    cons.push_back({scene.objects[m.object_before].name, p.locations()[m.location_before].name,
+                    scene.objects[m.object_after].name, p.locations()[m.location_after].name});
+  *o.mutable_must_occur_before() = report::stringRows(cons);
+  if (tp.searched) o.mutable_search()->set_value(searchMethodName(tp.result.method));
+  o.set_expanded_states(static_cast<uint32_t>(tp.result.expanded_states));
+  o.set_search_time_ms(tp.result.search_time_ms);
+  o.set_grounding_time_ms(tp.grounding_time_ms);
   if (!tp.result.found) {
-    json::set(o, "plan", json::null());
-    json::set(o, "length", json::null());
-    json::set(o, "reason", json::string(tp.reason));
-    if (a.json) emit(true, json::print(o), "");
+    *o.mutable_none()->mutable_plan() = report::null();
+    o.mutable_none()->set_reason(tp.reason);
+    if (a.json) printReport(o, true, "");
     throw Error("no plan: " + tp.reason);
   }
   const Validation v = validatePlan(p, tp.result.steps);
   if (!v.valid) throw Error("internal: the plan found does not validate: " + v.reason);
-  std::vector<json::Value> steps;
+  FoundPlan* found = o.mutable_found();
   for (const PlanStep& s : tp.result.steps) {
-    json::Object st;
     const Location& loc = p.locations()[s.location];
-    json::set(st, "op", json::string(opName(s.op)));
-    json::set(st, "object", json::string(scene.objects[s.object].name));
-    json::set(st, "location", json::string(loc.name));
-    json::set(st, "grasp", json::string(p.graspName(s.object, s.grasp)));
-    json::set(st, "x", json::number(loc.pose.x_m));
-    json::set(st, "y", json::number(loc.pose.y_m));
-    json::set(st, "theta_deg", json::number(radToDeg(loc.pose.theta_rad)));
-    steps.push_back(json::object(st));
+    PlanStepReport* st = found->add_plan();
+    st->set_op(opName(s.op));
+    st->set_object(scene.objects[s.object].name);
+    st->set_location(loc.name);
+    st->set_grasp(p.graspName(s.object, s.grasp));
+    st->set_x(loc.pose.x_m);
+    st->set_y(loc.pose.y_m);
+    st->set_theta_deg(radToDeg(loc.pose.theta_rad));
     text << formatStep(p, s) << "   @ (" << fixed(loc.pose.x_m, 3) << ", " << fixed(loc.pose.y_m, 3)
          << ", " << fixed(radToDeg(loc.pose.theta_rad), 1) << " deg)\n";
   }
-  json::set(o, "plan", json::array(steps));
-  json::set(o, "length", json::number(static_cast<double>(steps.size())));
-  json::set(o, "valid", json::boolean(true));
-  text << "length " << steps.size() << ", " << searchMethodName(tp.result.method) << ", "
+  found->set_length(static_cast<uint32_t>(found->plan_size()));
+  found->set_valid(true);
+  text << "length " << found->plan_size() << ", " << searchMethodName(tp.result.method) << ", "
        << tp.result.expanded_states << " states expanded, " << fixed(tp.result.search_time_ms, 2)
        << " ms search, " << fixed(tp.grounding_time_ms, 2) << " ms grounding\n";
-  emit(a.json, json::print(o), text.str());
+  printReport(o, a.json, text.str());
 }
 
-void benchPlannerCommand(bool as_json, uint32_t seed, int64_t baseline_max_states, int reps) {
-  std::vector<json::Value> rows;
+std::string benchText(const PlannerBenchReport& r) {
   std::ostringstream t;
   t << "objects  method    time_ms   length  optimal  expanded    ground_ms | bfs time_ms  bfs length  bfs expanded  speed-up\n";
-  for (int n : {3, 5, 10, 15, 20}) {
-    const PlannerBenchRow r = benchPlanner(n, seed, baseline_max_states, reps);
-    json::Object o;
-    json::set(o, "objects", json::number(n));
-    json::set(o, "method", json::string(r.method));
-    json::set(o, "time_ms", json::number(r.time_ms));
-    json::set(o, "grounding_time_ms", json::number(r.grounding_time_ms));
-    json::set(o, "plan_length", json::number(r.plan_length));
-    json::set(o, "optimal_length", json::number(r.optimal_length));
-    json::set(o, "expanded_states", json::number(static_cast<double>(r.expanded_states)));
-    json::set(o, "baseline_time_ms", r.baseline_time_ms ? json::number(*r.baseline_time_ms) : json::null());
-    json::set(o, "baseline_plan_length",
-              r.baseline_plan_length ? json::number(*r.baseline_plan_length) : json::null());
-    json::set(o, "baseline_expanded_states", json::number(static_cast<double>(r.baseline_expanded_states)));
-    json::set(o, "speedup", r.baseline_time_ms && r.time_ms > 0
-                                ? json::number(*r.baseline_time_ms / r.time_ms) : json::null());
-    rows.push_back(json::object(o));
-    t << std::left << std::setw(9) << n << std::setw(10) << r.method << std::setw(10)
-      << fixed(r.time_ms, 2) << std::setw(8) << r.plan_length << std::setw(9) << r.optimal_length
-      << std::setw(12) << r.expanded_states << std::setw(10) << fixed(r.grounding_time_ms, 2)
-      << "| " << std::setw(13)
-      << (r.baseline_time_ms ? fixed(*r.baseline_time_ms, 2) : "gave up") << std::setw(12)
-      << (r.baseline_plan_length ? std::to_string(*r.baseline_plan_length) : "-") << std::setw(14)
-      << r.baseline_expanded_states
-      << (r.baseline_time_ms && r.time_ms > 0 ? fixed(*r.baseline_time_ms / r.time_ms, 1) + "x" : "-")
-      << "\n";
-  }
-  json::Object doc;
-  json::set(doc, "rows", json::array(rows));
-  json::set(doc, "seed", json::number(seed));
-  json::set(doc, "baseline_max_states", json::number(static_cast<double>(baseline_max_states)));
-  json::set(doc, "repetitions", json::number(reps));
-  emit(as_json, json::print(doc), t.str());
+  for (const auto& row : r.rows())
+    t << std::left << std::setw(9) << row.objects() << std::setw(10) << row.method() << std::setw(10)
+      << fixed(row.time_ms(), 2) << std::setw(8) << row.plan_length() << std::setw(9) << row.optimal_length()
+      << std::setw(12) << row.expanded_states() << std::setw(10) << fixed(row.grounding_time_ms(), 2) << "| "
+      << std::setw(13) << (row.has_baseline_time_ms() ? fixed(row.baseline_time_ms().value(), 2) : "gave up")
+      << std::setw(12)
+      << (row.has_baseline_plan_length() ? std::to_string(row.baseline_plan_length().value()) : "-")
+      << std::setw(14) << row.baseline_expanded_states()
+      << (row.has_speedup() ? fixed(row.speedup().value(), 1) + "x" : "-") << "\n";
+  return t.str();
 }
 
 static CommandRegistrar reg([](CLI::App& root) {
@@ -296,17 +266,14 @@ static CommandRegistrar reg([](CLI::App& root) {
   CLI::App* bench = subcommandGroup(root, "bench", "benchmarks and system evaluations");
   auto* bp = bench->add_subcommand("planner", "planner vs breadth-first baseline, 3-20 objects, narrow workspace");
   static bool bench_json = false;
-  static uint32_t bench_seed = 1;
-  static int64_t bench_max = 2'000'000;
-  static int bench_reps = 3;
+  static PlannerBenchOptions bench_options;
   bp->add_flag("--json", bench_json, "print JSON");
-  bp->add_option("--seed", bench_seed, "seed of the target permutations");
-  bp->add_option("--baseline-max-states", bench_max, "stored states before the baseline gives up");
-  bp->add_option("--repetitions", bench_reps, "runs per search; the median-time run is reported");
+  bp->add_option("--seed", bench_options.seed, "seed of the target permutations");
+  bp->add_option("--baseline-max-states", bench_options.baseline_max_states, "stored states before the baseline gives up");
+  bp->add_option("--repetitions", bench_options.repetitions, "runs per search; the median-time run is reported");
   bp->callback([] {
-    if (bench_max < 1) throw Error("--baseline-max-states must be positive");
-    if (bench_reps < 1 || bench_reps > 100) throw Error("--repetitions must be in [1, 100]");
-    benchPlannerCommand(bench_json, bench_seed, bench_max, bench_reps);
+    const PlannerBenchReport r = runPlannerBenchmark(bench_options);
+    printReport(r, bench_json, benchText(r));
   });
 });
 

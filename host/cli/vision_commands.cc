@@ -1,4 +1,4 @@
-// `apprentice vision ...`: train, detect, learn-object, bench, make-benchmark (issue 5).
+// `apprentice vision ...`: train, detect, learn-object, bench, make-benchmark, watch, rotation.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,9 +10,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "host/cli/registry.h"
+#include "host/cli/report_output.h"
+#include "host/cli/synthetic_sources.h"
 #include "common/error.h"
 #include "common/files.h"
-#include "host/common/json_out.h"
+#include "host/common/report_values.h"
 #include "host/vision/alpha_beta_filter.h"
 #include "host/vision/camera.h"
 #include "host/vision/detection_benchmark.h"
@@ -22,23 +24,39 @@
 #include "host/vision/object_model.h"
 #include "host/vision/rotation_estimator.h"
 #include "host/vision/sift_verifier.h"
+#include "host/vision/vision_bench.h"
+#include "proto/vision_report.pb.h"
 #include "sim/camera/codid_benchmark.h"
 
 namespace apprentice::cli {
 namespace {
 
 namespace v = apprentice::vision;
+using v::BenchmarkIndex;
+using v::BenchmarkTestImage;
+using v::DetectVerificationReport;
+using v::HypothesisReport;
+using v::LearnObjectReport;
+using v::RectReport;
+using v::RotationReport;
+using v::RotationView;
+using v::VerificationReport;
+using v::VisionBenchReport;
+using v::VisionDetectReport;
+using v::VisionTrainReport;
+using v::VisionWatchReport;
+using v::WatchFrame;
 namespace sc = apprentice::sim::camera;
 using Clock = std::chrono::steady_clock;
 
-json::Value rectJson(const cv::Rect& r, double score) {
-  json::Object o;
-  json::set(o, "x", json::number(r.x));
-  json::set(o, "y", json::number(r.y));
-  json::set(o, "w", json::number(r.width));
-  json::set(o, "h", json::number(r.height));
-  json::set(o, "score", json::number(score));
-  return json::object(o);
+RectReport rectReport(const cv::Rect& r, double score) {
+  RectReport o;
+  o.set_x(r.x);
+  o.set_y(r.y);
+  o.set_w(r.width);
+  o.set_h(r.height);
+  o.set_score(score);
+  return o;
 }
 
 std::string fmt(const char* f, double a) { char b[64]; std::snprintf(b, sizeof b, f, a); return b; }
@@ -52,6 +70,19 @@ v::CameraIntrinsics parseIntrinsics(const std::string& s) {
   }
   if (x.size() != 4 || !(x[0] > 0) || !(x[1] > 0)) throw Error("--intrinsics must be fx,fy,cx,cy with fx, fy > 0");
   return {x[0], x[1], x[2], x[3]};
+}
+
+// SIFT verification around a segmented object enlarged three times (a zoom-in, 6.3.3).
+v::Verification verifyAround(const v::LearnedObject& obj, const cv::Mat& img, const cv::Rect& segment) {
+  const cv::Rect roi = cv::Rect(segment.x - segment.width, segment.y - segment.height, 3 * segment.width,
+                                3 * segment.height) & cv::Rect(cv::Point(), img.size());
+  return v::verifySift(obj, img, roi);
+}
+
+// The object's planar face pose from a verified homography (5.3.1).
+v::PlanarPose facePose(const v::Verification& ver, const v::CameraIntrinsics& K, const v::LearnedObject& obj) {
+  return v::poseFromHomography(ver.homography, K, obj.metres_per_pixel,
+                               {obj.box.x + obj.box.width / 2.0, obj.box.y + obj.box.height / 2.0});
 }
 
 // The vote matrix as a heat map at image scale (hot = likely), blended over the image.
@@ -108,16 +139,16 @@ void addTrain(CLI::App& vision) {
     opt.metres_per_pixel = o->mpp;
     auto obj = v::trainObject(img, mask, o->name, v::parseDescriptorSpec(o->spec), opt);
     v::saveObject(o->out, obj);
-    json::Object j;
-    json::set(j, "name", json::string(obj.name));
-    json::set(j, "descriptors", json::string(obj.spec.name));
-    json::set(j, "dims", json::number(obj.scheme.dims()));
-    json::set(j, "clusters", json::number(obj.scheme.clusters()));
-    json::set(j, "d_max_px", json::number(obj.d_max_px));
-    json::set(j, "sift_features", json::number(double(obj.sift_keypoints.size())));
-    json::set(j, "box", rectJson(obj.box, 0));
-    json::set(j, "out", json::string(o->out));
-    emit(o->json, json::print(j), "trained '" + obj.name + "' (" + obj.spec.name + ", N=" + std::to_string(obj.scheme.clusters()) +
+    VisionTrainReport j;
+    j.set_name(obj.name);
+    j.set_descriptors(obj.spec.name);
+    j.set_dims(static_cast<uint32_t>(obj.scheme.dims()));
+    j.set_clusters(static_cast<uint32_t>(obj.scheme.clusters()));
+    j.set_d_max_px(static_cast<uint32_t>(obj.d_max_px));
+    j.set_sift_features(static_cast<uint32_t>(obj.sift_keypoints.size()));
+    *j.mutable_box() = rectReport(obj.box, 0);
+    j.set_out(o->out);
+    printReport(j, o->json, "trained '" + obj.name + "' (" + obj.spec.name + ", N=" + std::to_string(obj.scheme.clusters()) +
                                       ", d_max=" + std::to_string(obj.d_max_px) + ", " + std::to_string(obj.sift_keypoints.size()) +
                                       " SIFT features) -> " + o->out);
   });
@@ -152,78 +183,68 @@ void addDetect(CLI::App& vision) {
     auto t0 = Clock::now();
     auto d = v::detectObject(img, obj, p);
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    json::Object j;
+    VisionDetectReport j;
     const auto& best = d.hypotheses.front();
-    json::set(j, "object", json::string(obj.name));
-    json::set(j, "best", rectJson(best.window, best.score));
-    std::vector<json::Value> hs;
+    j.set_object(obj.name);
+    *j.mutable_best() = rectReport(best.window, best.score);
     std::string text = obj.name + ": best window " + std::to_string(best.window.x) + "," + std::to_string(best.window.y) + " " +
                        std::to_string(best.window.width) + "x" + std::to_string(best.window.height) + " vote " + fmt("%.3f", best.score) + "\n";
     for (const auto& h : d.hypotheses) {
-      json::Object hj;
-      json::set(hj, "window", rectJson(h.window, h.score));
-      json::set(hj, "segment", rectJson(h.segment, h.score));
-      hs.push_back(json::object(hj));
+      HypothesisReport* hj = j.add_hypotheses();
+      *hj->mutable_window() = rectReport(h.window, h.score);
+      *hj->mutable_segment() = rectReport(h.segment, h.score);
       text += "  hypothesis " + std::to_string(h.window.x) + "," + std::to_string(h.window.y) + " vote " + fmt("%.3f", h.score) +
               " segment " + std::to_string(h.segment.x) + "," + std::to_string(h.segment.y) + " " + std::to_string(h.segment.width) +
               "x" + std::to_string(h.segment.height) + "\n";
     }
-    json::set(j, "hypotheses", json::array(hs));
-    json::set(j, "vote_matrix_rows", json::number(d.vote_matrix.votes.rows));
-    json::set(j, "vote_matrix_cols", json::number(d.vote_matrix.votes.cols));
-    json::set(j, "time_ms", json::number(ms));
+    j.set_vote_matrix_rows(static_cast<uint32_t>(d.vote_matrix.votes.rows));
+    j.set_vote_matrix_cols(static_cast<uint32_t>(d.vote_matrix.votes.cols));
+    j.set_time_ms(ms);
     text += "  search " + fmt("%.2f", ms) + " ms\n";
     if (o->integral) {
       auto h = v::integralImageSearch(d.labels, obj);
-      json::set(j, "integral", rectJson(h.window, h.score));
+      *j.mutable_integral() = rectReport(h.window, h.score);
       text += "  integral-image search: " + std::to_string(h.window.x) + "," + std::to_string(h.window.y) + " " +
               std::to_string(h.window.width) + "x" + std::to_string(h.window.height) + " score " + fmt("%.3f", h.score) + "\n";
     }
     v::Verification ver;
     if (o->verify) {
-      // Verify around the best segmentation enlarged three times (a zoom-in, 6.3.3).
-      cv::Rect roi = best.segment;
-      roi = cv::Rect(roi.x - roi.width, roi.y - roi.height, 3 * roi.width, 3 * roi.height) & cv::Rect(cv::Point(), img.size());
-      ver = v::verifySift(obj, img, roi);
-      json::Object vj;
-      json::set(vj, "recognized", json::boolean(ver.recognized));
-      json::set(vj, "matches", json::number(ver.matches));
-      json::set(vj, "required", json::number(ver.required));
-      json::set(vj, "training_features", json::number(ver.training_features));
-      json::set(vj, "inliers", json::number(ver.inliers));
-      json::set(j, "verification", json::object(vj));
+      ver = verifyAround(obj, img, best.segment);
+      DetectVerificationReport* vr = j.mutable_verify();
+      VerificationReport* vj = vr->mutable_verification();
+      vj->set_recognized(ver.recognized);
+      vj->set_matches(static_cast<uint32_t>(ver.matches));
+      vj->set_required(static_cast<uint32_t>(ver.required));
+      vj->set_training_features(static_cast<uint32_t>(ver.training_features));
+      vj->set_inliers(static_cast<uint32_t>(ver.inliers));
       text += std::string("  SIFT: ") + (ver.recognized ? "recognized" : "not recognized") + ", " + std::to_string(ver.matches) +
               " matches (need " + std::to_string(ver.required) + "), " + std::to_string(ver.inliers) + " inliers\n";
       if (ver.has_homography) {
-        std::vector<json::Value> cs;
+        std::vector<std::vector<double>> cs;
         text += "  corners";
         for (const auto& p : ver.corners) {
-          cs.push_back(json::numbers({p.x, p.y}));
+          cs.push_back({p.x, p.y});
           text += " (" + fmt("%.1f", p.x) + ", " + fmt("%.1f", p.y) + ")";
         }
         text += "\n";
-        json::set(j, "corners", json::array(cs));
+        *vr->mutable_corners() = report::listValue(report::numberRows(cs));
       } else {
-        json::set(j, "corners", json::null());
+        *vr->mutable_corners() = report::null();
       }
       if (!o->intrinsics.empty()) {
         if (obj.metres_per_pixel <= 0) throw Error(o->model + ": model has no metres_per_pixel (train with --metres-per-pixel) for a pose");
         if (ver.has_homography && ver.recognized) {
-          auto pose = v::poseFromHomography(ver.homography, parseIntrinsics(o->intrinsics), obj.metres_per_pixel,
-                                            {obj.box.x + obj.box.width / 2.0, obj.box.y + obj.box.height / 2.0});
-          json::Object pj;
+          const auto pose = facePose(ver, parseIntrinsics(o->intrinsics), obj);
           const auto& t = pose.t_camera_face_m;
-          json::set(pj, "t_camera_face_m", json::numbers({t.x(), t.y(), t.z()}));
           std::vector<double> r;
           for (int a = 0; a < 3; ++a) for (int b = 0; b < 3; ++b) r.push_back(pose.R_camera_face(a, b));
-          json::set(pj, "R_camera_face", json::numbers(r));
-          json::set(j, "pose", json::object(pj));
+          auto& pj = *vr->mutable_pose()->mutable_struct_value()->mutable_fields();
+          *pj["t_camera_face_m"].mutable_list_value() = report::numberList({t.x(), t.y(), t.z()});
+          *pj["R_camera_face"].mutable_list_value() = report::numberList(r);
           text += "  pose: t = (" + fmt("%.3f", t.x()) + ", " + fmt("%.3f", t.y()) + ", " + fmt("%.3f", t.z()) + ") m\n";
         } else {
-          json::set(j, "pose", json::null());
+          *vr->mutable_pose() = report::null();
         }
-      } else if (!o->intrinsics.empty()) {
-        parseIntrinsics(o->intrinsics);
       }
     } else if (!o->intrinsics.empty()) {
       throw Error("--intrinsics needs --verify");
@@ -239,7 +260,7 @@ void addDetect(CLI::App& vision) {
         for (int i = 0; i < 4; ++i) cv::line(ov, ver.corners[i], ver.corners[(i + 1) % 4], cv::Scalar(255, 0, 255), 2);
       v::writeImage(o->overlay, ov);
     }
-    emit(o->json, json::print(j), text);
+    printReport(j, o->json, text);
   });
 }
 
@@ -259,129 +280,63 @@ void addLearn(CLI::App& vision) {
     auto r = v::learnObjectFromDifference(bg, sc);
     v::writeImage(o->out, r.object);
     if (!o->mask_out.empty()) v::writeImage(o->mask_out, r.mask);
-    json::Object j;
-    json::set(j, "theta", json::number(r.theta));
-    json::set(j, "score", json::number(r.score));
-    json::set(j, "pixels", json::number(cv::countNonZero(r.mask)));
-    json::set(j, "box", rectJson(r.box, r.score));
-    json::set(j, "out", json::string(o->out));
-    emit(o->json, json::print(j), "object: threshold " + std::to_string(r.theta) + ", " + std::to_string(cv::countNonZero(r.mask)) +
+    LearnObjectReport j;
+    j.set_theta(static_cast<uint32_t>(r.theta));
+    j.set_score(r.score);
+    j.set_pixels(static_cast<uint32_t>(cv::countNonZero(r.mask)));
+    *j.mutable_box() = rectReport(r.box, r.score);
+    j.set_out(o->out);
+    printReport(j, o->json, "object: threshold " + std::to_string(r.theta) + ", " + std::to_string(cv::countNonZero(r.mask)) +
                                       " px in " + std::to_string(r.box.width) + "x" + std::to_string(r.box.height) + " at " +
                                       std::to_string(r.box.x) + "," + std::to_string(r.box.y) + " -> " + o->out);
   });
 }
 
-void toBench(const sc::CodidBenchmark& b, std::vector<v::BenchObject>& objs, std::vector<v::BenchScene>& scenes) {
-  for (const auto& t : b.training) objs.push_back({t.name, t.bgr, t.mask});
-  for (const auto& t : b.tests) {
-    v::BenchScene s;
-    s.lighting = t.lighting;
-    s.bgr = t.bgr;
-    for (const auto& lb : t.targets) s.boxes.push_back(lb.box);
-    scenes.push_back(s);
+std::string benchText(const VisionBenchReport& r) {
+  std::string text = "vision bench: seed " + std::to_string(r.seed()) + ", " + std::to_string(r.images()) + " images " +
+                     std::to_string(r.width()) + "x" + std::to_string(r.height()) + ", 10 objects + 4 distractors\n" +
+                     "histogram methods: window " + std::to_string(r.window_px()) + " px, stride " +
+                     std::to_string(r.window_px() / 2) + " px; times are thread CPU ms\n" +
+                     "method            same    changed  ms/image  ms/search\n";
+  for (const auto& row : r.rows()) {
+    char line[160];
+    std::snprintf(line, sizeof line, "%-16s %6.1f%%  %6.1f%%  %8.2f  %9.2f\n", row.method().c_str(),
+                  100 * row.same_lighting(), 100 * row.changed_lighting(), row.ms_per_image(), row.ms_per_search());
+    text += line;
   }
+  for (const auto& sp : r.speed())
+    text += "one search of a " + std::to_string(r.width()) + "x" + std::to_string(r.height()) + " image, " + sp.config() +
+            ": " + fmt("%.2f", sp.rfch_ms()) + " ms (" + sp.simd() + "; descriptors " + fmt("%.2f", sp.descriptors_ms()) +
+            ", with quantization " + fmt("%.2f", sp.quantize_ms()) + ", pair counts + votes " + fmt("%.2f", sp.votes_ms()) +
+            " ms); baseline matchTemplate " + fmt("%.2f", sp.baseline_match_template_ms()) + " ms; ratio " +
+            fmt("%.2f", sp.ratio_to_baseline()) + "\n";
+  return text;
 }
 
 void addBench(CLI::App& vision) {
   auto* c = vision.add_subcommand("bench", "Table 3.1 on a generated CODID-like benchmark");
-  struct Opts { uint64_t seed = 1; int arrangements = 20, reps = 21, window = 30; bool json = false; std::vector<std::string> methods; std::string textures = "/usr/share/doc/opencv-doc/examples/data", simd = "auto"; };
+  struct Opts { v::VisionBenchOptions bench; bool json = false; std::string textures = kCodidTextures; };
   auto o = std::make_shared<Opts>();
-  c->add_option("--seed", o->seed, "benchmark seed (arrangements, poses, noise)")->capture_default_str();
-  c->add_option("--simd", o->simd,
+  c->add_option("--seed", o->bench.seed, "benchmark seed (arrangements, poses, noise)")->capture_default_str();
+  c->add_option("--simd", o->bench.simd,
                 "vector width of the search kernels: auto (the widest this CPU runs), sse2, avx2 or avx512 (same results)")
       ->capture_default_str();
-  c->add_option("--arrangements", o->arrangements, "arrangements (two images each)")->capture_default_str();
-  c->add_option("--methods", o->methods, "subset of methods")->delimiter(',');
+  c->add_option("--arrangements", o->bench.arrangements, "arrangements (two images each)")->capture_default_str();
+  c->add_option("--methods", o->bench.methods, "subset of methods")->delimiter(',');
   c->add_option("--textures", o->textures, "folder of OpenCV sample photographs")->capture_default_str();
-  c->add_option("--speed-reps", o->reps, "repetitions of the speed measurement")->capture_default_str();
-  c->add_option("--window", o->window, "search window side of the histogram methods, px (stride = half)")->capture_default_str();
+  c->add_option("--speed-reps", o->bench.speed_repetitions, "repetitions of the speed measurement")->capture_default_str();
+  c->add_option("--window", o->bench.window_px, "search window side of the histogram methods, px (stride = half)")
+      ->capture_default_str();
   c->add_flag("--json", o->json, "JSON output");
   c->callback([o] {
-    if (o->arrangements < 1 || o->arrangements > 500) throw Error("--arrangements must be in [1, 500]");
-    if (o->reps < 1 || o->reps > 10000) throw Error("--speed-reps must be in [1, 10000]");
-    if (o->window < 8 || o->window % 2 || o->window > 200) throw Error("--window must be an even number of pixels in [8, 200]");
-    {
-      int level = -1;
-      if (o->simd == "sse2") level = 0;
-      else if (o->simd == "avx2") level = 1;
-      else if (o->simd == "avx512") level = 2;
-      else if (o->simd != "auto") throw Error("--simd must be auto, sse2, avx2 or avx512, not '" + o->simd + "'");
-      v::detail::setSearchSimdLevel(level);
-    }
-    std::vector<std::string> methods = o->methods.empty() ? v::benchMethodNames() : o->methods;
-    for (const auto& m : methods) {
-      const auto& all = v::benchMethodNames();
-      if (std::find(all.begin(), all.end(), m) == all.end()) throw Error("--methods: unknown method '" + m + "'");
-    }
-    sc::CodidOptions co;
-    co.seed = o->seed;
-    co.arrangements = o->arrangements;
-    co.texture_dir = o->textures;
-    sc::CodidBenchmark b;
-    try {
-      b = sc::generateCodid(co);
-    } catch (const std::runtime_error& e) {
-      throw Error(e.what());
-    }
-    std::vector<v::BenchObject> objs;
-    std::vector<v::BenchScene> scenes;
-    toBench(b, objs, scenes);
-    std::vector<json::Value> rows;
-    std::string text = "vision bench: seed " + std::to_string(o->seed) + ", " + std::to_string(scenes.size()) + " images " +
-                       std::to_string(b.camera.width) + "x" + std::to_string(b.camera.height) + ", 10 objects + 4 distractors\n" +
-                       "histogram methods: window " + std::to_string(o->window) + " px, stride " + std::to_string(o->window / 2) +
-                       " px; times are thread CPU ms\n" + "method            same    changed  ms/image  ms/search\n";
-    for (const auto& m : methods) {
-      auto r = v::runDetectionBenchmark(m, objs, scenes, o->seed, o->window);
-      json::Object rj;
-      json::set(rj, "method", json::string(r.method));
-      json::set(rj, "same_lighting", json::number(r.same_lighting));
-      json::set(rj, "changed_lighting", json::number(r.changed_lighting));
-      json::set(rj, "ms_per_image", json::number(r.ms_per_image));
-      json::set(rj, "ms_per_search", json::number(r.ms_per_search));
-      rows.push_back(json::object(rj));
-      char line[160];
-      std::snprintf(line, sizeof line, "%-16s %6.1f%%  %6.1f%%  %8.2f  %9.2f\n", r.method.c_str(), 100 * r.same_lighting,
-                    100 * r.changed_lighting, r.ms_per_image, r.ms_per_search);
-      text += line;
-    }
-    // Speed of one 320x200 search against a baseline in the same run: at the benchmark's
-    // settings (6d default N = 130, --window) and at the thesis's (N = 80, 40 px windows).
-    std::vector<json::Value> speeds;
-    struct Config { std::string name; int window, clusters; };
-    for (const Config& cfg : {Config{"6d N=130 window " + std::to_string(o->window), o->window, 130}, Config{"6d N=80 window 40 (thesis)", 40, 80}}) {
-      auto sp = v::measureSearchSpeed(objs[0], scenes[0].bgr, o->reps, "6d", cfg.window, cfg.clusters);
-      json::Object sj;
-      json::set(sj, "config", json::string(cfg.name));
-      json::set(sj, "rfch_ms", json::number(sp.rfch_ms));
-      json::set(sj, "quantize_ms", json::number(sp.quantize_ms));
-      json::set(sj, "descriptors_ms", json::number(sp.descriptors_ms));
-      json::set(sj, "votes_ms", json::number(sp.votes_ms));
-      json::set(sj, "simd", json::string(sp.simd));
-      json::set(sj, "baseline_match_template_ms", json::number(sp.baseline_ms));
-      json::set(sj, "ratio_to_baseline", json::number(sp.baseline_ms > 0 ? sp.rfch_ms / sp.baseline_ms : 0));
-      json::set(sj, "repetitions", json::number(sp.repetitions));
-      speeds.push_back(json::object(sj));
-      text += "one search of a " + std::to_string(b.camera.width) + "x" + std::to_string(b.camera.height) + " image, " + cfg.name + ": " +
-              fmt("%.2f", sp.rfch_ms) + " ms (" + sp.simd + "; descriptors " + fmt("%.2f", sp.descriptors_ms) + ", with quantization " +
-              fmt("%.2f", sp.quantize_ms) + ", pair counts + votes " + fmt("%.2f", sp.votes_ms) + " ms); baseline matchTemplate " +
-              fmt("%.2f", sp.baseline_ms) + " ms; ratio " + fmt("%.2f", sp.baseline_ms > 0 ? sp.rfch_ms / sp.baseline_ms : 0) + "\n";
-    }
-    json::Object j;
-    json::set(j, "rows", json::array(rows));
-    json::set(j, "seed", json::number(double(o->seed)));
-    json::set(j, "window_px", json::number(o->window));
-    json::set(j, "images", json::number(double(scenes.size())));
-    json::set(j, "width", json::number(b.camera.width));
-    json::set(j, "height", json::number(b.camera.height));
-    json::set(j, "speed", json::array(speeds));
-    emit(o->json, json::print(j), text);
+    const VisionBenchReport r = v::runVisionBenchmark(o->bench, codidSource(o->textures));
+    printReport(r, o->json, benchText(r));
   });
 }
 
 void addMakeBenchmark(CLI::App& vision) {
   auto* c = vision.add_subcommand("make-benchmark", "write a generated CODID-like benchmark to a folder");
-  struct Opts { uint64_t seed = 1; int arrangements = 20; std::string out, textures = "/usr/share/doc/opencv-doc/examples/data"; };
+  struct Opts { uint64_t seed = 1; int arrangements = 20; std::string out, textures = kCodidTextures; };
   auto o = std::make_shared<Opts>();
   c->add_option("--out", o->out, "output folder")->required();
   c->add_option("--seed", o->seed, "seed")->capture_default_str();
@@ -389,38 +344,27 @@ void addMakeBenchmark(CLI::App& vision) {
   c->add_option("--textures", o->textures, "folder of OpenCV sample photographs")->capture_default_str();
   c->callback([o] {
     if (o->arrangements < 1 || o->arrangements > 500) throw Error("--arrangements must be in [1, 500]");
-    sc::CodidOptions co;
-    co.seed = o->seed;
-    co.arrangements = o->arrangements;
-    co.texture_dir = o->textures;
-    sc::CodidBenchmark b;
-    try { b = sc::generateCodid(co); } catch (const std::runtime_error& e) { throw Error(e.what()); }
+    const sc::CodidBenchmark b = codidBenchmark(o->seed, o->arrangements, o->textures);
     std::error_code ec;
     std::filesystem::create_directories(o->out, ec);
     if (ec) throw Error(o->out + ": cannot create folder (" + ec.message() + ")");
-    json::Object j;
-    std::vector<json::Value> train, tests;
+    BenchmarkIndex index;
     for (const auto& t : b.training) {
       v::writeImage(o->out + "/train_" + t.name + ".png", t.bgr);
       v::writeImage(o->out + "/train_" + t.name + "_mask.png", t.mask);
-      train.push_back(json::string(t.name));
+      index.add_training(t.name);
     }
     for (const auto& t : b.tests) {
       const std::string f = "test_" + std::to_string(t.arrangement) + "_" + std::to_string(t.lighting) + ".png";
       v::writeImage(o->out + "/" + f, t.bgr);
-      json::Object tj;
-      json::set(tj, "image", json::string(f));
-      json::set(tj, "lighting", json::number(t.lighting));
-      json::Object boxes;
-      for (const auto& lb : t.targets) json::set(boxes, lb.name, rectJson(lb.box, lb.visible_px));
-      json::set(tj, "boxes", json::object(boxes));
-      tests.push_back(json::object(tj));
+      BenchmarkTestImage* tj = index.add_tests();
+      tj->set_image(f);
+      tj->set_lighting(static_cast<uint32_t>(t.lighting));
+      for (const auto& lb : t.targets) (*tj->mutable_boxes())[lb.name] = rectReport(lb.box, lb.visible_px);
     }
-    json::set(j, "training", json::array(train));
-    json::set(j, "tests", json::array(tests));
-    writeFileAtomic(o->out + "/benchmark.json", json::print(j));
-    emit(false, "", "wrote " + std::to_string(b.training.size()) + " training and " + std::to_string(b.tests.size()) +
-                        " test images to " + o->out + " (boxes in benchmark.json; score = visible pixels)");
+    writeFileAtomic(o->out + "/benchmark.json", reportJson(index));
+    printText("wrote " + std::to_string(b.training.size()) + " training and " + std::to_string(b.tests.size()) +
+              " test images to " + o->out + " (boxes in benchmark.json; score = visible pixels)");
   });
 }
 
@@ -453,27 +397,26 @@ void addWatch(CLI::App& vision) {
     }
     v::AlphaBetaFilter filter(o->alpha, o->beta, 1.0 / o->fps);
     auto cam = v::openCamera(o->camera);
-    std::vector<json::Value> rows;
+    VisionWatchReport j;
+    j.set_camera(cam->describe());
+    j.set_units(o->intrinsics.empty() ? "pixels" : "metres, radians");
     std::string text;
     cv::Mat frame;
     for (int k = 0; (o->frames == 0 || k < o->frames) && cam->grab(frame); ++k) {
       auto d = v::detectObject(frame, obj);
       const auto& best = d.hypotheses.front();
-      json::Object fj;
-      json::set(fj, "frame", json::number(k));
-      json::set(fj, "best", rectJson(best.window, best.score));
+      WatchFrame& fj = *j.add_frames();
+      fj.set_frame(static_cast<uint32_t>(k));
+      *fj.mutable_best() = rectReport(best.window, best.score);
       v::AlphaBetaFilter::Pose z = v::AlphaBetaFilter::Pose::Zero();
       z[0] = best.center().x;
       z[1] = best.center().y;
       bool metric = false;
       if (o->verify) {
-        cv::Rect roi = best.segment;
-        roi = cv::Rect(roi.x - roi.width, roi.y - roi.height, 3 * roi.width, 3 * roi.height) & cv::Rect(cv::Point(), frame.size());
-        auto ver = v::verifySift(obj, frame, roi);
-        json::set(fj, "recognized", json::boolean(ver.recognized));
+        const v::Verification ver = verifyAround(obj, frame, best.segment);
+        fj.set_recognized(ver.recognized);
         if (!o->intrinsics.empty() && ver.recognized) {
-          auto pose = v::poseFromHomography(ver.homography, K, obj.metres_per_pixel,
-                                            {obj.box.x + obj.box.width / 2.0, obj.box.y + obj.box.height / 2.0});
+          const auto pose = facePose(ver, K, obj);
           const auto& R = pose.R_camera_face;
           z << pose.t_camera_face_m.x(), pose.t_camera_face_m.y(), pose.t_camera_face_m.z(),
               std::atan2(R(2, 1), R(2, 2)), -std::asin(std::clamp(R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0));
@@ -486,18 +429,16 @@ void addWatch(CLI::App& vision) {
       } else {
         filter.update(z);
       }
-      json::set(fj, "measurement", metric || o->intrinsics.empty() ? json::numbers(std::vector<double>(z.data(), z.data() + 6)) : json::null());
+      *fj.mutable_measurement() = metric || o->intrinsics.empty()
+                                      ? report::listValue(report::numberList({z.data(), z.data() + 6}))
+                                      : report::null();
       const auto f = filter.pose();
-      json::set(fj, "filtered", filter.initialized() ? json::numbers(std::vector<double>(f.data(), f.data() + 6)) : json::null());
-      rows.push_back(json::object(fj));
+      *fj.mutable_filtered() = filter.initialized() ? report::listValue(report::numberList({f.data(), f.data() + 6}))
+                                                    : report::null();
       text += "frame " + std::to_string(k) + ": best " + std::to_string(best.window.x) + "," + std::to_string(best.window.y) + " vote " +
               fmt("%.3f", best.score) + (filter.initialized() ? ", filtered (" + fmt("%.3f", f[0]) + ", " + fmt("%.3f", f[1]) + ", " + fmt("%.3f", f[2]) + ")" : std::string()) + "\n";
     }
-    json::Object j;
-    json::set(j, "camera", json::string(cam->describe()));
-    json::set(j, "units", json::string(o->intrinsics.empty() ? "pixels" : "metres, radians"));
-    json::set(j, "frames", json::array(rows));
-    emit(o->json, json::print(j), text.empty() ? "no frames" : text);
+    printReport(j, o->json, text.empty() ? "no frames" : text);
   });
 }
 
@@ -559,21 +500,18 @@ void addRotation(CLI::App& vision) {
     const auto t1 = Clock::now();
     const auto e = est.estimate(img, mask);
     const auto t2 = Clock::now();
-    json::Object j;
-    json::set(j, "angle_deg", json::number(e.angle_deg));
+    RotationReport j;
+    j.set_angle_deg(e.angle_deg);
     // Eq. 3.10 is unbounded when the second-best view matches no better than the average.
-    json::set(j, "confidence", std::isfinite(e.confidence) ? json::number(e.confidence) : json::null());
-    std::vector<json::Value> vs;
+    report::setFinite(j, &RotationReport::mutable_confidence, e.confidence);
     for (size_t i = 0; i < views.size(); ++i) {
-      json::Object vj;
-      json::set(vj, "angle_deg", json::number(views[i].angle_deg));
-      json::set(vj, "match", json::number(e.match[i]));
-      vs.push_back(json::object(vj));
+      RotationView* vj = j.add_views();
+      vj->set_angle_deg(views[i].angle_deg);
+      vj->set_match(e.match[i]);
     }
-    json::set(j, "views", json::array(vs));
-    json::set(j, "train_ms", json::number(std::chrono::duration<double, std::milli>(t1 - t0).count()));
-    json::set(j, "time_ms", json::number(std::chrono::duration<double, std::milli>(t2 - t1).count()));
-    emit(o->json, json::print(j),
+    j.set_train_ms(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    j.set_time_ms(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    printReport(j, o->json,
          "rotation " + fmt("%.1f", e.angle_deg) + " deg, confidence " +
              (std::isfinite(e.confidence) ? fmt("%.2f", e.confidence) : std::string("unbounded")) + " (eq. 3.10), from " +
              std::to_string(views.size()) + " views");

@@ -7,17 +7,12 @@
 #include <thread>
 
 #include "common/error.h"
+#include "host/common/report_values.h"
 #include "host/fixture/fixture_training.h"
 
 namespace apprentice::fixture_robot {
 
 namespace {
-
-std::vector<Eigen::Vector3d> modelDirections(const FixtureModel& m) {
-  std::vector<Eigen::Vector3d> d;
-  for (const auto& s : m.states()) d.emplace_back(s.direction(0), s.direction(1), s.direction(2));
-  return d;
-}
 
 std::string fmt(const char* f, double v) {
   char b[64];
@@ -44,7 +39,7 @@ SeedResult runSeed(SimRobot& robot, int seed, const EvaluationOptions& o, const 
     to.seed = static_cast<uint64_t>(seed);
     model = fixture::trainFixtureModel(demos, to);
     r.states = model.states_size();
-    r.directions = modelDirections(model);
+    r.directions = stateDirections(model);
     say("seed " + std::to_string(seed) + ": trained on " + std::to_string(o.demos) + " demonstrations, " +
         std::to_string(r.states) + " states");
   } catch (const std::exception& e) {
@@ -214,6 +209,70 @@ Evaluation evaluateFixture(const EvaluationOptions& o) {
   ev.rows = summarizeEvaluation(ev.seeds, names);
   ev.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return ev;
+}
+
+namespace {
+
+FixtureEvalRow rowReport(const EvaluationRow& r) {
+  FixtureEvalRow j;
+  j.set_experiment(r.experiment);
+  j.set_fixture(r.fixture);
+  j.set_runs(static_cast<uint32_t>(r.runs));
+  j.set_failed(static_cast<uint32_t>(r.failed));
+  const std::pair<google::protobuf::DoubleValue* (FixtureEvalRow::*)(), double> means[] = {
+      {&FixtureEvalRow::mutable_mean_rms_deviation_m, r.mean_rms_m},
+      {&FixtureEvalRow::mutable_mean_rms_from_followed_m, r.mean_rms_followed_m},
+      {&FixtureEvalRow::mutable_mean_duration_s, r.mean_duration_s},
+      {&FixtureEvalRow::mutable_mean_states, r.mean_states},
+      {&FixtureEvalRow::mutable_completed, r.completed},
+      {&FixtureEvalRow::mutable_right_states, r.right_states},
+      {&FixtureEvalRow::mutable_mean_k_drop_s, r.mean_k_drop_s},
+      {&FixtureEvalRow::mutable_max_k_drop_s, r.max_k_drop_s},
+      {&FixtureEvalRow::mutable_k_drop_within_0_5_s, r.k_drop_within},
+      {&FixtureEvalRow::mutable_released_within_0_5_s, r.released_within},
+      {&FixtureEvalRow::mutable_detour_completed, r.detour_done},
+      {&FixtureEvalRow::mutable_regained, r.regained}};
+  for (const auto& [field, v] : means) report::setFinite(j, field, v);
+  return j;
+}
+
+}  // namespace
+
+FixtureEvalReport evaluationReport(const Evaluation& ev, const EvaluationOptions& o) {
+  FixtureEvalReport r;
+  for (const auto& row : ev.rows) *r.add_rows() = rowReport(row);
+  // The comparison the thesis left open: RMS and duration with against without the fixture.
+  for (size_t i = 0; i + 1 < ev.rows.size(); i += 2) {
+    const auto& off = ev.rows[i];
+    const auto& on = ev.rows[i + 1];
+    FixtureComparison* c = r.add_comparison();
+    c->set_experiment(off.experiment);
+    report::setFinite(*c, &FixtureComparison::mutable_rms_reduction, 1 - on.mean_rms_m / off.mean_rms_m);
+    report::setFinite(*c, &FixtureComparison::mutable_duration_ratio, on.mean_duration_s / off.mean_duration_s);
+  }
+  for (const auto& s : ev.seeds) {
+    FixtureEvalSeed* sj = r.add_seeds();
+    sj->set_seed(static_cast<uint32_t>(s.seed));
+    sj->set_states(static_cast<uint32_t>(s.states));
+    if (!s.error.empty()) sj->mutable_error()->set_value(s.error);
+    for (const auto& run : s.runs) {
+      FixtureEvalRun* rj = sj->add_runs();
+      if (run.error.empty()) *rj->mutable_figures() = figuresReport(run.figures, run.fixture);
+      else rj->mutable_error()->set_value(run.error);
+      rj->set_experiment(run.experiment);
+      rj->set_fixture(run.fixture);
+      rj->set_operator_seed(static_cast<uint32_t>(run.operator_seed));
+    }
+  }
+  r.set_seed_count(static_cast<uint32_t>(o.seeds));
+  r.set_demos(static_cast<uint32_t>(o.demos));
+  r.set_four_state_models(static_cast<uint32_t>(ev.four_state_models));
+  r.set_wall_time_s(ev.wall_s);
+  return r;
+}
+
+FixtureEvalReport runFixtureEvaluation(const EvaluationOptions& options) {
+  return evaluationReport(evaluateFixture(options), options);
 }
 
 }  // namespace apprentice::fixture_robot

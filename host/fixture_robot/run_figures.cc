@@ -5,6 +5,7 @@
 
 #include "common/error.h"
 #include "common/files.h"
+#include "host/common/report_values.h"
 #include "host/fixture/synthetic_operator.h"
 #include "host/fixture/virtual_fixture.h"
 
@@ -25,6 +26,12 @@ RunPoint toRunPoint(const Eigen::Vector3d& p) {
   r.set_y_m(p.y());
   r.set_z_m(p.z());
   return r;
+}
+
+std::vector<Eigen::Vector3d> stateDirections(const FixtureModel& m) {
+  std::vector<Eigen::Vector3d> d;
+  for (const auto& s : m.states()) d.emplace_back(s.direction(0), s.direction(1), s.direction(2));
+  return d;
 }
 
 namespace {
@@ -238,6 +245,40 @@ RunFigures computeRunFigures(const FixtureRun& run, const std::vector<Eigen::Vec
     }
   }
   return f;
+}
+
+RunFiguresReport figuresReport(const RunFigures& f, bool fixture) {
+  using report::setFinite;
+  RunFiguresReport r;
+  r.set_rms_deviation_m(f.rms_deviation_m);
+  r.set_rms_from_followed_m(f.rms_from_followed_m);
+  r.set_max_deviation_m(f.max_deviation_m);
+  r.set_duration_s(f.duration_s);
+  r.set_completed(f.completed);
+  r.set_mean_k(f.mean_k);
+  r.set_has_detour(f.has_detour);
+  if (f.has_detour) {
+    DetourReport& d = *r.mutable_detour_figures()->mutable_detour();
+    d.set_leave_segment(f.leave_segment);
+    if (f.return_segment >= 0) d.mutable_return_segment()->set_value(f.return_segment);
+    setFinite(d, &DetourReport::mutable_leave_time_s, f.leave_time_s);
+    setFinite(d, &DetourReport::mutable_return_time_s, f.return_time_s);
+    d.set_detour_completed(f.detour_completed);
+    setFinite(d, &DetourReport::mutable_detour_reach_m, f.detour_reach_m);
+    if (fixture) {
+      setFinite(d, &DetourReport::mutable_k_drop_s, f.k_drop_s);
+      d.mutable_k_drop_within_0_5_s()->set_value(std::isfinite(f.k_drop_s) && f.k_drop_s <= 0.5);
+      setFinite(d, &DetourReport::mutable_release_s, f.release_s);
+      d.mutable_released_within_0_5_s()->set_value(std::isfinite(f.release_s) && f.release_s <= 0.5);
+      d.mutable_regained()->set_value(f.regained);
+      setFinite(d, &DetourReport::mutable_regain_s, f.regain_s);
+    }
+  }
+  if (!f.state_agreement.empty()) {
+    r.mutable_agreement()->mutable_state_agreement()->Assign(f.state_agreement.begin(), f.state_agreement.end());
+    r.mutable_agreement()->set_right_states(f.right_states);
+  }
+  return r;
 }
 
 FixtureReplay replayFixture(const FixtureRun& run, const FixtureModel& model) {

@@ -1,4 +1,4 @@
-// Figures of one recorded teleoperation run (proto/fixture_run.proto, issue 3): RMS
+// Figures of one recorded teleoperation run (proto/fixture_run.proto): RMS
 // perpendicular deviation from the intended and the followed path, duration, and for a
 // detour (experiment 3, fig. 2.7) how fast the fixture let go and whether it took hold again.
 // Also the conversions a recording needs: to a learning Demonstration, and host replays of
@@ -13,6 +13,7 @@
 #include "host/fixture/dead_zone_filter.h"
 #include "host/fixture/scenario.h"
 #include "proto/fixture.pb.h"
+#include "proto/fixture_report.pb.h"
 #include "proto/fixture_run.pb.h"
 
 namespace apprentice::fixture_robot {
@@ -21,6 +22,8 @@ using fixture::Demonstration;
 using fixture::FixtureModel;
 using fixture::FixtureRun;
 using fixture::RunPoint;
+using fixture::DetourReport;
+using fixture::RunFiguresReport;
 
 /// Format version written in FixtureRun.format_version.
 constexpr uint32_t kFixtureRunFormatVersion = 1;
@@ -29,6 +32,9 @@ constexpr uint32_t kFixtureRunFormatVersion = 1;
 std::vector<Eigen::Vector3d> toPoints(const google::protobuf::RepeatedPtrField<RunPoint>& p);
 Eigen::Vector3d toPoint(const RunPoint& p);
 RunPoint toRunPoint(const Eigen::Vector3d& p);
+
+/// The line states' directions of a model, in state order.
+std::vector<Eigen::Vector3d> stateDirections(const FixtureModel& model);
 
 /// Checks a recording read from a file: format version, >= 2 waypoints and followed points
 /// (finite), samples finite with non-decreasing times, k in [0, 1], state >= -1, at least
@@ -86,15 +92,20 @@ struct RunFigures {
 
 /// How much of the detour's offset from the intended path the EE may fall short of (m).
 constexpr double kDetourReach_m = 0.03;
-/// k at or below this counts as the fixture letting go (issue 3: 0.6).
+/// k at or below this counts as the fixture letting go.
 constexpr double kReleasedK = 0.6;
-/// k at or above this counts as the fixture holding (issue 3: 0.7).
+/// k at or above this counts as the fixture holding.
 constexpr double kHoldingK = 0.7;
 
 /// Figures of a validated recording. `directions` (the model's state directions, optional)
 /// enables state_agreement and right_states, judged on the samples' states.
 RunFigures computeRunFigures(const FixtureRun& run,
                              const std::vector<Eigen::Vector3d>* directions = nullptr);
+
+/// The figures as the reports print them (proto/fixture_report.proto): NaN figures unset
+/// (null). `fixture` is whether the fixture was applied; without it the fixture's own detour
+/// figures (k drop, release, regain) are unset.
+RunFiguresReport figuresReport(const RunFigures& figures, bool fixture);
 
 /// Host replay of the fixture estimate over a recording, per telemetry sample: the SVM
 /// probabilities P(i | x) of eq. 2.5 for the latest observation x, and the HMM state

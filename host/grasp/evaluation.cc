@@ -18,6 +18,20 @@ const std::vector<std::string>& evaluationMethods() {
   return m;
 }
 
+MethodOptions methodOptions(uint64_t seed, const HmmSettings& hmm) {
+  if (hmm.clusters < 2) throw Error("--clusters must be >= 2");
+  if (hmm.states < 1) throw Error("--states must be >= 1");
+  if (!std::isfinite(hmm.emission_smoothing_m))
+    throw Error("--emission-smoothing-m must be a number (< 0: chosen by cross-validation)");
+  MethodOptions o;
+  o.hmm.seed = seed;
+  o.hmm.clusters = hmm.clusters;
+  o.hmm.states = hmm.states;
+  o.hmm.emission_smoothing_m = hmm.emission_smoothing_m < 0 ? -1.0 : hmm.emission_smoothing_m;
+  o.trajectory.seed = seed;
+  return o;
+}
+
 std::unique_ptr<GraspRecognizer> trainRecognizer(const std::string& method,
                                                  const std::vector<GloveRecording>& training,
                                                  const MethodOptions& o) {

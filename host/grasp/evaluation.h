@@ -28,6 +28,17 @@ struct MethodOptions {
   int intention_codebooks = 5;
 };
 
+/// The HMM recognizer's settings a command sets (`grasp train` and `grasp eval`).
+struct HmmSettings {
+  int clusters = 50;                 ///< posture clusters K (>= 2)
+  int states = 5;                    ///< states per grasp HMM (>= 1)
+  double emission_smoothing_m = -1;  ///< emission smoothing width h (m); < 0: chosen by cross-validation
+};
+
+/// MethodOptions with the HMM settings, `seed` seeding K-means and the trajectory weight
+/// search. Throws apprentice::Error naming the option (as the command line spells it).
+MethodOptions methodOptions(uint64_t seed, const HmmSettings& hmm);
+
 /// Trains `method` ("hmm", "trajectory" or "baseline") on labelled recordings.
 std::unique_ptr<GraspRecognizer> trainRecognizer(const std::string& method,
                                                  const std::vector<GloveRecording>& training,

@@ -97,33 +97,46 @@ PlanResult medianRun(const PlanningProblem& problem, const SearchOptions& option
 }
 }  // namespace
 
-PlannerBenchRow benchPlanner(int objects, uint32_t seed, int64_t baseline_max_states,
-                             int repetitions) {
+PlannerBenchRowReport benchPlanner(int objects, uint32_t seed, int64_t baseline_max_states,
+                                   int repetitions) {
   if (repetitions < 1) throw Error("bench: repetitions must be at least 1");
-  PlannerBenchRow row;
-  row.objects = objects;
+  PlannerBenchRowReport row;
+  row.set_objects(static_cast<uint32_t>(objects));
   const Scene scene = narrowWorkspaceScene(objects, seed);
   const auto t0 = std::chrono::steady_clock::now();
   const PlanningProblem problem(scene, {});
-  row.grounding_time_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  row.optimal_length = narrowWorkspaceOptimalLength(objects, seed);
+  row.set_grounding_time_ms(
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  row.set_optimal_length(static_cast<uint32_t>(narrowWorkspaceOptimalLength(objects, seed)));
   const PlanResult r = medianRun(problem, SearchOptions{}, repetitions);
   if (!r.found) throw Error("bench: no plan for " + std::to_string(objects) + " objects: " + r.reason);
-  row.time_ms = r.search_time_ms;
-  row.plan_length = static_cast<int>(r.steps.size());
-  row.expanded_states = r.expanded_states;
-  row.method = searchMethodName(r.method);
+  row.set_time_ms(r.search_time_ms);
+  row.set_plan_length(static_cast<uint32_t>(r.steps.size()));
+  row.set_expanded_states(static_cast<uint32_t>(r.expanded_states));
+  row.set_method(searchMethodName(r.method));
   SearchOptions bfs;
   bfs.method = SearchMethod::kBreadthFirst;
   bfs.max_states = baseline_max_states;
   const PlanResult b = medianRun(problem, bfs, repetitions);
-  row.baseline_expanded_states = b.expanded_states;
+  row.set_baseline_expanded_states(static_cast<uint32_t>(b.expanded_states));
   if (b.found) {
-    row.baseline_time_ms = b.search_time_ms;
-    row.baseline_plan_length = static_cast<int>(b.steps.size());
+    row.mutable_baseline_time_ms()->set_value(b.search_time_ms);
+    row.mutable_baseline_plan_length()->set_value(static_cast<int>(b.steps.size()));
+    if (r.search_time_ms > 0) row.mutable_speedup()->set_value(b.search_time_ms / r.search_time_ms);
   }
   return row;
+}
+
+PlannerBenchReport runPlannerBenchmark(const PlannerBenchOptions& o) {
+  if (o.baseline_max_states < 1 || o.baseline_max_states > UINT32_MAX)
+    throw Error("--baseline-max-states must be in [1, " + std::to_string(UINT32_MAX) + "]");
+  if (o.repetitions < 1 || o.repetitions > 100) throw Error("--repetitions must be in [1, 100]");
+  PlannerBenchReport r;
+  for (int n : {3, 5, 10, 15, 20}) *r.add_rows() = benchPlanner(n, o.seed, o.baseline_max_states, o.repetitions);
+  r.set_seed(o.seed);
+  r.set_baseline_max_states(static_cast<uint32_t>(o.baseline_max_states));
+  r.set_repetitions(static_cast<uint32_t>(o.repetitions));
+  return r;
 }
 
 }  // namespace apprentice::task

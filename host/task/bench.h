@@ -3,10 +3,10 @@
 // location. The shortest plan length is known in closed form.
 #pragma once
 #include <cstdint>
-#include <optional>
 #include <vector>
 
 #include "host/task/scene.h"
+#include "proto/task_report.pb.h"
 
 namespace apprentice::task {
 
@@ -19,24 +19,22 @@ Scene narrowWorkspaceScene(int objects, uint32_t seed);
 /// 2 per permutation cycle longer than one (one detour through a free location each).
 int narrowWorkspaceOptimalLength(int objects, uint32_t seed);
 
-/// One row of `apprentice bench planner`.
-struct PlannerBenchRow {
-  int objects = 0;
-  double time_ms = 0;            ///< search wall time of the median run
-  double grounding_time_ms = 0;  ///< predicates + free-space search, once
-  int plan_length = 0;
-  int optimal_length = 0;
-  int64_t expanded_states = 0;
-  const char* method = "";
-  std::optional<double> baseline_time_ms;  ///< none: the baseline gave up
-  std::optional<int> baseline_plan_length;
-  int64_t baseline_expanded_states = 0;
+/// One row of `apprentice bench planner`: plans narrowWorkspaceScene(n, seed) with the
+/// default (auto) search and with breadth-first search limited to baseline_max_states stored
+/// states (at most 2^32 - 1), each `repetitions` times; the figures are those of the
+/// median-time run (searches are deterministic, only times vary).
+PlannerBenchRowReport benchPlanner(int objects, uint32_t seed, int64_t baseline_max_states,
+                             int repetitions = 3);
+
+/// The settings of `apprentice bench planner`; runPlannerBenchmark() checks them.
+struct PlannerBenchOptions {
+  uint32_t seed = 1;                         ///< seed of the target permutations
+  int64_t baseline_max_states = 2'000'000;   ///< stored states before the baseline gives up, in [1, 2^32 - 1]
+  int repetitions = 3;                       ///< runs per search, in [1, 100]; the median-time run is reported
 };
 
-/// Plans narrowWorkspaceScene(n, seed) with the default (auto) search and with breadth-first
-/// search limited to baseline_max_states stored states, each `repetitions` times; the
-/// figures are those of the median-time run (searches are deterministic, only times vary).
-PlannerBenchRow benchPlanner(int objects, uint32_t seed, int64_t baseline_max_states,
-                             int repetitions = 3);
+/// benchPlanner for 3, 5, 10, 15 and 20 objects. Throws apprentice::Error naming the option
+/// (as the command line spells it) when one is out of range.
+PlannerBenchReport runPlannerBenchmark(const PlannerBenchOptions& options);
 
 }  // namespace apprentice::task

@@ -4,7 +4,7 @@
 #include <set>
 
 #include "common/error.h"
-#include "host/common/json_out.h"
+#include "host/common/report_values.h"
 
 namespace apprentice::task {
 
@@ -36,35 +36,35 @@ TaskModel learnTask(const std::vector<DemonstrationRecord>& demos,
   return t;
 }
 
+namespace {
+// The object a state is relative to, null when absolute.
+Value relativeTo(const std::optional<std::string>& object) {
+  Value v = report::null();
+  if (object) v.set_string_value(*object);
+  return v;
+}
+}  // namespace
+
 Struct taskToJson(const TaskModel& t) {
   Struct doc;
-  std::vector<json::Value> states, seqs, cons, goal;
+  auto& fields = *doc.mutable_fields();
+  auto* states = fields["states"].mutable_list_value();
   for (const GeneratedState& s : t.states) {
-    json::Object o;
-    json::set(o, "id", json::string(s.id));
-    json::set(o, "object", json::string(s.object));
-    json::set(o, "position_relative_to",
-              s.position_relative_to ? json::string(*s.position_relative_to) : json::null());
-    json::set(o, "orientation_relative_to",
-              s.orientation_relative_to ? json::string(*s.orientation_relative_to) : json::null());
-    json::set(o, "x", json::number(s.x_m));
-    json::set(o, "y", json::number(s.y_m));
-    json::set(o, "theta_deg", json::number(s.theta_deg));
-    json::set(o, "samples", json::number(s.samples));
-    states.push_back(json::object(o));
+    auto& o = *states->add_values()->mutable_struct_value()->mutable_fields();
+    o["id"].set_string_value(s.id);
+    o["object"].set_string_value(s.object);
+    o["position_relative_to"] = relativeTo(s.position_relative_to);
+    o["orientation_relative_to"] = relativeTo(s.orientation_relative_to);
+    o["x"].set_number_value(s.x_m);
+    o["y"].set_number_value(s.y_m);
+    o["theta_deg"].set_number_value(s.theta_deg);
+    o["samples"].set_number_value(s.samples);
   }
-  for (const auto& q : t.sequences) {
-    std::vector<json::Value> ids;
-    for (const auto& id : q) ids.push_back(json::string(id));
-    seqs.push_back(json::array(ids));
-  }
-  for (const auto& c : t.constraints)
-    cons.push_back(json::array({json::string(c.first), json::string(c.second)}));
-  for (const auto& id : t.goal) goal.push_back(json::string(id));
-  json::set(doc, "states", json::array(states));
-  json::set(doc, "sequences", json::array(seqs));
-  json::set(doc, "constraints", json::array(cons));
-  json::set(doc, "goal", json::array(goal));
+  std::vector<std::vector<std::string>> constraints;
+  for (const auto& c : t.constraints) constraints.push_back({c.first, c.second});
+  *fields["sequences"].mutable_list_value() = report::stringRows(t.sequences);
+  *fields["constraints"].mutable_list_value() = report::stringRows(constraints);
+  *fields["goal"].mutable_list_value() = report::stringList(t.goal);
   return doc;
 }
 

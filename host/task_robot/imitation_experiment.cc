@@ -1,8 +1,12 @@
 #include "host/task_robot/imitation_experiment.h"
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <sstream>
 
 #include "common/error.h"
+#include "host/common/report_values.h"
 #include "proto/task.pb.h"
 
 namespace apprentice::task_robot {
@@ -75,6 +79,62 @@ ExperimentResult runImitationExperiment(link::LinkClient& link, link::SimClient&
     if (progress) progress(out.tasks.back());
   }
   return out;
+}
+
+std::vector<std::pair<int, int>> parseTaskPairs(const std::string& text) {
+  std::vector<std::pair<int, int>> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    int s = 0, t = 0;
+    char extra = 0;
+    if (std::sscanf(item.c_str(), "%d-%d%c", &s, &t, &extra) != 2)
+      throw Error("--tasks: '" + item + "' is not SOURCE-TARGET, e.g. 1-2");
+    out.push_back({s, t});
+  }
+  if (out.empty()) throw Error("--tasks: give SOURCE-TARGET pairs, e.g. 1-2,3-4");
+  return out;
+}
+
+void validateImitationOptions(const ImitationOptions& o) {
+  checkMaxReplans(o.max_replans);
+  const int n = static_cast<int>(imitationConfigurations().size());
+  for (const auto& [s, t] : o.tasks)
+    if (s < 1 || s > n || t < 1 || t > n || s == t)
+      throw Error("--tasks: '" + std::to_string(s) + "-" + std::to_string(t) +
+                  "' is not SOURCE-TARGET with two different configurations 1.." + std::to_string(n));
+}
+
+ImitationReport runImitationEvaluation(link::LinkClient& link, link::SimClient& sim, const ImitationOptions& o,
+                                       const std::function<void(const ExperimentTask&)>& progress) {
+  validateImitationOptions(o);
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& [s, t] : o.tasks) pairs.push_back({s - 1, t - 1});
+  RunOptions opt;
+  opt.max_replans = o.max_replans;
+  const auto t0 = std::chrono::steady_clock::now();
+  const ExperimentResult res = runImitationExperiment(link, sim, opt, pairs, progress);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const int n = static_cast<int>(imitationConfigurations().size());
+  const int total = static_cast<int>(res.tasks.size());
+  std::vector<std::vector<std::string>> table(n, std::vector<std::string>(n, "-"));
+  for (const auto& t : res.tasks) table[t.source][t.target] = outcomeName(t.result.outcome);
+  ImitationReport r;
+  r.set_tasks(static_cast<uint32_t>(total));
+  r.set_successes(static_cast<uint32_t>(res.successes));
+  r.set_success_rate(total ? static_cast<double>(res.successes) / total : 0.0);
+  for (const auto& [k, v] : res.outcomes) (*r.mutable_outcomes())[k] = static_cast<uint32_t>(v);
+  r.set_replans(static_cast<uint32_t>(res.replans));
+  r.set_sim_time_s(res.sim_time_s);
+  r.set_wall_time_s(wall);
+  *r.mutable_table() = report::stringRows(table);
+  for (const auto& t : res.tasks) {
+    ImitationRun* run = r.add_runs();
+    *run->mutable_run() = runReport(t.result);
+    run->set_source(static_cast<uint32_t>(t.source + 1));
+    run->set_target(static_cast<uint32_t>(t.target + 1));
+  }
+  return r;
 }
 
 }  // namespace apprentice::task_robot

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "host/task_robot/task_execution.h"
+#include "proto/task_robot_report.pb.h"
 
 namespace apprentice::task_robot {
 
@@ -27,13 +28,14 @@ task::Scene imitationScene(int source, int target);
 /// One task of Table 5.2.
 struct ExperimentTask {
   int source = 0;  ///< configuration index, from 0
-  int target = 0;
-  RunResult result;
+  int target = 0;  ///< configuration index, from 0
+  RunResult result;  ///< how the task went
 };
 
+/// All tasks of a run of the experiment.
 struct ExperimentResult {
-  std::vector<ExperimentTask> tasks;
-  int successes = 0;
+  std::vector<ExperimentTask> tasks;    ///< in the order run
+  int successes = 0;                    ///< tasks that succeeded
   std::map<std::string, int> outcomes;  ///< outcome name -> count
   int replans = 0;                      ///< over all tasks
   double sim_time_s = 0.0;
@@ -46,5 +48,28 @@ ExperimentResult runImitationExperiment(link::LinkClient& link, link::SimClient&
                                         const RunOptions& options,
                                         const std::vector<std::pair<int, int>>& pairs = {},
                                         const std::function<void(const ExperimentTask&)>& progress = {});
+
+/// The settings of `apprentice task eval-robot`.
+struct ImitationOptions {
+  /// SOURCE-TARGET configuration pairs, from 1 (two different configurations each); empty:
+  /// all 30 ordered pairs.
+  std::vector<std::pair<int, int>> tasks;
+  int max_replans = 2;  ///< re-plans allowed per task, in [0, 20]
+};
+
+/// Pairs given as text, "1-2,5-3" (from 1), for ImitationOptions::tasks. Throws
+/// apprentice::Error naming --tasks when the text is not such a list.
+std::vector<std::pair<int, int>> parseTaskPairs(const std::string& text);
+
+/// Throws apprentice::Error naming the option (as the command line spells it) when one is
+/// out of range; runImitationEvaluation() calls it too, callers may check before they start
+/// a simulator.
+void validateImitationOptions(const ImitationOptions& options);
+
+/// Runs the experiment (runImitationExperiment) on the robot behind link and sim and returns
+/// its report: Table 5.2's outcomes per source and target, the counts and every task's run.
+ImitationReport runImitationEvaluation(link::LinkClient& link, link::SimClient& sim,
+                                       const ImitationOptions& options,
+                                       const std::function<void(const ExperimentTask&)>& progress = {});
 
 }  // namespace apprentice::task_robot

@@ -204,4 +204,52 @@ RunResult runTask(link::LinkClient& link, link::SimClient& sim, task::Scene scen
   }
 }
 
+void checkMaxReplans(int max_replans) {
+  if (max_replans < 0 || max_replans > 20) throw Error("--max-replans must be in [0, 20]");
+}
+
+namespace {
+// x, y (m), theta (deg).
+void tablePose(const task::Pose2& p, google::protobuf::RepeatedField<double>* to) {
+  to->Add(p.x_m);
+  to->Add(p.y_m);
+  to->Add(p.theta_rad * 180 / M_PI);
+}
+}  // namespace
+
+TaskRunReport runReport(const RunResult& r) {
+  TaskRunReport o;
+  o.set_success(r.success);
+  o.set_outcome(outcomeName(r.outcome));
+  if (!r.reason.empty()) o.mutable_reason()->set_value(r.reason);
+  o.set_plans(static_cast<uint32_t>(r.plans));
+  o.set_replans(static_cast<uint32_t>(r.replans));
+  for (const auto& s : r.steps) {
+    ExecutedStepReport* j = o.add_steps();
+    j->set_plan(static_cast<uint32_t>(s.plan_index));
+    task::PlanStepReport* step = j->mutable_step();
+    step->set_op(s.op);
+    step->set_object(s.object);
+    step->set_location(s.location);
+    step->set_grasp(s.grasp);
+    step->set_x(s.location_pose.x_m);
+    step->set_y(s.location_pose.y_m);
+    step->set_theta_deg(s.location_pose.theta_rad * 180 / M_PI);
+    j->set_completed(s.completed);
+    for (const auto& n : s.disturbed) j->add_disturbed(n);
+  }
+  for (const auto& ob : r.objects) {
+    ObjectResultReport* j = o.add_objects();
+    j->set_name(ob.name);
+    j->set_position_error_m(ob.position_error_m);
+    j->set_yaw_error_deg(ob.yaw_error_deg);
+    j->set_within_tolerance(ob.within_tolerance);
+    tablePose(ob.final_pose, j->mutable_final());
+    tablePose(ob.target, j->mutable_target());
+  }
+  for (const auto& e : r.events) o.add_events(e);
+  o.set_sim_time_s(r.sim_time_s);
+  return o;
+}
+
 }  // namespace apprentice::task_robot

@@ -14,6 +14,7 @@
 #include "host/task/planner.h"
 #include "host/task/planning_problem.h"
 #include "host/task_robot/scene_mapping.h"
+#include "proto/task_robot_report.pb.h"
 
 namespace apprentice::task_robot {
 
@@ -83,5 +84,12 @@ struct RunResult {
 /// in the result.
 RunResult runTask(link::LinkClient& link, link::SimClient& sim, task::Scene scene,
                   const std::vector<task::ObjectOrder>& orders, const RunOptions& options = {});
+
+/// Throws apprentice::Error naming --max-replans unless max_replans is in [0, 20].
+void checkMaxReplans(int max_replans);
+
+/// A run as `apprentice task run` prints it (proto/task_robot_report.proto), without the
+/// wall time (the caller sets it when it timed the run alone).
+TaskRunReport runReport(const RunResult& result);
 
 }  // namespace apprentice::task_robot

@@ -34,19 +34,18 @@ struct Tally {
   }
 };
 
-BenchRow finish(const std::string& method, const Tally& t, double total_ms, int images, int searches) {
-  BenchRow r;
-  r.method = method;
-  r.same_lighting = t.total[0] ? double(t.hit[0]) / t.total[0] : 0;
-  r.changed_lighting = t.total[1] ? double(t.hit[1]) / t.total[1] : 0;
-  r.ms_per_image = images ? total_ms / images : 0;
-  r.ms_per_search = searches ? total_ms / searches : 0;
-  r.searches = searches;
+DetectionRateReport finish(const std::string& method, const Tally& t, double total_ms, int images, int searches) {
+  DetectionRateReport r;
+  r.set_method(method);
+  r.set_same_lighting(t.total[0] ? double(t.hit[0]) / t.total[0] : 0);
+  r.set_changed_lighting(t.total[1] ? double(t.hit[1]) / t.total[1] : 0);
+  r.set_ms_per_image(images ? total_ms / images : 0);
+  r.set_ms_per_search(searches ? total_ms / searches : 0);
   return r;
 }
 
 // One cluster scheme shared by all objects (3.3.2): the image is quantized once per image.
-BenchRow runShared(const std::string& method, const std::vector<BenchObject>& objects,
+DetectionRateReport runShared(const std::string& method, const std::vector<BenchObject>& objects,
                    const std::vector<BenchScene>& scenes, uint64_t seed, int window) {
   const DescriptorSpec spec = parseDescriptorSpec("6d");
   std::vector<cv::Mat> imgs, masks;
@@ -74,7 +73,7 @@ BenchRow runShared(const std::string& method, const std::vector<BenchObject>& ob
   return finish(method, t, ms, int(scenes.size()), int(scenes.size() * learned.size()));
 }
 
-BenchRow runHistogram(const std::string& method, const std::vector<BenchObject>& objects,
+DetectionRateReport runHistogram(const std::string& method, const std::vector<BenchObject>& objects,
                       const std::vector<BenchScene>& scenes, uint64_t seed, int window) {
   const bool chi = method == "6d-chi-square";
   const DescriptorSpec spec = parseDescriptorSpec(chi ? "6d" : method);
@@ -107,7 +106,7 @@ BenchRow runHistogram(const std::string& method, const std::vector<BenchObject>&
 
 // Feature matching peer: ratio-test matches, then the training box centre through a RANSAC
 // homography when one fits with >= 4 inliers, else the median of the matched scene points.
-BenchRow runFeatures(const std::string& method, const std::vector<BenchObject>& objects,
+DetectionRateReport runFeatures(const std::string& method, const std::vector<BenchObject>& objects,
                      const std::vector<BenchScene>& scenes) {
   const bool sift = method == "sift";
   cv::Ptr<cv::Feature2D> f = sift ? cv::Ptr<cv::Feature2D>(cv::SIFT::create())
@@ -183,7 +182,7 @@ const std::vector<std::string>& benchMethodNames() {
   return n;
 }
 
-BenchRow runDetectionBenchmark(const std::string& method, const std::vector<BenchObject>& objects,
+DetectionRateReport runDetectionBenchmark(const std::string& method, const std::vector<BenchObject>& objects,
                                const std::vector<BenchScene>& scenes, uint64_t seed, int window) {
   const auto& names = benchMethodNames();
   if (window < 2 || window % 2) throw Error("benchmark: window must be an even number of pixels");
@@ -194,7 +193,7 @@ BenchRow runDetectionBenchmark(const std::string& method, const std::vector<Benc
   return runHistogram(method, objects, scenes, seed, window);
 }
 
-SpeedFigures measureSearchSpeed(const BenchObject& object, const cv::Mat& scene, int reps, const std::string& method,
+SearchSpeedReport measureSearchSpeed(const BenchObject& object, const cv::Mat& scene, int reps, const std::string& method,
                                 int window, int clusters) {
   if (reps < 1) throw Error("speed: repetitions must be >= 1");
   TrainOptions opt;
@@ -227,14 +226,15 @@ SpeedFigures measureSearchSpeed(const BenchObject& object, const cv::Mat& scene,
     base.push_back(msSince(t0));
   }
   auto median = [](std::vector<double> v) { std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end()); return v[v.size() / 2]; };
-  SpeedFigures s;
-  s.rfch_ms = median(full);
-  s.quantize_ms = median(quant);
-  s.descriptors_ms = median(desc);
-  s.votes_ms = median(votes);
-  s.simd = detail::simdLevelName(detail::searchSimdLevel());
-  s.baseline_ms = median(base);
-  s.repetitions = reps;
+  SearchSpeedReport s;
+  s.set_rfch_ms(median(full));
+  s.set_quantize_ms(median(quant));
+  s.set_descriptors_ms(median(desc));
+  s.set_votes_ms(median(votes));
+  s.set_simd(detail::simdLevelName(detail::searchSimdLevel()));
+  s.set_baseline_match_template_ms(median(base));
+  s.set_ratio_to_baseline(s.baseline_match_template_ms() > 0 ? s.rfch_ms() / s.baseline_match_template_ms() : 0);
+  s.set_repetitions(static_cast<uint32_t>(reps));
   return s;
 }
 

@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <string>
 
-#include "host/common/json_out.h"
 #include "common/files.h"
 #include <google/protobuf/struct.pb.h>
 

@@ -1,1 +1,1 @@
-apprentice_test(common_tests SOURCES files_test.cc LIBS apprentice_host_common)
+apprentice_test(common_tests SOURCES files_test.cc LIBS apprentice_common)

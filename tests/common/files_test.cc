@@ -7,7 +7,6 @@
 #include <filesystem>
 
 #include "common/error.h"
-#include "host/common/json_out.h"
 
 namespace apprentice {
 namespace {
@@ -47,15 +46,6 @@ TEST(Files, MalformedJsonIsRefusedWithWhere) {
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()).rfind("demo.json: ", 0), 0u);
   }
-}
-
-TEST(JsonOut, PrintsNullsAndNesting) {
-  json::Object o;
-  json::set(o, "x", json::null());
-  json::set(o, "v", json::numbers({1.5, 2}));
-  const std::string t = json::print(o, false);
-  EXPECT_NE(t.find("\"x\":null"), std::string::npos) << t;
-  EXPECT_NE(t.find("\"v\":[1.5,2]"), std::string::npos) << t;
 }
 
 }  // namespace

@@ -15,6 +15,6 @@ if(APPRENTICE_BUILD_BENCHMARKS)
 endif()
 # Measurement tool for the link figures against a running firmware (not a test).
 add_executable(link_soak link_soak.cc)
-target_link_libraries(link_soak PRIVATE apprentice_link_host apprentice_host_common CLI11::CLI11)
+target_link_libraries(link_soak PRIVATE apprentice_link_host apprentice_report_output CLI11::CLI11)
 target_include_directories(link_soak PRIVATE ${APPRENTICE_ROOT})
 apprentice_warnings(link_soak)

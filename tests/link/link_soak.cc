@@ -1,4 +1,4 @@
-// link_soak: measures the link against a running firmware (the "Link" figures).
+// link_soak: measures the link against a running firmware (the link figures of the README).
 //   link_soak --link URL [--hellos N] [--seconds S] [--hz F] [--json]
 // 1. Hello round trip: N hello() exchanges, median / p99 / max wall time.
 // 2. Telemetry soak: asks for F Hz telemetry, records until S seconds of *firmware* time have
@@ -14,12 +14,12 @@
 #include <CLI/CLI.hpp>
 
 #include "common/error.h"
-#include "host/common/json_out.h"
+#include "host/cli/report_output.h"
 #include "host/link/link_client.h"
+#include "proto/robot_report.pb.h"
 
 using apprentice::Error;
 namespace link = apprentice::link;
-namespace json = apprentice::json;
 
 int main(int argc, char** argv) {
   CLI::App app{"link_soak: Hello round trip and telemetry loss against a running firmware"};
@@ -81,21 +81,21 @@ int main(int argc, char** argv) {
                           after.decode_error) -
                          (before.bad_crc + before.bad_cobs + before.oversize +
                           before.truncated + before.decode_error);
-    json::Object o;
-    json::set(o, "url", json::string(client.url()));
-    json::set(o, "hello_rtt_median_us", json::number(pct(0.5)));
-    json::set(o, "hello_rtt_p99_us", json::number(pct(0.99)));
-    json::set(o, "hello_rtt_max_us", json::number(rtt_us.back()));
-    json::set(o, "hellos", json::number(hellos));
-    json::set(o, "telemetry_hz", json::number(hz));
-    json::set(o, "firmware_seconds", json::number(seconds));
-    json::set(o, "telemetry_received", json::number(double(in_window)));
-    json::set(o, "telemetry_expected", json::number(double(seconds * hz + 1)));
-    json::set(o, "lost_by_seq", json::number(double(seq_gaps)));
-    json::set(o, "lost_by_time", json::number(double(time_gaps)));
-    json::set(o, "bad_frames", json::number(double(bad)));
+    apprentice::robot::LinkSoakReport o;
+    o.set_url(client.url());
+    o.set_hello_rtt_median_us(pct(0.5));
+    o.set_hello_rtt_p99_us(pct(0.99));
+    o.set_hello_rtt_max_us(rtt_us.back());
+    o.set_hellos(static_cast<uint32_t>(hellos));
+    o.set_telemetry_hz(hz);
+    o.set_firmware_seconds(seconds);
+    o.set_telemetry_received(static_cast<uint32_t>(in_window));
+    o.set_telemetry_expected(seconds * hz + 1);
+    o.set_lost_by_seq(static_cast<uint32_t>(seq_gaps));
+    o.set_lost_by_time(static_cast<uint32_t>(time_gaps));
+    o.set_bad_frames(static_cast<uint32_t>(bad));
     if (as_json) {
-      std::printf("%s\n", json::print(o).c_str());
+      std::printf("%s\n", apprentice::cli::reportJson(o).c_str());
     } else {
       std::printf("link %s\n", client.url().c_str());
       std::printf("hello round trip: median %.1f us, p99 %.1f us, max %.1f us (%d hellos)\n",

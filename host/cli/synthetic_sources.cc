@@ -1,0 +1,52 @@
+#include "host/cli/synthetic_sources.h"
+
+#include <stdexcept>
+
+#include "common/error.h"
+#include "sim/human_hand/glove_recording.h"
+
+namespace apprentice::cli {
+
+std::vector<grasp::GloveRecording> emulatedRecordings(uint64_t user_seed, const std::vector<std::string>& grasps,
+                                                      int first, int count) {
+  try {
+    return sim::synthesizeRecordings(user_seed, grasps, first, count);
+  } catch (const std::invalid_argument& e) {
+    throw Error(e.what());
+  }
+}
+
+sim::camera::CodidBenchmark codidBenchmark(uint64_t seed, int arrangements, const std::string& texture_dir) {
+  sim::camera::CodidOptions o;
+  o.seed = seed;
+  o.arrangements = arrangements;
+  o.texture_dir = texture_dir;
+  try {
+    return sim::camera::generateCodid(o);
+  } catch (const std::runtime_error& e) {
+    throw Error(e.what());
+  }
+}
+
+vision::DetectionBenchmark detectionBenchmark(const sim::camera::CodidBenchmark& b) {
+  vision::DetectionBenchmark d;
+  for (const auto& t : b.training) d.objects.push_back({t.name, t.bgr, t.mask});
+  for (const auto& t : b.tests) {
+    vision::BenchScene s;
+    s.lighting = t.lighting;
+    s.bgr = t.bgr;
+    for (const auto& lb : t.targets) s.boxes.push_back(lb.box);
+    d.scenes.push_back(s);
+  }
+  d.width_px = b.camera.width;
+  d.height_px = b.camera.height;
+  return d;
+}
+
+vision::BenchmarkSource codidSource(const std::string& texture_dir) {
+  return [texture_dir](uint64_t seed, int arrangements) {
+    return detectionBenchmark(codidBenchmark(seed, arrangements, texture_dir));
+  };
+}
+
+}  // namespace apprentice::cli

@@ -1,0 +1,34 @@
+// The simulator's synthetic-data generators as the experiments' data sources: emulated users'
+// glove recordings (sim/human_hand) for grasp eval and glove synth, and the CODID-like
+// benchmark images (sim/camera) for vision bench and make-benchmark. The area libraries take
+// these as arguments so that they need no simulator; the command line (and tests) pass these.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "host/grasp/grasp_eval.h"
+#include "host/vision/vision_bench.h"
+#include "sim/camera/codid_benchmark.h"
+
+namespace apprentice::cli {
+
+/// Trials first .. first + count - 1 of every listed grasp type by the emulated user of
+/// user_seed (a grasp::RecordingSource). Throws apprentice::Error for an unknown grasp.
+std::vector<grasp::GloveRecording> emulatedRecordings(uint64_t user_seed, const std::vector<std::string>& grasps,
+                                                      int first, int count);
+
+/// The CODID-like benchmark of a seed, textures from texture_dir. Throws apprentice::Error
+/// naming a missing texture.
+sim::camera::CodidBenchmark codidBenchmark(uint64_t seed, int arrangements, const std::string& texture_dir);
+
+/// A benchmark as vision bench takes it.
+vision::DetectionBenchmark detectionBenchmark(const sim::camera::CodidBenchmark& benchmark);
+
+/// codidBenchmark as a vision::BenchmarkSource.
+vision::BenchmarkSource codidSource(const std::string& texture_dir);
+
+/// Where OpenCV's sample photographs are on Debian (opencv-doc), the textures' default.
+inline constexpr const char* kCodidTextures = "/usr/share/doc/opencv-doc/examples/data";
+
+}  // namespace apprentice::cli
