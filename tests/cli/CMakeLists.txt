@@ -1,2 +1,9 @@
 apprentice_test(cli_tests SOURCES cli_test.cc LIBS apprentice_common)
+target_compile_definitions(cli_tests PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
 add_dependencies(cli_tests apprentice apprentice-firmware)
+
+# The reports' JSON keys and the printing rules (report_keys.h is shared with the areas'
+# tests that check their slow experiments' keys).
+apprentice_test(cli_report_tests SOURCES report_keys_test.cc LIBS apprentice_report_output)
+target_compile_definitions(cli_report_tests PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
+add_dependencies(cli_report_tests apprentice)

@@ -20,16 +20,11 @@
 #include "host/fixture/fixture_model.h"
 #include "host/fixture/fixture_training.h"
 #include "host/fixture/synthetic_operator.h"
+#include "tests/cli/run_cli.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Result {
-  int status;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
 
 std::string tempDir() {
   char dir[] = "/tmp/fixture_robot_cli_XXXXXX";
@@ -37,23 +32,8 @@ std::string tempDir() {
   return dir;
 }
 
-Result run(const std::string& args) {
-  static const std::string errfile = tempDir() + "/stderr.txt";
-  const char* dir = std::getenv("APPRENTICE_BUILD_DIR");
-  const std::string cmd = std::string(dir ? dir : ".") + "/bin/apprentice " + args + " 2>" + errfile;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof(buf), p)) > 0) out.append(buf, n);
-  const int st = pclose(p);
-  std::string err;
-  try {
-    err = apprentice::readFile(errfile);
-  } catch (...) {
-  }
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out, err};
-}
+using Result = apprentice::test::CliResult;
+Result run(const std::string& args) { return apprentice::test::runCli(args); }
 
 void expectOneLineError(const std::string& args, const std::string& fragment) {
   const Result r = run(args);

@@ -15,6 +15,7 @@
 #include "host/task_robot/imitation_experiment.h"
 #include "host/task_robot/task_execution.h"
 #include "proto/task.pb.h"
+#include "tests/task_robot/unpaced_robot.h"
 
 namespace apprentice::task_robot {
 namespace {
@@ -92,12 +93,7 @@ TEST(task_robot_run, TwoObjectTaskOnTheSimulatedArmReplansAfterAnObjectWasMoved)
 namespace apprentice::task_robot {
 namespace {
 TEST(task_robot_run, DISABLED_ImitationExperimentUnpaced) {
-  robot::SimProcessOptions po;
-  po.speedup = 0.0;
-  robot::SimProcess proc(po);
-  link::LinkClient client;
-  client.open(proc.linkUrl());
-  link::SimClient sim(proc.simUrl());
+  UnpacedRobot robot;
   // TASK_ROBOT_SHARD=k/n runs every n-th task from the k-th (to spread the run over processes).
   std::vector<std::pair<int, int>> pairs;
   int k = 0, n = 1;
@@ -108,7 +104,7 @@ TEST(task_robot_run, DISABLED_ImitationExperimentUnpaced) {
   for (int s = 0; s < 6; ++s)
     for (int t = 0; t < 6; ++t)
       if (s != t && index++ % n == k) pairs.push_back({s, t});
-  const ExperimentResult res = runImitationExperiment(client, sim, RunOptions{}, pairs, [](const ExperimentTask& t) {
+  const ExperimentResult res = runImitationExperiment(robot.client, robot.sim, RunOptions{}, pairs, [](const ExperimentTask& t) {
     std::printf("task %d -> %d: %s replans %d sim %.1f s%s%s\n", t.source + 1, t.target + 1,
                 outcomeName(t.result.outcome), t.result.replans, t.result.sim_time_s,
                 t.result.reason.empty() ? "" : ": ", t.result.reason.c_str());

@@ -6,8 +6,8 @@ apprentice_test(vision_verification_tests
   SOURCES sift_verifier_test.cc object_model_test.cc image_io_test.cc tracking_test.cc
   LIBS apprentice_vision LABELS vision)
 apprentice_test(vision_sim_camera_tests
-  SOURCES sim_camera_test.cc
-  LIBS apprentice_sim_camera apprentice_vision LABELS vision)
+  SOURCES sim_camera_test.cc vision_bench_test.cc
+  LIBS apprentice_sim_camera apprentice_vision apprentice_synthetic_sources LABELS vision)
 apprentice_test(vision_cli_tests
   SOURCES cli_test.cc
   LIBS apprentice_proto_host opencv_core opencv_imgcodecs LABELS vision)
