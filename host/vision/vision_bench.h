@@ -18,8 +18,8 @@ namespace apprentice::vision {
 struct DetectionBenchmark {
   std::vector<BenchObject> objects;  ///< the objects to find, in box order
   std::vector<BenchScene> scenes;    ///< test images, each arrangement under two lightings
-  int width_px = 0;                  ///< size of the test images
-  int height_px = 0;
+  int width_px = 0;                  ///< width of the test images (pixels)
+  int height_px = 0;                 ///< height of the test images (pixels)
 };
 
 /// The benchmark of `seed` with `arrangements` arrangements. Throws apprentice::Error when it

@@ -14,6 +14,7 @@ struct UnpacedRobot {
 
   UnpacedRobot() { client.open(process.linkUrl()); }
 
+  /// The firmware's options: unpaced (as fast as the simulation runs).
   static robot::SimProcessOptions options() {
     robot::SimProcessOptions o;
     o.speedup = 0.0;
