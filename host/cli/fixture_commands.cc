@@ -207,10 +207,11 @@ struct RunArgs {
   bool no_fixture = false, json = false;
 };
 
-void runRun(RunArgs a) {
-  a.options.use_fixture = !a.no_fixture;
-  const FixtureRunReport r = fr::runFixtureExperiment(a.options);
-  printReport(r, a.json, runText(r) + (a.options.plot.empty() ? "" : "plot written to " + a.options.plot + "\n"));
+void runRun(const RunArgs& a) {
+  fr::FixtureRunOptions o = a.options;
+  o.use_fixture = !a.no_fixture;
+  const FixtureRunReport r = fr::runFixtureExperiment(o);
+  printReport(r, a.json, runText(r) + (o.plot.empty() ? "" : "plot written to " + o.plot + "\n"));
 }
 
 // ---- eval --------------------------------------------------------------------------------
@@ -268,58 +269,72 @@ struct EvalArgs {
   bool json = false;
 };
 
-void runEval(EvalArgs a) {
-  a.options.progress = [](const std::string& line) { std::cerr << line << "\n"; };
-  const FixtureEvalReport r = fr::runFixtureEvaluation(a.options);
+void runEval(const EvalArgs& a) {
+  fr::EvaluationOptions o = a.options;
+  o.progress = [](const std::string& line) { std::cerr << line << "\n"; };
+  const FixtureEvalReport r = fr::runFixtureEvaluation(o);
   printReport(r, a.json, evalText(r));
+}
+
+void recordOptions(CLI::App* c, RecordArgs& a) {
+  c->add_option("--scenario", a.scenario, "built-in (following, changed, obstacle) or a scenario JSON file")->required();
+  c->add_option("--demos", a.demos, "number of demonstrations")->required();
+  c->add_option("--out", a.out, "directory for demo_<n>.pb")->required();
+  c->add_option("--seed", a.seed, "demo n uses operator seed seed*1000+n")->capture_default_str();
+  c->add_flag("--json", a.json, "print the result as JSON");
+  addRobotOptions(c, a.robot);
+}
+
+void trainOptions(CLI::App* c, TrainArgs& a) {
+  c->add_option("dir", a.dir, "directory of recordings (*.pb)")->required();
+  c->add_option("--out", a.out, "model file to write (.pb)")->required();
+  c->add_option("--seed", a.seed, "seeds the training (K-means, SVM subsets)")->capture_default_str();
+  c->add_flag("--json", a.json, "print the states as JSON");
+}
+
+void runOptions(CLI::App* c, RunArgs& a) {
+  c->add_option("--model", a.options.model, "fixture model (.pb from `fixture train`)")->required();
+  c->add_option("--scenario", a.options.scenario, "built-in (following, changed, obstacle) or a scenario JSON file")
+      ->required();
+  c->add_flag("--no-fixture", a.no_fixture, "teleoperate without the fixture (the model still replays on the host)");
+  c->add_option("--seed", a.options.seed, "the operator's trial")->capture_default_str();
+  c->add_flag("--json", a.json, "print the figures and per-sample states and k as JSON");
+  c->add_option("--plot", a.options.plot, "write the fig. 2.8 style plot (PNG)");
+  c->add_option("--out", a.options.out, "also save the recording (.pb)");
+  addRobotOptions(c, a.options.robot);
+}
+
+void evalOptions(CLI::App* c, EvalArgs& a) {
+  fr::EvaluationOptions& o = a.options;
+  c->add_option("--seeds", o.seeds, "seeds 1..N")->capture_default_str();
+  c->add_option("--demos", o.demos, "following demonstrations per seed for its model")->capture_default_str();
+  c->add_option("--workers", o.workers, "simulators at once")->capture_default_str();
+  c->add_option("--experiments", o.experiments, "scenarios to run (built-in names or files), comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  c->add_flag("--json", a.json, "print the table, per-seed runs and the comparison as JSON");
+  addRobotOptions(c, o.robot);
+}
+
+// Subcommand `name` of parent: `options` adds its options to an Args of its own, which `run`
+// gets when the command runs.
+template <class Args>
+void addCommand(CLI::App* parent, const char* name, const char* help, void (*options)(CLI::App*, Args&),
+                void (*run)(const Args&)) {
+  auto args = std::make_shared<Args>();
+  CLI::App* c = parent->add_subcommand(name, help);
+  options(c, *args);
+  c->callback([args, run] { run(*args); });
 }
 
 void addFixture(CLI::App& root) {
   CLI::App* fx = subcommandGroup(root, "fixture", "adaptive virtual fixtures from teleoperated demonstrations (ch. 2)");
-
-  auto* rec = fx->add_subcommand("record", "record N unassisted demonstrations by the simulated operator");
-  auto ra = std::make_shared<RecordArgs>();
-  rec->add_option("--scenario", ra->scenario, "built-in (following, changed, obstacle) or a scenario JSON file")->required();
-  rec->add_option("--demos", ra->demos, "number of demonstrations")->required();
-  rec->add_option("--out", ra->out, "directory for demo_<n>.pb")->required();
-  rec->add_option("--seed", ra->seed, "demo n uses operator seed seed*1000+n")->capture_default_str();
-  rec->add_flag("--json", ra->json, "print the result as JSON");
-  addRobotOptions(rec, ra->robot);
-  rec->callback([ra] { runRecord(*ra); });
-
-  auto* tr = fx->add_subcommand("train", "learn the line states, SVMs and HMM from recordings");
-  auto ta = std::make_shared<TrainArgs>();
-  tr->add_option("dir", ta->dir, "directory of recordings (*.pb)")->required();
-  tr->add_option("--out", ta->out, "model file to write (.pb)")->required();
-  tr->add_option("--seed", ta->seed, "seeds the training (K-means, SVM subsets)")->capture_default_str();
-  tr->add_flag("--json", ta->json, "print the states as JSON");
-  tr->callback([ta] { runTrain(*ta); });
-
-  auto* run = fx->add_subcommand("run", "one teleoperated run with (or without) the learned fixture");
-  auto ua = std::make_shared<RunArgs>();
-  fr::FixtureRunOptions& uo = ua->options;
-  run->add_option("--model", uo.model, "fixture model (.pb from `fixture train`)")->required();
-  run->add_option("--scenario", uo.scenario, "built-in (following, changed, obstacle) or a scenario JSON file")->required();
-  run->add_flag("--no-fixture", ua->no_fixture, "teleoperate without the fixture (the model still replays on the host)");
-  run->add_option("--seed", uo.seed, "the operator's trial")->capture_default_str();
-  run->add_flag("--json", ua->json, "print the figures and per-sample states and k as JSON");
-  run->add_option("--plot", uo.plot, "write the fig. 2.8 style plot (PNG)");
-  run->add_option("--out", uo.out, "also save the recording (.pb)");
-  addRobotOptions(run, uo.robot);
-  run->callback([ua] { runRun(*ua); });
-
-  auto* ev = fx->add_subcommand("eval", "the three experiments with and without the fixture over seeds");
-  auto ea = std::make_shared<EvalArgs>();
-  fr::EvaluationOptions& eo = ea->options;
-  ev->add_option("--seeds", eo.seeds, "seeds 1..N")->capture_default_str();
-  ev->add_option("--demos", eo.demos, "following demonstrations per seed for its model")->capture_default_str();
-  ev->add_option("--workers", eo.workers, "simulators at once")->capture_default_str();
-  ev->add_option("--experiments", eo.experiments, "scenarios to run (built-in names or files), comma-separated")
-      ->delimiter(',')
-      ->capture_default_str();
-  ev->add_flag("--json", ea->json, "print the table, per-seed runs and the comparison as JSON");
-  addRobotOptions(ev, eo.robot);
-  ev->callback([ea] { runEval(*ea); });
+  addCommand<RecordArgs>(fx, "record", "record N unassisted demonstrations by the simulated operator", recordOptions,
+                         runRecord);
+  addCommand<TrainArgs>(fx, "train", "learn the line states, SVMs and HMM from recordings", trainOptions, runTrain);
+  addCommand<RunArgs>(fx, "run", "one teleoperated run with (or without) the learned fixture", runOptions, runRun);
+  addCommand<EvalArgs>(fx, "eval", "the three experiments with and without the fixture over seeds", evalOptions,
+                       runEval);
 }
 
 CommandRegistrar reg(addFixture);

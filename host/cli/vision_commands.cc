@@ -72,6 +72,13 @@ v::CameraIntrinsics parseIntrinsics(const std::string& s) {
   return {x[0], x[1], x[2], x[3]};
 }
 
+// --verify (SIFT verification) and --intrinsics (camera intrinsics for the face pose).
+void addVerifyOptions(CLI::App* c, bool& verify, std::string& intrinsics, const char* verify_help,
+                      const char* intrinsics_help) {
+  c->add_flag("--verify", verify, verify_help);
+  c->add_option("--intrinsics", intrinsics, intrinsics_help);
+}
+
 // SIFT verification around a segmented object enlarged three times (a zoom-in, 6.3.3).
 v::Verification verifyAround(const v::LearnedObject& obj, const cv::Mat& img, const cv::Rect& segment) {
   const cv::Rect roi = cv::Rect(segment.x - segment.width, segment.y - segment.height, 3 * segment.width,
@@ -162,8 +169,8 @@ void addDetect(CLI::App& vision) {
   c->add_option("--image", o->image, "image to search")->required();
   c->add_option("--votes", o->votes, "write the vote matrix as a heat map (.png)");
   c->add_option("--overlay", o->overlay, "write the image with the detections drawn (.png)");
-  c->add_flag("--verify", o->verify, "SIFT verification, homography and corners (6.3.3)");
-  c->add_option("--intrinsics", o->intrinsics, "fx,fy,cx,cy: with --verify and a model with metres-per-pixel, the face pose");
+  addVerifyOptions(c, o->verify, o->intrinsics, "SIFT verification, homography and corners (6.3.3)",
+                   "fx,fy,cx,cy: with --verify and a model with metres-per-pixel, the face pose");
   c->add_flag("--integral", o->integral, "also run the integral-image search with nine subwindows (3.4.3)");
   c->add_option("--window", o->window, "search window side, px (stride = half)")->capture_default_str();
   c->add_option("--hypotheses", o->hyps, "ranked hypotheses to report")->capture_default_str();
@@ -379,8 +386,8 @@ void addWatch(CLI::App& vision) {
   c->add_option("--model", o->model, "model file from `vision train`")->required();
   c->add_option("--camera", o->camera, "device index, video file, image pattern or image folder")->required();
   c->add_option("--frames", o->frames, "stop after this many frames (0 = end of stream)")->capture_default_str();
-  c->add_flag("--verify", o->verify, "SIFT verification per frame");
-  c->add_option("--intrinsics", o->intrinsics, "fx,fy,cx,cy: track the metric face pose (needs --verify)");
+  addVerifyOptions(c, o->verify, o->intrinsics, "SIFT verification per frame",
+                   "fx,fy,cx,cy: track the metric face pose (needs --verify)");
   c->add_option("--alpha", o->alpha, "filter gain alpha")->capture_default_str();
   c->add_option("--beta", o->beta, "filter gain beta")->capture_default_str();
   c->add_option("--fps", o->fps, "frame rate, 1/dT")->capture_default_str();
