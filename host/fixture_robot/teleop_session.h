@@ -1,4 +1,4 @@
-// One teleoperation run over the link (issue 3): the simulated operator (sim endpoint
+// One teleoperation run over the link: the simulated operator (sim endpoint
 // start_operator) steers the arm through the glove while the firmware teleoperates it,
 // optionally shaped by an uploaded virtual-fixture model; the host records the telemetry.
 #pragma once

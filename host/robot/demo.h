@@ -22,7 +22,7 @@ struct PlaceResult {
   double sim_time_s = 0.0;         ///< simulated (firmware) time the task took
 };
 
-/// Tolerances of a successful placement (issue: 1 cm and 5 degrees).
+/// Tolerances of a successful placement: 1 cm and 5 degrees.
 constexpr double kPlaceTolerance_m = 0.01;
 constexpr double kPlaceTolerance_deg = 5.0;
 

@@ -34,7 +34,7 @@ struct DescriptorSpec {
   bool needsColor() const;
 };
 
-/// The method names of Table 3.1 (issue 5): color-histogram, cch, 4d, 5d-gradient,
+/// The method names of Table 3.1: color-histogram, cch, 4d, 5d-gradient,
 /// 5d-laplacian, 6d, 10d; plus `gray` (intensity only: I, |grad L| s=1,2,4, lap L s=2,4)
 /// for grayscale images.
 const std::vector<std::string>& descriptorMethodNames();

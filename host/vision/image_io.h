@@ -1,4 +1,4 @@
-// Reading images from outside with every failure named (issue 5: unreadable, empty, one
+// Reading images from outside with every failure named (unreadable, empty, one
 // pixel, huge, grayscale where colour is needed).
 #pragma once
 #include <string>

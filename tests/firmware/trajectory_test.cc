@@ -57,7 +57,9 @@ TEST(JointTrajectory, SynchronizedAndWithinEveryJointsLimits) {
       EXPECT_LE(fabs(qd[i]), v[i] + 1e-9);
       EXPECT_LE(fabs(qd[i] - prev_qd[i]) / 0.001, a[i] + 1e-6);
       // Every joint is the same fraction of the way at every instant.
-      if (i != 3) EXPECT_NEAR((q[i] - q0[i]) / (q1[i] - q0[i]), (q[4] - q0[4]) / (q1[4] - q0[4]), 1e-9);
+      if (i != 3) {
+        EXPECT_NEAR((q[i] - q0[i]) / (q1[i] - q0[i]), (q[4] - q0[4]) / (q1[4] - q0[4]), 1e-9);
+      }
     }
     prev_qd = qd;
   }

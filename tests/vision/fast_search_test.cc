@@ -1,4 +1,4 @@
-// The fast search paths (issue 5 speed target) against the reference ones: the nearest-centre
+// The fast search paths against the reference ones: the nearest-centre
 // kernels of every vector width, the compact pair counter and the streamed per-object vote
 // matrix.
 #include <algorithm>

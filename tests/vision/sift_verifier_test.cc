@@ -1,4 +1,4 @@
-// The real pair of issue 5: OpenCV's box.png found in box_in_scene.png (both grayscale).
+// A real pair of photographs: OpenCV's box.png found in box_in_scene.png (both grayscale).
 #include "host/vision/sift_verifier.h"
 
 #include <cmath>
