@@ -36,6 +36,10 @@ static_assert(kMaxFrameSize ==
               "kMaxFrameSize = COBS worst case of Envelope + CRC, plus the delimiter");
 static_assert(kMaxFrameSize < 1024, "a frame must fit a small UART DMA buffer");
 
+/// Largest SimRequest or SimResponse on the simulator's sim endpoint (host side only, same
+/// framing): a 640 x 480 camera frame with room to spare.
+constexpr size_t kMaxSimMessageSize = 4 * 1024 * 1024;
+
 /// Writes the whole frame for payload[0, n) into out[0, cap): COBS of payload and its
 /// CRC-32 (little-endian), then 0x00. Returns the frame length, or 0 if cap is too small.
 /// Needs cap >= maxFrameSizeFor(n) to be sure to succeed.

@@ -9,11 +9,8 @@
 
 namespace apprentice::link {
 
-/// Same bound as sim/link's kMaxSimMessageSize (the host does not link the simulator).
-constexpr size_t kMaxSimResponseSize = 256 * 1024;
-
 struct SimClient::Decoder {
-  wire::FrameDecoderN<kMaxSimResponseSize> frames;
+  wire::FrameDecoderN<wire::kMaxSimMessageSize> frames;
 };
 
 SimClient::SimClient(const std::string& url, double timeout_s)

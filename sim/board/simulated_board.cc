@@ -43,7 +43,8 @@ uint64_t micros(double t_s) { return static_cast<uint64_t>(std::llround(t_s * 1e
 }  // namespace
 
 SimulatedBoard::SimulatedBoard(hal::ByteLink& link, const BoardOptions& o)
-    : clock_(world_),
+    : has_cameras_(o.devices.cameras),
+      clock_(world_),
       arm_(world_),
       gripper_(world_),
       glove_(clock_, o.glove_seed, o.glove_noise_m),
@@ -56,6 +57,7 @@ SimulatedBoard::SimulatedBoard(hal::ByteLink& link, const BoardOptions& o)
            kBoardName},
       pacer_(o.speedup) {
   world_.loadScene(o.scene);
+  cameras_.loadScene(world_.scene());
   if (o.static_firmware) {
     if (g_static_firmware_in_use) throw Error("the static firmware storage is in use by another board");
     firmware_ = &fw::constructBoardFirmware(hal_, o.firmware);
@@ -140,6 +142,15 @@ void SimulatedBoard::serve(const SimRequest& req, SimResponse& resp) {
     case SimRequest::kGloveNoiseM:
       glove_.setNoise(req.glove_noise_m());
       break;
+    case SimRequest::kGrabFrame:
+      *resp.mutable_frame() = cameras().grab(req.grab_frame(), world_, clock_.micros());
+      break;
+    case SimRequest::kShowTarget:
+      cameras().showTarget(req.show_target());
+      break;
+    case SimRequest::kGetCameras:
+      for (const CameraSpec& c : cameras().truth(world_)) *resp.add_cameras() = c;
+      break;
     case SimRequest::BODY_NOT_SET:
       throw Error("sim request " + std::to_string(req.id()) + ": no body");
     default:
@@ -147,9 +158,19 @@ void SimulatedBoard::serve(const SimRequest& req, SimResponse& resp) {
   }
 }
 
+SimCameras& SimulatedBoard::cameras() {
+  if (!has_cameras_) throw Error("this board has no cameras");
+  return cameras_;
+}
+
 void SimulatedBoard::loadScene(const Scene& scene) {
   const uint64_t before = world_.time_us();
-  world_.loadScene(scene);  // throws on a bad scene: the old world stays
+  // Everything is checked before anything changes: on a bad scene the old world stays.
+  const Scene valid = validateScene(scene);
+  SimCameras cameras = cameras_;
+  cameras.loadScene(valid);
+  world_.loadScene(valid);
+  cameras_ = std::move(cameras);
   clock_.worldRestarted(before);
   firmware_->holdCurrentPosition();
   pacer_.reset();

@@ -2,8 +2,8 @@
 // and by every test that runs the firmware on the simulator. It owns the Simbody world, the
 // firmware's monotonic clock, the HAL devices the board has (optional slots: arm, parallel
 // jaw, glove), the flash store, the firmware itself, the pacer that runs the lockstep loop at
-// a multiple of wall time, and the sim endpoint's requests (scenes, ground truth, the
-// simulated operator, glove playback and noise). The link to the host is the caller's: a TCP
+// a multiple of wall time, the cameras, and the sim endpoint's requests (scenes, ground
+// truth, camera frames, the simulated operator, glove playback and noise). The link to the host is the caller's: a TCP
 // socket or pty in apprentice-firmware, an in-memory byte link in tests.
 //
 //                       +------------------- SimulatedBoard --------------------+
@@ -12,6 +12,8 @@
 //   host --sim endpoint--+-> handle(SimRequest)         glove (SimGlove)        |
 //                        |     scenes, poses, operator    <- Teleoperator,      |
 //                        |     glove playback, noise         recordings         |
+//                        |     camera frames  <--------  cameras (SimCameras):  |
+//                        |                                scene, wrist          |
 //                       +--------------------------------------------------------+
 #pragma once
 #include <signal.h>
@@ -27,6 +29,7 @@
 #include "hal/hal.h"
 #include "proto/sim.pb.h"
 #include "sim/board/pacer.h"
+#include "sim/board/sim_cameras.h"
 #include "sim/board/sim_nv_store.h"
 #include "sim/glove/sim_glove.h"
 #include "sim/operator/teleoperator.h"
@@ -42,6 +45,9 @@ struct BoardDevices {
   bool arm = true;      ///< the UR5-like arm
   bool gripper = true;  ///< the parallel-jaw gripper on it
   bool glove = true;    ///< the data glove
+  /// The scene and wrist cameras (sim_cameras.h). Not a HAL device: their frames go to the
+  /// host on the sim endpoint, as a USB camera's go over the host's bus.
+  bool cameras = true;
 };
 
 struct BoardOptions {
@@ -104,6 +110,8 @@ class SimulatedBoard {
   /// The glove device (whether or not the board's HAL hands it to the firmware).
   SimGlove& glove() { return glove_; }
   SimNvStore& store() { return *store_; }
+  /// The cameras; throws apprentice::Error when the board has none.
+  SimCameras& cameras();
   const hal::Hal& hal() const { return hal_; }
 
  private:
@@ -124,6 +132,8 @@ class SimulatedBoard {
   void playGlove(const grasp::GloveRecording& recording);
 
   SimWorld world_;
+  SimCameras cameras_;
+  bool has_cameras_ = true;
   MonotonicClock clock_;
   SimArm arm_;
   SimGripper gripper_;

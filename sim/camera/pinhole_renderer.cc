@@ -1,11 +1,13 @@
 #include "sim/camera/pinhole_renderer.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <random>
 #include <stdexcept>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace apprentice::sim::camera {
@@ -41,8 +43,8 @@ class Rasterizer {
     camera_from_world_ = cam.world_from_camera.inverse();
   }
 
-  // A planar convex polygon with world corners; texture quad src (texture px) when textured
-  // (4 corners), else a flat colour.
+  // A planar convex polygon with world corners; texture quad src (in texel edges: 0 .. cols,
+  // 0 .. rows) when textured (4 corners), else a flat colour.
   void polygon(const std::vector<Eigen::Vector3d>& w, const cv::Mat* tex, const std::vector<cv::Point2f>& src,
                cv::Vec3f flat, int index) {
     const Eigen::Vector3d centre = [&] { Eigen::Vector3d s = Eigen::Vector3d::Zero(); for (auto& p : w) s += p; return Eigen::Vector3d(s / w.size()); }();
@@ -81,8 +83,9 @@ class Rasterizer {
       const cv::Mat& t = shrunk(*tex, f);
       const double fx = double(t.cols) / tex->cols, fy = double(t.rows) / tex->rows;
       std::vector<cv::Point2f> s2, d2;
+      // src runs over texel edges (0 .. cols); warpPerspective's pixels are texel centres.
       for (int i = 0; i < 4; ++i) {
-        s2.emplace_back(float(src[i].x * fx), float(src[i].y * fy));
+        s2.emplace_back(float(src[i].x * fx - 0.5), float(src[i].y * fy - 0.5));
         d2.emplace_back(img[i].x - bb.x, img[i].y - bb.y);
       }
       cv::Mat H = cv::getPerspectiveTransform(s2, d2);
@@ -187,10 +190,10 @@ void renderTable(const RenderScene& s, const PinholeCamera& cam, const Lighting&
     for (int u = 0; u < cam.width; ++u) {
       Eigen::Vector3d ray = R * Eigen::Vector3d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0);
       mapx.at<float>(v, u) = mapy.at<float>(v, u) = 0;
-      if (ray.z() >= -1e-9) continue;
-      const double lambda = -eye.z() / ray.z();
+      if (ray.z() >= -1e-9 || eye.z() <= t.z_m) continue;
+      const double lambda = (t.z_m - eye.z()) / ray.z();
       const Eigen::Vector3d p = eye + lambda * ray;
-      if (std::abs(p.x()) > t.half_x_m || std::abs(p.y()) > t.half_y_m) continue;
+      if (std::abs(p.x() - t.center_x_m) > t.half_x_m || std::abs(p.y() - t.center_y_m) > t.half_y_m) continue;
       on.at<uint8_t>(v, u) = 255;
       const double zc = (cam.world_from_camera.inverse() * p).z();
       c.depth.at<float>(v, u) = float(zc);
@@ -225,6 +228,46 @@ void renderTable(const RenderScene& s, const PinholeCamera& cam, const Lighting&
         c.color.at<cv::Vec3f>(v, u) = cv::Vec3f(bd[0] * k * (0.5f + a[0]), bd[1] * k * (0.5f + a[1]), bd[2] * k * (0.5f + a[2]));
       }
     }
+}
+
+// Warps the ideal image into the distorted one: each distorted pixel takes the ideal pixel of
+// its undistorted normalized coordinate (OpenCV's undistortPoints, the iterative inverse).
+// The maps depend only on the intrinsics and distortion: the last ones are kept per thread.
+void distort(const PinholeCamera& cam, double k1, double k2, Canvas& c) {
+  struct Maps {
+    std::array<double, 8> key{};
+    cv::Mat x, y;
+  };
+  thread_local Maps maps;
+  const std::array<double, 8> key{cam.fx, cam.fy, cam.cx, cam.cy, double(cam.width), double(cam.height), k1, k2};
+  cv::Mat& mapx = maps.x;
+  cv::Mat& mapy = maps.y;
+  if (maps.key != key || mapx.empty()) {
+    const cv::Matx33d K(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1);
+    const cv::Vec<double, 5> D(k1, k2, 0, 0, 0);
+    std::vector<cv::Point2f> px;
+    px.reserve(size_t(cam.width) * cam.height);
+    for (int v = 0; v < cam.height; ++v)
+      for (int u = 0; u < cam.width; ++u) px.emplace_back(float(u), float(v));
+    std::vector<cv::Point2f> ideal;
+    cv::undistortPoints(px, ideal, K, D, cv::noArray(), K,
+                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 1e-10));
+    mapx.create(cam.height, cam.width, CV_32F);
+    mapy.create(cam.height, cam.width, CV_32F);
+    for (int v = 0, i = 0; v < cam.height; ++v)
+      for (int u = 0; u < cam.width; ++u, ++i) {
+        mapx.at<float>(v, u) = ideal[size_t(i)].x;
+        mapy.at<float>(v, u) = ideal[size_t(i)].y;
+      }
+    maps.key = key;
+  }
+  cv::Mat color, depth, index;
+  cv::remap(c.color, color, mapx, mapy, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::remap(c.depth, depth, mapx, mapy, cv::INTER_NEAREST, cv::BORDER_REPLICATE);
+  cv::remap(c.index, index, mapx, mapy, cv::INTER_NEAREST, cv::BORDER_REPLICATE);
+  c.color = color;
+  c.depth = depth;
+  c.index = index;
 }
 
 }  // namespace
@@ -281,7 +324,9 @@ RenderOutput render(const RenderScene& scene, const PinholeCamera& cam, const Li
     if (o.shape == Shape::kBox) renderBox(r, o, int(i));
     else renderCylinder(r, o, int(i), std::max(8, opt.cylinder_facets));
   }
+  if (opt.k1 != 0.0 || opt.k2 != 0.0) distort(cam, opt.k1, opt.k2, c);
   if (opt.blur_sigma_px > 0) cv::GaussianBlur(c.color, c.color, cv::Size(0, 0), opt.blur_sigma_px);
+  if (opt.exposure != 1.0) c.color *= opt.exposure;
   if (opt.noise_sigma > 0) {
     cv::Mat noise(c.color.size(), CV_32FC3);
     cv::RNG rng(opt.seed);

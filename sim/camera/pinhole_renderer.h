@@ -56,10 +56,11 @@ struct Lighting {
   static Lighting sideBulb();
 };
 
-/// The table top: the plane z = 0, |x| <= half_x_m, |y| <= half_y_m, tiled with a cloth
-/// texture; beyond it a backdrop colour.
+/// The table top: the plane z = z_m, |x - center_x_m| <= half_x_m, |y - center_y_m| <=
+/// half_y_m, tiled with a cloth texture; beyond it a backdrop colour.
 struct Table {
   double half_x_m = 0.5, half_y_m = 0.4;
+  double center_x_m = 0.0, center_y_m = 0.0, z_m = 0.0;
   cv::Mat cloth;                       ///< 8-bit BGR, tiled; empty = plain grey
   double cloth_m_per_px = 0.001;
   cv::Vec3b backdrop{90, 100, 110};    ///< BGR
@@ -76,6 +77,10 @@ struct RenderOptions {
   double blur_sigma_px = 0.5;  ///< optics
   uint64_t seed = 1;
   int cylinder_facets = 32;
+  double exposure = 1.0;       ///< gain on the light reaching the sensor, before noise
+  /// Radial lens distortion (OpenCV's model, x_d = x (1 + k1 r^2 + k2 r^4) in normalized
+  /// coordinates): the image is rendered ideal, then warped.
+  double k1 = 0.0, k2 = 0.0;
 };
 
 struct RenderOutput {

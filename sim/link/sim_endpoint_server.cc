@@ -22,7 +22,7 @@ constexpr size_t kMaxClientBacklog = 16 * 1024 * 1024;
 
 struct SimEndpointServer::Client {
   int fd = -1;
-  wire::FrameDecoderN<kMaxSimMessageSize> decoder;
+  wire::FrameDecoderN<wire::kMaxSimMessageSize> decoder;
   std::string tx;  // framed answers not yet taken by the socket
   bool dead = false;
   ~Client() {

@@ -13,9 +13,6 @@
 
 namespace apprentice::sim {
 
-/// Largest SimRequest or SimResponse accepted on the sim endpoint, serialized.
-constexpr size_t kMaxSimMessageSize = 256 * 1024;
-
 /// Called from the sim loop thread for each request; its answer goes back to the requester
 /// with the request's id. An exception it throws becomes {ok: false, error: what()}.
 using SimRequestHandler = std::function<SimResponse(const SimRequest&)>;

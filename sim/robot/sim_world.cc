@@ -744,6 +744,53 @@ RigidPose SimWorld::toolPose() const {
   return toRigidPose(X);
 }
 
+RigidPose SimWorld::flangePose() const {
+  return toRigidPose(model_->flange.getBodyTransform(model_->state()));
+}
+
+std::vector<VisualPart> SimWorld::robotParts() const {
+  using namespace SimTK;
+  using V3 = SimTK::Vec3;
+  const State& s = model_->state();
+  std::vector<VisualPart> parts;
+  // A cylinder of diameter d from a to b.
+  auto cylinder = [&parts](const V3& a, const V3& b, double d) {
+    const V3 axis = b - a;
+    const double len = axis.norm();
+    if (len < 1e-6) return;
+    VisualPart p{VisualPart::Shape::kCylinder, {d, d, len}, {}};
+    p.pose = toRigidPose(Transform(Rotation(UnitVec3(axis), ZAxis), (a + b) / 2));
+    parts.push_back(p);
+  };
+  auto box = [&parts](const Transform& X, const V3& size) {
+    VisualPart p{VisualPart::Shape::kBox, {size[0], size[1], size[2]}, toRigidPose(X)};
+    parts.push_back(p);
+  };
+  cylinder(V3(0, 0, -0.02), V3(0, 0, ur5::kDhD_m[0] - 0.03), 0.13);  // pedestal
+  Transform prev;  // frame i-1 in the base frame; the base itself first
+  for (int i = 0; i < ur5::kJoints; ++i) {
+    const Transform X = model_->joints[i].getBodyTransform(s);
+    const double d = i < 3 ? 2 * ur5::kLinkRadius_m * 0.75 : 2 * ur5::kLinkRadius_m * 0.6;
+    // Frame i = frame i-1 * Rz(q) Tz(d) Tx(a) Rx(alpha): along z_{i-1} by d, then x_i by a.
+    const V3 mid = prev.p() + prev.R().getAxisUnitVec(ZAxis) * ur5::kDhD_m[i];
+    cylinder(prev.p(), mid, d);
+    cylinder(mid, X.p(), d);
+    prev = X;
+  }
+  const Transform flange = model_->flange.getBodyTransform(s);
+  box(flange * Transform(V3(ur5::kGripperCom_m[0], ur5::kGripperCom_m[1], ur5::kGripperCom_m[2])),
+      V3(ur5::kGripperBoxSize_m[0], ur5::kGripperBoxSize_m[1], ur5::kGripperBoxSize_m[2]));
+  // Jaw frame: x = opening direction, z along the flange's, pad inner face at x = 0, pad
+  // centre at z = 0. The finger reaches up to the palm's face.
+  const double palm_face_z = ur5::kGripperCom_m[2] + ur5::kGripperBoxSize_m[2] / 2;
+  const double finger_top = palm_face_z - ur5::kPadCenterZ_m, finger_bottom = ur5::kPadLength_m / 2;
+  for (int j = 0; j < 2; ++j)
+    box(model_->jaws[j].getBodyTransform(s) *
+            Transform(V3(ur5::kPadThickness_m / 2, 0, (finger_top + finger_bottom) / 2)),
+        V3(ur5::kPadThickness_m, ur5::kPadWidth_m, finger_bottom - finger_top));
+  return parts;
+}
+
 RigidPose SimWorld::toolPoseAt(const double q_rad[ur5::kJoints]) const {
   SimTK::State& s = model_->scratch;
   for (int i = 0; i < ur5::kJoints; ++i) model_->joints[i].setOneQ(s, 0, q_rad[i]);

@@ -21,6 +21,14 @@ struct RigidPose {
   double rotation[3][3];
 };
 
+/// A solid of the robot as the cameras see it: a box (full extents) or a cylinder along its z
+/// (size_m[0] = diameter, size_m[2] = length), centred at pose.
+struct VisualPart {
+  enum class Shape { kBox, kCylinder } shape = Shape::kBox;
+  double size_m[3];
+  RigidPose pose;
+};
+
 /// Integration and contact settings of a SimWorld.
 struct SimWorldOptions {
   /// Simulated time one step() advances: the firmware's control period (us).
@@ -93,6 +101,11 @@ class SimWorld {
   RigidPose objectPose(const std::string& name) const;
   /// Tool centre point now, from Simbody's kinematics.
   RigidPose toolPose() const;
+  /// The arm's last link frame (the flange the gripper and the wrist camera are mounted on).
+  RigidPose flangePose() const;
+  /// The robot's solids where they are now, for the cameras: pedestal, the links as
+  /// cylinders along their Denavit-Hartenberg offsets, the gripper's palm and its two jaws.
+  std::vector<VisualPart> robotParts() const;
   /// Tool centre point at joint angles q (rad), from Simbody's kinematics.
   RigidPose toolPoseAt(const double q_rad[ur5::kJoints]) const;
   /// Joint torques (N m) that hold the arm and gripper still against gravity at q, from

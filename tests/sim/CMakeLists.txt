@@ -14,6 +14,7 @@ endfunction()
 sim_test(sim_world_test SOURCES sim_world_test.cc LIBS apprentice_sim_robot)
 sim_test(sim_grasp_test SOURCES sim_grasp_test.cc LIBS apprentice_sim_robot)
 sim_test(sim_hal_test SOURCES sim_hal_test.cc LIBS apprentice_sim_board)
+sim_test(sim_cameras_test SOURCES sim_cameras_test.cc LIBS apprentice_sim_board opencv_calib3d)
 
 # Real-time factor of the simulator (Google Benchmark; not a test):
 #   build-sim/tests/sim/sim_benchmark --benchmark_filter=RealTimeFactor
