@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "host/cli/registry.h"
+#include "host/cli/robot_connection.h"
 #include "host/cli/report_output.h"
 #include "common/error.h"
 #include "common/files.h"
@@ -28,46 +29,6 @@ namespace apprentice::cli {
 namespace {
 
 using robot::SimProcess;
-
-/// Where a command's robot is: an embedded simulator or a firmware given by --link.
-struct Connection {
-  std::string link_url, sim_url, scene_path;
-  double speedup = 1.0;
-  bool json = false;
-
-  void addOptions(CLI::App* c, bool with_sim = true) {
-    c->add_option("--link", link_url, "firmware link URL (tcp://HOST:PORT or serial:/dev/tty..?baud=N); "
-                                      "without it a simulated robot is started");
-    if (with_sim) c->add_option("--sim", sim_url, "sim-only endpoint URL of that firmware (ground truth)");
-    c->add_option("--scene", scene_path, "scene file for the embedded simulator (JSON Scene)");
-    c->add_option("--speedup", speedup, "embedded simulator: sim time per wall time (0 = unpaced)")
-        ->capture_default_str();
-    c->add_flag("--json", json, "print figures as JSON");
-  }
-
-  std::unique_ptr<SimProcess> process;
-  std::unique_ptr<link::LinkClient> client;
-
-  link::LinkClient& open() {
-    if (link_url.empty()) {
-      robot::SimProcessOptions o;
-      o.scene_path = scene_path;
-      o.speedup = speedup;
-      process = std::make_unique<SimProcess>(o);
-      link_url = process->linkUrl();
-      sim_url = process->simUrl();
-    }
-    client = std::make_unique<link::LinkClient>();
-    client->open(link_url);
-    return *client;
-  }
-  link::SimClient sim() {
-    if (sim_url.empty())
-      throw Error("this needs ground-truth object poses: give --sim URL of the simulator "
-                  "(printed by apprentice sim) or leave out --link");
-    return link::SimClient(sim_url);
-  }
-};
 
 std::vector<double> parseList(const std::string& text, const std::string& what, size_t n_min,
                               size_t n_max) {

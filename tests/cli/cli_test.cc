@@ -1,10 +1,16 @@
 // The apprentice command line as a user meets it: one-line errors and non-zero exit codes on
-// bad arguments, and the demo's JSON keys (tests/cli/report_keys/demo.txt).
+// bad arguments, the demo's JSON keys (tests/cli/report_keys/demo.txt), camera snap.
 #include <gtest/gtest.h>
 
 #include <string>
 
+#include <cstdio>
+#include <fstream>
+
 #include <google/protobuf/struct.pb.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "common/files.h"
 #include "tests/cli/report_keys.h"
@@ -45,6 +51,38 @@ TEST(Cli, DemoJsonHasTheScriptedKeys) {
   EXPECT_EQ(keys, want) << "not printed any more:\n"
                         << apprentice::test::missingFrom(want, keys) << "not printed before:\n"
                         << apprentice::test::missingFrom(keys, want);
+}
+
+TEST(Cli, CameraSnapWritesTheSimulatedCamerasFrames) {
+  const std::string dir = ::testing::TempDir() + "/apprentice_snap_" + std::to_string(::getpid());
+  for (const std::string camera : {"scene", "wrist"}) {
+    const std::string out = dir + "_" + camera + ".png";
+    const auto r = runCli("camera snap --camera " + camera + " --out " + out + " --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    google::protobuf::Struct s;
+    apprentice::parseJson(r.out, s, "camera snap output");
+    EXPECT_EQ(s.fields().at("camera").string_value(), camera);
+    EXPECT_EQ(s.fields().at("width").number_value(), 640);
+    EXPECT_EQ(s.fields().at("height").number_value(), 480);
+    const cv::Mat image = cv::imread(out, cv::IMREAD_COLOR);
+    ASSERT_EQ(image.cols, 640) << out;
+    // The demo's red box is in the scene camera's view.
+    if (camera == "scene") {
+      cv::Mat red;
+      cv::inRange(image, cv::Scalar(0, 0, 120), cv::Scalar(90, 90, 255), red);
+      EXPECT_GT(cv::countNonZero(red), 500);
+    }
+    std::remove(out.c_str());
+  }
+  for (const std::string args : {"camera snap --camera ceiling --out " + dir + ".png",
+                                 "camera snap --source /nonexistent/video.avi --out " + dir + ".png",
+                                 "camera snap --out " + dir + ".unknown-extension"}) {
+    const auto r = runCli(args);
+    EXPECT_NE(r.status, 0) << args;
+    EXPECT_NE(r.err.find("apprentice: error: "), std::string::npos) << args << ": " << r.err;
+  }
+  std::ifstream none(dir + ".png");
+  EXPECT_FALSE(none.good()) << "a failed snap wrote a file";
 }
 
 }  // namespace

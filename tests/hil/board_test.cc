@@ -1,5 +1,5 @@
 // The simulated board as apprentice-firmware assembles it: its sim-endpoint requests (the one
-// handler: scenes, ground truth, the operator, glove playback and noise), firmware time across
+// handler: scenes, ground truth, the operator, glove playback and noise, the cameras), firmware time across
 // scene loads, the optional device slots as the firmware sees them, and the one static
 // firmware storage.
 #include <gtest/gtest.h>
@@ -168,6 +168,53 @@ TEST(SimBoard, DevicesAreOptionalSlots) {
   h.moveTool(goal);
   EXPECT_LT((h.fw->toolPose().translation() - goal.translation()).norm(), 3e-3);
   EXPECT_EQ(h.count(apprentice_link_Envelope_glove_tag), 0u);
+}
+
+TEST(SimBoard, CamerasAnswerFramesTargetsAndTheirTruth) {
+  SimHarness h(sceneWithCube());
+  h.run(3);
+  sim::SimRequest req;
+  req.set_grab_frame("scene");
+  sim::SimResponse r = h.board.handle(req);
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_EQ(r.frame().camera(), "scene");
+  EXPECT_EQ(r.frame().width(), 640u);
+  EXPECT_EQ(r.frame().height(), 480u);
+  EXPECT_EQ(r.frame().encoding(), "bgr8");
+  EXPECT_EQ(r.frame().data().size(), size_t(640 * 480 * 3));
+  EXPECT_EQ(r.frame().time_us(), 3000u);  // taken between two ticks, in firmware time
+  req.set_grab_frame("ceiling");
+  r = h.board.handle(req);
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("scene, wrist"), std::string::npos) << r.error();
+  sim::SimRequest t;
+  t.mutable_show_target()->set_squares_x(1);
+  r = h.board.handle(t);
+  EXPECT_FALSE(r.ok());
+  sim::SimRequest g;
+  g.set_get_cameras(true);
+  r = h.board.handle(g);
+  ASSERT_TRUE(r.ok()) << r.error();
+  ASSERT_EQ(r.cameras_size(), 2);
+  EXPECT_EQ(r.cameras(1).name(), "wrist");
+  // A scene with a texture that is not there is refused whole: the cube stays.
+  sim::Scene bad = sceneWithCube();
+  bad.mutable_objects(0)->set_texture("/nonexistent/texture.png");
+  sim::SimRequest l;
+  *l.mutable_load_scene() = bad;
+  r = h.board.handle(l);
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("/nonexistent/texture.png"), std::string::npos) << r.error();
+  ASSERT_EQ(h.world.scene().objects_size(), 1);
+  EXPECT_TRUE(h.world.scene().objects(0).texture().empty());
+  // A board without cameras says so.
+  sim::BoardOptions o;
+  o.devices.cameras = false;
+  hal::fake::FakeByteLink link;
+  sim::SimulatedBoard blind(link, o);
+  r = blind.handle(req);
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("no cameras"), std::string::npos) << r.error();
 }
 
 TEST(SimBoard, OneBoardAtATimeHoldsTheStaticFirmware) {

@@ -1,0 +1,41 @@
+#include "host/cli/robot_connection.h"
+
+#include "common/error.h"
+
+namespace apprentice::cli {
+
+void Connection::addOptions(CLI::App* c, bool with_sim) {
+  c->add_option("--link", link_url, "firmware link URL (tcp://HOST:PORT or serial:/dev/tty..?baud=N); "
+                                    "without it a simulated robot is started");
+  if (with_sim) c->add_option("--sim", sim_url, "sim-only endpoint URL of that firmware (ground truth, cameras)");
+  c->add_option("--scene", scene_path, "scene file for the embedded simulator (JSON Scene)");
+  c->add_option("--speedup", speedup, "embedded simulator: sim time per wall time (0 = unpaced)")
+      ->capture_default_str();
+  c->add_flag("--json", json, "print figures as JSON");
+}
+
+void Connection::startSimulatorIfNeeded() {
+  if (!link_url.empty() || process) return;
+  robot::SimProcessOptions o;
+  o.scene_path = scene_path;
+  o.speedup = speedup;
+  process = std::make_unique<robot::SimProcess>(o);
+  link_url = process->linkUrl();
+  sim_url = process->simUrl();
+}
+
+link::LinkClient& Connection::open() {
+  startSimulatorIfNeeded();
+  client = std::make_unique<link::LinkClient>();
+  client->open(link_url);
+  return *client;
+}
+
+link::SimClient Connection::sim(const std::string& what) {
+  if (sim_url.empty())
+    throw Error("this needs " + what + ": give --sim URL of the simulator (printed by apprentice sim) "
+                "or leave out --link");
+  return link::SimClient(sim_url);
+}
+
+}  // namespace apprentice::cli

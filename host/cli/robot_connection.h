@@ -1,0 +1,36 @@
+// Where a robot command's robot is: a simulated robot (apprentice-firmware) that the command
+// starts and stops, or a firmware given by --link, with its simulator's sim endpoint by --sim.
+#pragma once
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "host/link/link_client.h"
+#include "host/link/sim_client.h"
+#include "host/robot/sim_process.h"
+
+namespace apprentice::cli {
+
+struct Connection {
+  std::string link_url, sim_url, scene_path;
+  double speedup = 1.0;
+  bool json = false;
+
+  /// --link, --sim (with_sim), --scene, --speedup and --json.
+  void addOptions(CLI::App* c, bool with_sim = true);
+  /// Starts the simulated robot when no --link was given, then opens the firmware link.
+  /// Throws apprentice::Error when either fails.
+  link::LinkClient& open();
+  /// Starts the simulated robot when no --link was given; opens nothing (for what needs only
+  /// the sim endpoint, such as the simulator's cameras).
+  void startSimulatorIfNeeded();
+  /// A client of the sim endpoint; `what` says what it is needed for, in the error when there
+  /// is none (--link without --sim).
+  link::SimClient sim(const std::string& what = "ground-truth object poses");
+
+  std::unique_ptr<robot::SimProcess> process;
+  std::unique_ptr<link::LinkClient> client;
+};
+
+}  // namespace apprentice::cli
