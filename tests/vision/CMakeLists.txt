@@ -14,3 +14,6 @@ apprentice_test(vision_cli_tests
 if(TARGET apprentice)
   add_dependencies(vision_cli_tests apprentice)
 endif()
+apprentice_test(vision_calibration_tests
+  SOURCES camera_calibration_test.cc
+  LIBS apprentice_vision apprentice_sim_camera LABELS vision)
