@@ -55,9 +55,9 @@ BoardPrint boardPrint(const ChessboardSpec& s) {
         b.texture(cv::Rect(margin + i * sq, h - margin - (j + 1) * sq, sq, sq)).setTo(cv::Scalar::all(0));
   const double m_per_texel = s.square_m / sq;
   b.box_size_m = {w * m_per_texel, h * m_per_texel, kThicknessM};
-  // Corner (0, 0) is the texel edge at column margin + sq, row h - margin - sq: texture
-  // coordinates half a texel less, as texel centres sit at integers.
-  const double u = margin + sq - 0.5, v = h - margin - sq - 0.5;
+  // Corner (0, 0) is the texel edge at column margin + sq, row h - margin - sq (the renderer
+  // maps texel edges 0 .. cols onto the face's edges).
+  const double u = margin + sq, v = h - margin - sq;
   b.object_from_board.translation() = Eigen::Vector3d(-b.box_size_m.x() / 2 + u * m_per_texel,
                                                       b.box_size_m.y() / 2 - v * m_per_texel, kThicknessM / 2);
   return b;
