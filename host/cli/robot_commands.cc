@@ -30,25 +30,6 @@ namespace {
 
 using robot::SimProcess;
 
-std::vector<double> parseList(const std::string& text, const std::string& what, size_t n_min,
-                              size_t n_max) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(x))
-      throw Error(what + ": '" + item + "' is not a number");
-    v.push_back(x);
-  }
-  if (v.size() < n_min || v.size() > n_max)
-    throw Error(what + ": expected " + std::to_string(n_min) +
-                (n_min == n_max ? "" : " to " + std::to_string(n_max)) + " comma-separated numbers, got " +
-                std::to_string(v.size()));
-  return v;
-}
-
 robot::PoseReport poseReport(const Eigen::Isometry3d& T) {
   robot::PoseReport o;
   o.set_x_m(T.translation().x());

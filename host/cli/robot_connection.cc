@@ -1,5 +1,9 @@
 #include "host/cli/robot_connection.h"
 
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
 #include "common/error.h"
 
 namespace apprentice::cli {
@@ -36,6 +40,25 @@ link::SimClient Connection::sim(const std::string& what) {
     throw Error("this needs " + what + ": give --sim URL of the simulator (printed by apprentice sim) "
                 "or leave out --link");
   return link::SimClient(sim_url);
+}
+
+std::vector<double> parseList(const std::string& text, const std::string& what, size_t n_min,
+                              size_t n_max) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(x))
+      throw Error(what + ": '" + item + "' is not a number");
+    v.push_back(x);
+  }
+  if (v.size() < n_min || v.size() > n_max)
+    throw Error(what + ": expected " + std::to_string(n_min) +
+                (n_min == n_max ? "" : " to " + std::to_string(n_max)) + " comma-separated numbers, got " +
+                std::to_string(v.size()));
+  return v;
 }
 
 }  // namespace apprentice::cli

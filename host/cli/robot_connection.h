@@ -3,6 +3,7 @@
 #pragma once
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -32,5 +33,8 @@ struct Connection {
   std::unique_ptr<robot::SimProcess> process;
   std::unique_ptr<link::LinkClient> client;
 };
+
+/// Comma-separated finite numbers, n_min to n_max of them; what names the option in errors.
+std::vector<double> parseList(const std::string& text, const std::string& what, size_t n_min, size_t n_max);
 
 }  // namespace apprentice::cli

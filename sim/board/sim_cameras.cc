@@ -88,12 +88,12 @@ camera::PinholeCamera pinholeOf(const CameraSpec& c, const Eigen::Isometry3d& ba
 }
 
 /// A chessboard of sx x sy squares with a one-square white margin, px pixels a square; the
-/// top-left square (image row 0 is the board's +y edge) is black.
+/// bottom-left square (image row 0 is the board's +y edge) is black.
 cv::Mat chessboard(int sx, int sy, int px) {
   cv::Mat m((sy + 2) * px, (sx + 2) * px, CV_8UC3, cv::Scalar(245, 245, 245));
-  for (int j = 0; j < sy; ++j)
+  for (int j = 0; j < sy; ++j)  // j = rows from the bottom
     for (int i = 0; i < sx; ++i)
-      if ((i + j) % 2 == 0) m(cv::Rect((i + 1) * px, (j + 1) * px, px, px)).setTo(cv::Scalar(20, 20, 20));
+      if ((i + j) % 2 == 0) m(cv::Rect((i + 1) * px, (sy - j) * px, px, px)).setTo(cv::Scalar(20, 20, 20));
   return m;
 }
 
@@ -239,7 +239,10 @@ void SimCameras::showTarget(const CalibrationTarget& t) {
   target_ = camera::TexturedObject{};
   target_.name = "calibration-target";
   target_.size_m = Eigen::Vector3d((sx + 2) * t.square_m(), (sy + 2) * t.square_m(), kThickness_m);
-  target_.world_from_object = isometryOf(pose) * Eigen::Translation3d(0, 0, -kThickness_m / 2);
+  if (!t.camera().empty()) find(t.camera());  // throws for an unknown camera
+  target_from_box_ = Eigen::Translation3d(0, 0, -kThickness_m / 2);
+  target_pose_ = isometryOf(pose);
+  target_camera_ = t.camera();
   target_.top = chessboard(sx, sy, 24);
   target_.front = solid(cv::Scalar(235, 235, 235));
   target_shown_ = true;
@@ -253,10 +256,14 @@ const CameraSpec& SimCameras::find(const std::string& name) const {
   throw Error("no camera named '" + name + "' (this board has: " + names + ")");
 }
 
+Eigen::Isometry3d SimCameras::baseFromCamera(const CameraSpec& spec, const SimWorld& world) const {
+  const Eigen::Isometry3d pose = isometryOf(spec.pose());
+  return spec.on_flange() ? isometryOf(world.flangePose()) * pose : pose;
+}
+
 camera::RenderOutput SimCameras::render(const std::string& name, const SimWorld& world) {
   const CameraSpec& spec = find(name);
-  Eigen::Isometry3d base_from_camera = isometryOf(spec.pose());
-  if (spec.on_flange()) base_from_camera = isometryOf(world.flangePose()) * base_from_camera;
+  const Eigen::Isometry3d base_from_camera = baseFromCamera(spec, world);
 
   camera::RenderScene scene;
   scene.table = table_;
@@ -275,7 +282,13 @@ camera::RenderOutput SimCameras::render(const std::string& name, const SimWorld&
     o.front = part.shape == VisualPart::Shape::kBox ? gripper_colour_ : link_colour_;
     scene.objects.push_back(std::move(o));
   }
-  if (target_shown_) scene.objects.push_back(target_);
+  if (target_shown_) {
+    camera::TexturedObject t = target_;
+    const Eigen::Isometry3d base_from_target =
+        target_camera_.empty() ? target_pose_ : baseFromCamera(find(target_camera_), world) * target_pose_;
+    t.world_from_object = base_from_target * target_from_box_;
+    scene.objects.push_back(std::move(t));
+  }
 
   camera::RenderOptions options;
   options.noise_sigma = spec.noise_sigma();
@@ -308,8 +321,7 @@ CameraFrame SimCameras::grab(const std::string& name, const SimWorld& world, uin
 
 std::vector<CameraSpec> SimCameras::truth(const SimWorld& world) const {
   std::vector<CameraSpec> out = cameras_;
-  for (CameraSpec& c : out)
-    if (c.on_flange()) *c.mutable_pose() = poseOf(isometryOf(world.flangePose()) * isometryOf(c.pose()));
+  for (CameraSpec& c : out) *c.mutable_pose() = poseOf(baseFromCamera(c, world));
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include "proto/sim.pb.h"
@@ -47,8 +48,9 @@ class SimCameras {
   /// tests and evaluations; one fresh noise draw per call.
   camera::RenderOutput render(const std::string& camera, const SimWorld& world);
 
-  /// Shows the calibration target (or hides it when it has no squares). Throws
-  /// apprentice::Error on a bad target (fewer than 2 x 2 squares, non-positive square).
+  /// Shows the calibration target (or hides it when it has no squares), in the base frame or
+  /// held before a camera. Throws apprentice::Error on a bad target (fewer than 2 x 2 or more
+  /// than 40 x 40 squares, a square outside 1 mm .. 0.5 m, an unknown camera).
   void showTarget(const CalibrationTarget& target);
   /// The cameras' true specs, every pose in the base frame (the wrist camera's where the arm
   /// is now): ground truth, to check a calibration.
@@ -57,11 +59,15 @@ class SimCameras {
 
  private:
   const CameraSpec& find(const std::string& name) const;
+  Eigen::Isometry3d baseFromCamera(const CameraSpec& spec, const SimWorld& world) const;
 
   std::vector<CameraSpec> cameras_;
   std::vector<camera::TexturedObject> objects_;  // the scene's, poses set at each render
   camera::Table table_;
   camera::TexturedObject target_;
+  Eigen::Isometry3d target_pose_ = Eigen::Isometry3d::Identity();     // printed face's centre
+  Eigen::Isometry3d target_from_box_ = Eigen::Isometry3d::Identity();  // the plate's centre
+  std::string target_camera_;  // the pose is in this camera's frame; empty: the base frame
   bool target_shown_ = false;
   cv::Mat link_colour_, gripper_colour_;
   uint64_t frames_ = 0;  // noise seed of the next frame

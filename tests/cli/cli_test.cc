@@ -1,5 +1,5 @@
 // The apprentice command line as a user meets it: one-line errors and non-zero exit codes on
-// bad arguments, the demo's JSON keys (tests/cli/report_keys/demo.txt), camera snap.
+// bad arguments, the demo's JSON keys (tests/cli/report_keys/demo.txt), camera snap and calibrate.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -83,6 +83,35 @@ TEST(Cli, CameraSnapWritesTheSimulatedCamerasFrames) {
   }
   std::ifstream none(dir + ".png");
   EXPECT_FALSE(none.good()) << "a failed snap wrote a file";
+}
+
+TEST(Cli, CameraCalibrateRecoversTheSimulatedSceneCamera) {
+  const std::string out = ::testing::TempDir() + "/apprentice_cal_" + std::to_string(::getpid()) + ".json";
+  const auto r = runCli("camera calibrate --speedup 0 --out " + out + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  google::protobuf::Struct s;
+  apprentice::parseJson(r.out, s, "camera calibrate output");
+  EXPECT_TRUE(s.fields().at("located").bool_value());
+  ASSERT_TRUE(s.fields().at("truth_known").bool_value());
+  EXPECT_GE(s.fields().at("views_found").number_value(), 8);
+  EXPECT_LT(s.fields().at("rms_reprojection_px").number_value(), 0.2);
+  EXPECT_LT(s.fields().at("truth_position_error_m").number_value(), 0.003);
+  EXPECT_LT(s.fields().at("truth_rotation_error_deg").number_value(), 0.2);
+  EXPECT_LT(s.fields().at("truth_focal_error").number_value(), 0.005);
+  EXPECT_LT(s.fields().at("truth_principal_point_error_px").number_value(), 2.0);
+  std::ifstream file(out);
+  EXPECT_TRUE(file.good());
+  std::remove(out.c_str());
+  for (const std::string args : {"camera calibrate --board 8x6 --out " + out, "camera calibrate --board 9 --out " + out,
+                                 "camera calibrate --views 1 --speedup 0 --out " + out,
+                                 "camera calibrate --board-at 1,2 --out " + out,
+                                 "camera calibrate --images /nonexistent/folder --out " + out}) {
+    const auto bad = runCli(args);
+    EXPECT_NE(bad.status, 0) << args;
+    EXPECT_EQ(bad.err.rfind("apprentice: error: ", 0), 0u) << args << ": " << bad.err;
+  }
+  std::ifstream none(out);
+  EXPECT_FALSE(none.good()) << "a failed calibration wrote a file";
 }
 
 }  // namespace
