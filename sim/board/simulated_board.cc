@@ -44,6 +44,7 @@ uint64_t micros(double t_s) { return static_cast<uint64_t>(std::llround(t_s * 1e
 
 SimulatedBoard::SimulatedBoard(hal::ByteLink& link, const BoardOptions& o)
     : has_cameras_(o.devices.cameras),
+      ground_truth_(o.ground_truth),
       clock_(world_),
       arm_(world_),
       gripper_(world_),
@@ -102,7 +103,8 @@ SimResponse SimulatedBoard::handle(const SimRequest& request) {
   try {
     serve(request, r);
     r.set_ok(true);
-    for (const ObjectPose& p : world_.objectPoses()) *r.add_poses() = p;
+    if (ground_truth_)
+      for (const ObjectPose& p : world_.objectPoses()) *r.add_poses() = p;
   } catch (const std::exception& e) {
     r.Clear();
     r.set_ok(false);
@@ -114,7 +116,15 @@ SimResponse SimulatedBoard::handle(const SimRequest& request) {
 }
 
 void SimulatedBoard::serve(const SimRequest& req, SimResponse& resp) {
+  if (!ground_truth_ && (req.body_case() == SimRequest::kGetPoses || req.body_case() == SimRequest::kGetCameras)) {
+    ++ground_truth_refused_;
+    throw Error("ground truth is refused on this board until reveal_ground_truth (apprentice-firmware "
+                "--no-ground-truth): perceive instead");
+  }
   switch (req.body_case()) {
+    case SimRequest::kRevealGroundTruth:
+      ground_truth_ = true;
+      break;
     case SimRequest::kLoadScene:
       loadScene(req.load_scene());
       break;

@@ -62,6 +62,10 @@ struct BoardOptions {
   /// Simulated time per wall time for run(); <= 0 runs unpaced.
   double speedup = 1.0;
   fw::FirmwareConfig firmware = fw::defaultFirmwareConfig();
+  /// Whether the sim endpoint serves ground truth (object poses, true cameras). false: such
+  /// requests are refused and answers carry no poses until a reveal_ground_truth request, so
+  /// a run that must perceive cannot read the simulator's state by mistake.
+  bool ground_truth = true;
   /// Constructs the firmware in the one static storage of a board (its RAM shows in .bss, as
   /// on a microcontroller; one such board per process at a time). Otherwise on the heap.
   bool static_firmware = false;
@@ -88,7 +92,7 @@ class SimulatedBoard {
 
   /// Serves one sim-endpoint request. Never throws: a bad request is answered ok = false
   /// with the reason and changes nothing. Every answer carries the request's id, firmware
-  /// time and the objects' ground-truth poses (after the request), and for the operator
+  /// time and the objects' ground-truth poses (after the request; none while the board refuses ground truth), and for the operator
   /// requests the operator's status.
   SimResponse handle(const SimRequest& request);
 
@@ -113,6 +117,9 @@ class SimulatedBoard {
   /// The cameras; throws apprentice::Error when the board has none.
   SimCameras& cameras();
   const hal::Hal& hal() const { return hal_; }
+  /// Ground-truth requests refused so far (a run without ground truth asked for it).
+  uint32_t groundTruthRefused() const { return ground_truth_refused_; }
+  bool servesGroundTruth() const { return ground_truth_; }
 
  private:
   /// Firmware time: the world's time plus that of every earlier world (a scene load restarts
@@ -134,6 +141,8 @@ class SimulatedBoard {
   SimWorld world_;
   SimCameras cameras_;
   bool has_cameras_ = true;
+  bool ground_truth_ = true;
+  uint32_t ground_truth_refused_ = 0;
   MonotonicClock clock_;
   SimArm arm_;
   SimGripper gripper_;

@@ -57,6 +57,9 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--store", options.store_path, "file backing the non-volatile store (default: a new temp file)");
   app.add_option("--duration-s", duration_s, "exit after this much simulated time (0 = run until signalled)");
+  bool no_ground_truth = false;
+  app.add_flag("--no-ground-truth", no_ground_truth,
+               "refuse ground-truth requests on the sim endpoint until reveal_ground_truth (perception runs)");
   app.add_option("--glove-seed", options.glove_seed, "seed of the glove's sensor noise")->capture_default_str();
   app.add_option("--schema-hash", schema_hash_text,
                  "for tests: act as a firmware built from a schema with this hash (hex)");
@@ -73,6 +76,7 @@ int run(int argc, char** argv) {
     if (*end != '\0') throw apprentice::Error("--schema-hash: not a hex number: " + schema_hash_text);
   }
   if (!scene_path.empty()) apprentice::readJsonFile(scene_path, options.scene);
+  options.ground_truth = !no_ground_truth;
 
   uint16_t sim_port = 0;
   const std::string sim_host = parseEndpointHostPort(sim_url, sim_port);

@@ -217,6 +217,41 @@ TEST(SimBoard, CamerasAnswerFramesTargetsAndTheirTruth) {
   EXPECT_NE(r.error().find("no cameras"), std::string::npos) << r.error();
 }
 
+TEST(SimBoard, GroundTruthIsRefusedUntilRevealed) {
+  sim::BoardOptions o = boardOptions(sceneWithCube());
+  o.ground_truth = false;
+  SimHarness h(o);
+  h.run(2);
+  sim::SimRequest poses;
+  poses.set_get_poses(true);
+  sim::SimResponse r = h.board.handle(poses);
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("ground truth is refused"), std::string::npos) << r.error();
+  sim::SimRequest cameras;
+  cameras.set_get_cameras(true);
+  EXPECT_FALSE(h.board.handle(cameras).ok());
+  // What a perception run needs is served, without poses in the answers.
+  sim::SimRequest grab;
+  grab.set_grab_frame("scene");
+  r = h.board.handle(grab);
+  EXPECT_TRUE(r.ok()) << r.error();
+  EXPECT_EQ(r.poses_size(), 0);
+  sim::SimRequest time;
+  time.set_get_time(true);
+  r = h.board.handle(time);
+  EXPECT_TRUE(r.ok());
+  EXPECT_EQ(r.poses_size(), 0);
+  EXPECT_EQ(h.board.groundTruthRefused(), 2u);
+  // Afterwards, to score.
+  sim::SimRequest reveal;
+  reveal.set_reveal_ground_truth(true);
+  EXPECT_TRUE(h.board.handle(reveal).ok());
+  r = h.board.handle(poses);
+  EXPECT_TRUE(r.ok());
+  ASSERT_EQ(r.poses_size(), 1);
+  EXPECT_EQ(r.poses(0).name(), "cube");
+}
+
 TEST(SimBoard, OneBoardAtATimeHoldsTheStaticFirmware) {
   hal::fake::FakeByteLink link1, link2;
   sim::BoardOptions o;
