@@ -17,3 +17,12 @@ endif()
 apprentice_test(vision_calibration_tests
   SOURCES camera_calibration_test.cc
   LIBS apprentice_vision apprentice_sim_camera LABELS vision)
+apprentice_test(vision_table_perception_tests
+  SOURCES table_perception_test.cc
+  LIBS apprentice_vision apprentice_sim_board LABELS vision)
+# The full evaluation of table perception (not a test): perception_report --placements N
+# --first-seed S prints per-placement errors and their median and 95th percentile.
+add_executable(perception_report perception_report.cc)
+target_link_libraries(perception_report PRIVATE apprentice_vision apprentice_sim_board)
+target_include_directories(perception_report PRIVATE ${APPRENTICE_ROOT})
+apprentice_warnings(perception_report)
