@@ -39,7 +39,7 @@ struct TablePerceptionOptions {
   double ratio = 0.8;              ///< Lowe's ratio test of the SIFT matches
   double ransac_m = 0.004;         ///< inlier distance on the table, metres
   int ransac_iterations = 400;
-  int min_inliers = 8;             ///< fewer and the object counts as not seen
+  int min_inliers = 6;             ///< fewer and the object counts as not seen
   double support_z_m = 0.0;        ///< height of the table top in the base frame
   uint64_t seed = 1;               ///< RANSAC's random draws
 };

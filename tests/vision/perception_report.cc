@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "tests/vision/table_scenes.h"
 
 using namespace apprentice;
@@ -79,6 +81,16 @@ int main(int argc, char** argv) {
         for (const auto& s : seen)
           if (s.name == kinds[i].name) p = &s;
         if (!p) {
+          if (std::getenv("PERCEPTION_DEBUG")) {
+            TablePerceptionOptions dbg;
+            dbg.min_inliers = 2;
+            const auto d = perceiveTableObjects(cal, image, {objects[i]}, dbg);
+            if (!d.empty())
+              std::printf("   debug: best %d inliers of %d matches at (%.4f, %.4f, %.1f), vote %.2f region %dx%d+%d+%d\n",
+                          d[0].inliers, d[0].matches, d[0].x_m, d[0].y_m, d[0].theta_deg, d[0].score, d[0].region.width,
+                          d[0].region.height, d[0].region.x, d[0].region.y);
+            cv::imwrite("/tmp/perc_seed" + std::to_string(seed) + ".png", image);
+          }
           if (!quiet)
             std::printf("seed %3llu %-11s truth (%7.4f, %7.4f, %7.1f)  NOT FOUND\n",
                         static_cast<unsigned long long>(seed), kinds[i].name.c_str(), tx, ty, tt);

@@ -38,7 +38,7 @@ inline std::vector<ObjectKind> objectSet() {
       {"graffiti", {S::kBox, 0.13, 0.104, 0.06}, "opencv:graf3.png", "opencv:graf1.png", 0.3},
       {"fruit-box", {S::kBox, 0.12, 0.09, 0.08}, "opencv:fruits.jpg", "opencv:fruits.jpg", 0.3},
       {"baboon-box", {S::kBox, 0.10, 0.10, 0.05}, "opencv:baboon.jpg", "opencv:baboon.jpg", 0.3},
-      {"can", {S::kCylinder, 0.075, 0.075, 0.11}, "opencv:graf1.png", "", 0.3},
+      {"can", {S::kCylinder, 0.08, 0.08, 0.15}, "opencv:messi5.jpg", "", 0.3},
   };
 }
 
@@ -110,8 +110,9 @@ inline cv::Mat renderScene(sim::SimWorld& world, sim::SimCameras& cameras, const
 }
 
 /// Where each object is learned: alone near the middle of the workspace. A box is learned
-/// from one view (its top is seen whichever way it turns); the can from four views a quarter
-/// turn apart, so its stored features cover the whole wrap.
+/// from one view (its top is seen whichever way it turns); the can from eight views an
+/// eighth of a turn apart, so its stored features cover the whole wrap, each part seen nearly
+/// face-on in one of them (a curved label's features change quickly as it turns away).
 inline std::vector<TableObject> learnObjectSet(const CalibratedCamera& cal, const std::vector<ObjectKind>& kinds) {
   sim::SimWorld world;
   sim::SimCameras cameras;
@@ -119,7 +120,7 @@ inline std::vector<TableObject> learnObjectSet(const CalibratedCamera& cal, cons
   std::vector<TableObject> out;
   for (const auto& k : kinds) {
     const bool can = k.solid.shape == TableObjectSolid::Shape::kCylinder;
-    const std::vector<double> turns = can ? std::vector<double>{0, 90, 180, 270} : std::vector<double>{0};
+    const std::vector<double> turns = can ? std::vector<double>{0, 45, 90, 135, 180, 225, 270, 315} : std::vector<double>{0};
     for (size_t i = 0; i < turns.size(); ++i) {
       const TableObjectPose pose{-0.45, -0.05, turns[i]};
       sim::Scene s = emptyScene();
