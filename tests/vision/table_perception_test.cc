@@ -9,6 +9,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
 #include "common/files.h"
@@ -123,16 +124,26 @@ TEST(TablePerception, LearnedFeaturesLieOnTheObjectsSurface) {
     if (std::abs(p.z - book.solid.z_m) < 1e-6) ++on_top;
   }
   EXPECT_GT(on_top, 50);
-  // The can's are on its wrap (its cap is plain), all round it over the eight views.
+  // The can's are on its wrap, all round it over the eight views, or on its cap: the cap
+  // is plain, but SIFT finds a few coarse blobs there (the disc against the wrap's rim).
   const auto& can = objects[1];
   EXPECT_EQ(can.views.size(), 8u);
   double min_angle = 1e9, max_angle = -1e9;
+  int on_wrap = 0, total = 0;
   for (const auto& p : can.allObjectPoints()) {
-    EXPECT_NEAR(std::hypot(p.x, p.y), can.solid.x_m / 2, 1e-5);
-    const double a = std::atan2(p.y, p.x);
-    min_angle = std::min(min_angle, a);
-    max_angle = std::max(max_angle, a);
+    ++total;
+    const double rho = std::hypot(p.x, p.y);
+    if (std::abs(rho - can.solid.x_m / 2) < 1e-5) {
+      ++on_wrap;
+      const double a = std::atan2(p.y, p.x);
+      min_angle = std::min(min_angle, a);
+      max_angle = std::max(max_angle, a);
+    } else {
+      EXPECT_NEAR(p.z, can.solid.z_m, 1e-6) << "a point neither on the wrap nor on the cap";
+      EXPECT_LE(rho, can.solid.x_m / 2);
+    }
   }
+  EXPECT_GT(on_wrap, 0.8 * total);
   EXPECT_LT(min_angle, -2.5);
   EXPECT_GT(max_angle, 2.5);
 }
