@@ -8,6 +8,9 @@
 // N placements are object placements (each scene places every object once, so a scene
 // gives several); seeds S, S+1, ... generate the scenes. Tuning used seeds 1-20 only; the
 // held-out figure is seeds 101-200.
+//
+// With PERCEPTION_DEBUG=DIR set, an object not found is searched again accepting any fit, its
+// best region and inlier count are printed, and the scene image is written to DIR.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -81,7 +84,7 @@ int main(int argc, char** argv) {
         for (const auto& s : seen)
           if (s.name == kinds[i].name) p = &s;
         if (!p) {
-          if (std::getenv("PERCEPTION_DEBUG")) {
+          if (const char* debug_dir = std::getenv("PERCEPTION_DEBUG")) {
             TablePerceptionOptions dbg;
             dbg.min_inliers = 2;
             const auto d = perceiveTableObjects(cal, image, {objects[i]}, dbg);
@@ -89,7 +92,7 @@ int main(int argc, char** argv) {
               std::printf("   debug: best %d inliers of %d matches at (%.4f, %.4f, %.1f), vote %.2f region %dx%d+%d+%d\n",
                           d[0].inliers, d[0].matches, d[0].x_m, d[0].y_m, d[0].theta_deg, d[0].score, d[0].region.width,
                           d[0].region.height, d[0].region.x, d[0].region.y);
-            cv::imwrite("/tmp/perc_seed" + std::to_string(seed) + ".png", image);
+            cv::imwrite(std::string(debug_dir) + "/seed" + std::to_string(seed) + ".png", image);
           }
           if (!quiet)
             std::printf("seed %3llu %-11s truth (%7.4f, %7.4f, %7.1f)  NOT FOUND\n",
