@@ -20,7 +20,11 @@
 #include "host/link/glove_stream.h"
 #include "host/link/link_client.h"
 #include "host/link/sim_client.h"
+#include "host/robot/camera_setup.h"
 #include "host/robot/demo.h"
+#include "host/robot/object_teaching.h"
+#include "host/robot/sim_camera.h"
+#include "host/robot/vision_pick_place.h"
 #include "host/robot/sim_process.h"
 #include "proto/robot.pb.h"
 #include "proto/robot_report.pb.h"
@@ -326,30 +330,83 @@ void addTelemetry(CLI::App& root) {
   });
 }
 
+/// The demo with the robot's own eyes: calibrate the scene camera, learn the scene's objects,
+/// then find the object, pick, place and check it by camera; ground truth only to score.
+robot::PlaceReport visionDemo(link::LinkClient& l, link::SimClient& sim, const sim::Scene& scene,
+                              const std::string& object, const robot::TablePose& target, std::string& text) {
+  const sim::SceneObject& obj = robot::findObject(scene, object);
+  const double table_z = scene.has_table() ? scene.table().center_m().z() : 0.0;
+  const uint64_t t0 = sim.getTime_us();
+  sim::Scene out_of_view = scene;  // scene loads put the arm at the scene's initial joints
+  if (out_of_view.initial_joints_rad_size() == 0)
+    for (double q : robot::cameraClearJoints()) out_of_view.add_initial_joints_rad(q);
+  sim::Scene cleared = out_of_view;  // the camera is calibrated on the empty table
+  cleared.clear_objects();
+  sim.loadScene(cleared);
+  const vision::CalibratedCamera cal = robot::calibrateSimulatedCamera(sim, "scene").camera;
+  const std::vector<vision::TableObject> models = robot::teachSceneObjects(sim, out_of_view, cal).learned;
+  robot::SimCamera camera(sim, "scene");
+  const robot::VisionPickPlaceResult v = robot::pickAndPlaceWithVision(l, camera, cal, models, obj, target, table_z);
+  const uint64_t t1 = sim.getTime_us();
+  // The run is over: only now is the simulator asked where things really are.
+  sim::SimRequest reveal;
+  reveal.set_reveal_ground_truth(true);
+  sim.request(reveal);
+  robot::PlaceResult r = robot::measurePlacement(obj, robot::toIsometry(sim.getPose(object)), target, table_z);
+  r.sim_time_s = (t1 - t0) * 1e-6;
+  robot::PlaceReport o = placeReport(r, object, target);
+  o.set_perception("vision");
+  o.set_perceived_error_m(std::hypot(v.perceived_pick.x_m - obj.pose().position_m().x(),
+                                     v.perceived_pick.y_m - obj.pose().position_m().y()));
+  o.set_attempts(uint32_t(v.attempts));
+  for (double a : {v.perceived_final.x_m, v.perceived_final.y_m, v.perceived_final.theta_rad * 180 / M_PI})
+    o.add_perceived_final(a);
+  char line[200];
+  std::snprintf(line, sizeof(line), " (vision: seen %.1f mm from where it stood, %d pick(s))",
+                o.perceived_error_m() * 1000, v.attempts);
+  text = placeText(r, object) + line;
+  return o;
+}
+
 void addDemo(CLI::App& root) {
-  auto* c = root.add_subcommand("demo", "pick the box from the table and place it at a target pose, "
-                                        "checked against the simulator's ground truth");
+  auto* c = root.add_subcommand("demo", "find the box with the scene camera, pick it, place it at a target pose "
+                                        "and check it by camera; scored against the simulator's ground truth after");
   auto con = std::make_shared<Connection>();
   auto object = std::make_shared<std::string>("box");
   auto x = std::make_shared<double>(-0.40), y = std::make_shared<double>(0.10), th = std::make_shared<double>(30.0);
+  auto perception = std::make_shared<std::string>("vision");
   con->addOptions(c);
   c->add_option("--object", *object, "object to move")->capture_default_str();
   c->add_option("--x", *x, "target x (m)")->capture_default_str();
   c->add_option("--y", *y, "target y (m)")->capture_default_str();
   c->add_option("--theta-deg", *th, "target yaw (deg)")->capture_default_str();
+  c->add_option("--perception", *perception,
+                "vision: the scene camera (the simulator started here refuses ground truth until the end); "
+                "ground-truth: the simulator's object poses")
+      ->check(CLI::IsMember({"vision", "ground-truth"}))
+      ->capture_default_str();
   c->callback([=] {
+    const auto target = parseTarget(*x, *y, *th);
+    const bool vision = *perception == "vision";
+    con->no_ground_truth = vision;
     auto& l = con->open();
     auto sim = con->sim();
     const sim::Scene scene = sceneFor(*con);
     sim.loadScene(scene);
-    const auto target = parseTarget(*x, *y, *th);
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = robot::pickAndPlace(l, sim, scene, *object, target);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    robot::PlaceReport o = placeReport(r, *object, target);
-    o.set_wall_time_s(wall);
-    printReport(o, con->json, placeText(r, *object));
-    if (!r.success) throw Error("placement outside tolerance (1 cm, 5 deg)");
+    robot::PlaceReport o;
+    std::string text;
+    if (vision) {
+      o = visionDemo(l, sim, scene, *object, target, text);
+    } else {
+      const auto r = robot::pickAndPlace(l, sim, scene, *object, target);
+      o = placeReport(r, *object, target);
+      o.set_perception("ground-truth");
+      text = placeText(r, *object);
+    }
+    o.set_wall_time_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    printReport(o, con->json, text);
+    if (!o.success()) throw Error("placement outside tolerance (1 cm, 5 deg)");
   });
 }
 

@@ -23,6 +23,7 @@ void Connection::startSimulatorIfNeeded() {
   robot::SimProcessOptions o;
   o.scene_path = scene_path;
   o.speedup = speedup;
+  if (no_ground_truth) o.extra_args.push_back("--no-ground-truth");
   process = std::make_unique<robot::SimProcess>(o);
   link_url = process->linkUrl();
   sim_url = process->simUrl();

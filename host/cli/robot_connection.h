@@ -17,6 +17,8 @@ struct Connection {
   std::string link_url, sim_url, scene_path;
   double speedup = 1.0;
   bool json = false;
+  /// The simulated robot started here refuses ground truth until revealed (--no-ground-truth).
+  bool no_ground_truth = false;
 
   /// --link, --sim (with_sim), --scene, --speedup and --json.
   void addOptions(CLI::App* c, bool with_sim = true);

@@ -37,12 +37,20 @@ sim::Scene demoScene() {
   s.mutable_table()->mutable_size_m()->set_y(1.2);
   s.mutable_table()->mutable_size_m()->set_z(0.05);
   s.mutable_table()->mutable_center_m()->set_x(-0.2);
-  *s.add_objects() = makeObject("box", sim::SceneObject::SHAPE_BOX, 0.05, 0.07, 0.10, 0.25,
-                                -0.50, -0.20, 0.2, "#c03020");
-  *s.add_objects() = makeObject("can", sim::SceneObject::SHAPE_CYLINDER, 0.06, 0.06, 0.12,
-                                0.30, -0.35, -0.30, 0.0, "#2050c0");
-  *s.add_objects() = makeObject("block", sim::SceneObject::SHAPE_BOX, 0.06, 0.06, 0.06, 0.20,
-                                -0.60, 0.05, 0.0, "#30a040");
+  // Printed faces from OpenCV's sample photographs, so the cameras can tell them apart.
+  sim::SceneObject box = makeObject("box", sim::SceneObject::SHAPE_BOX, 0.05, 0.07, 0.10, 0.25,
+                                    -0.50, -0.20, 0.2, "#c03020");
+  box.set_texture("opencv:graf3.png");
+  box.set_texture_top("opencv:graf1.png");
+  *s.add_objects() = box;
+  sim::SceneObject can = makeObject("can", sim::SceneObject::SHAPE_CYLINDER, 0.06, 0.06, 0.12,
+                                    0.30, -0.35, -0.30, 0.0, "#2050c0");
+  can.set_texture("opencv:messi5.jpg");
+  *s.add_objects() = can;
+  sim::SceneObject block = makeObject("block", sim::SceneObject::SHAPE_BOX, 0.06, 0.06, 0.06, 0.20,
+                                      -0.60, 0.05, 0.0, "#30a040");
+  block.set_texture("opencv:baboon.jpg");
+  *s.add_objects() = block;
   return s;
 }
 

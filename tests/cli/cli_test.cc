@@ -4,7 +4,9 @@
 
 #include <string>
 
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include <google/protobuf/struct.pb.h>
@@ -44,6 +46,8 @@ TEST(Cli, DemoJsonHasTheScriptedKeys) {
   google::protobuf::Struct s;
   apprentice::parseJson(r.out, s, "demo output");
   EXPECT_TRUE(s.fields().at("success").bool_value());
+  EXPECT_EQ(s.fields().at("perception").string_value(), "vision");
+  EXPECT_LT(s.fields().at("perceived_error_m").number_value(), 0.005);
   EXPECT_LT(s.fields().at("position_error_m").number_value(), 0.01);
   EXPECT_LT(s.fields().at("orientation_error_deg").number_value(), 5.0);
   const auto keys = apprentice::test::keyPaths(r.out);
@@ -112,6 +116,46 @@ TEST(Cli, CameraCalibrateRecoversTheSimulatedSceneCamera) {
   }
   std::ifstream none(out);
   EXPECT_FALSE(none.good()) << "a failed calibration wrote a file";
+}
+
+TEST(Cli, TeachObjectsThenPerceiveFindsTheDemoObjectsWhereTheyStand) {
+  const std::string base = ::testing::TempDir() + "/apprentice_teach_" + std::to_string(::getpid());
+  const auto cal = runCli("camera calibrate --speedup 0 --out " + base + "_cal.json");
+  ASSERT_EQ(cal.status, 0) << cal.err;
+  const auto taught = runCli("teach objects --speedup 0 --calibration " + base + "_cal.json --out " + base +
+                             "_models --json");
+  ASSERT_EQ(taught.status, 0) << taught.err;
+  google::protobuf::Struct t;
+  apprentice::parseJson(taught.out, t, "teach objects output");
+  // The box and the block; the can shows the camera little more than its plain lid.
+  EXPECT_GE(t.fields().at("objects").list_value().values_size(), 2);
+  const auto seen = runCli("perceive --speedup 0 --calibration " + base + "_cal.json --models " + base +
+                           "_models --json");
+  ASSERT_EQ(seen.status, 0) << seen.err;
+  google::protobuf::Struct s;
+  apprentice::parseJson(seen.out, s, "perceive output");
+  // The demo scene: the box at (-0.50, -0.20) turned 0.2 rad, the block at (-0.60, 0.05).
+  int found = 0;
+  for (const auto& v : s.fields().at("objects").list_value().values()) {
+    const auto& o = v.struct_value().fields();
+    const std::string name = o.at("name").string_value();
+    if (name == "box") {
+      ++found;
+      EXPECT_NEAR(o.at("x").number_value(), -0.50, 0.005);
+      EXPECT_NEAR(o.at("y").number_value(), -0.20, 0.005);
+      EXPECT_NEAR(std::remainder(o.at("theta_deg").number_value() - 11.459, 180.0), 0.0, 3.0);
+    } else if (name == "block") {
+      ++found;
+      EXPECT_NEAR(o.at("x").number_value(), -0.60, 0.005);
+      EXPECT_NEAR(o.at("y").number_value(), 0.05, 0.005);
+    }
+  }
+  EXPECT_EQ(found, 2) << seen.out;
+  const auto bad = runCli("perceive --speedup 0 --models /nonexistent/models");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.err.find("/nonexistent/models"), std::string::npos) << bad.err;
+  std::filesystem::remove_all(base + "_models");
+  std::remove((base + "_cal.json").c_str());
 }
 
 }  // namespace
