@@ -5,21 +5,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "host/robot/pick_place.h"
 #include "host/robot/sim_camera.h"
 
 namespace apprentice::robot {
 namespace {
 
-void setPose(sim::Pose3& p, const Eigen::Isometry3d& X) {
-  Eigen::Quaterniond q(X.linear());
-  p.mutable_position_m()->set_x(X.translation().x());
-  p.mutable_position_m()->set_y(X.translation().y());
-  p.mutable_position_m()->set_z(X.translation().z());
-  p.set_qw(q.w());
-  p.set_qx(q.x());
-  p.set_qy(q.y());
-  p.set_qz(q.z());
-}
+void setPose(sim::Pose3& p, const Eigen::Isometry3d& X) { p = toPose3(X); }
 
 sim::CalibrationTarget targetOf(const vision::ChessboardSpec& board) {
   sim::CalibrationTarget t;

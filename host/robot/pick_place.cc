@@ -17,6 +17,20 @@ Eigen::Isometry3d toIsometry(const sim::Pose3& p) {
   return T;
 }
 
+sim::Pose3 toPose3(const Eigen::Isometry3d& X) {
+  Eigen::Quaterniond q(X.linear());
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  sim::Pose3 p;
+  p.mutable_position_m()->set_x(X.translation().x());
+  p.mutable_position_m()->set_y(X.translation().y());
+  p.mutable_position_m()->set_z(X.translation().z());
+  p.set_qw(q.w());
+  p.set_qx(q.x());
+  p.set_qy(q.y());
+  p.set_qz(q.z());
+  return p;
+}
+
 double yawOf(const Eigen::Isometry3d& T) {
   return std::atan2(T.linear()(1, 0), T.linear()(0, 0));
 }

@@ -26,6 +26,8 @@ struct PickPlaceOptions {
 
 /// Object pose as an isometry (from the simulator's ground truth).
 Eigen::Isometry3d toIsometry(const sim::Pose3& p);
+/// And back (quaternion with w >= 0).
+sim::Pose3 toPose3(const Eigen::Isometry3d& X);
 /// Yaw (rad) of a pose's x axis about the vertical.
 double yawOf(const Eigen::Isometry3d& T);
 

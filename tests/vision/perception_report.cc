@@ -3,11 +3,12 @@
 // poses with the simulator's ground truth. Prints one line per object placement and the
 // summary: detection rate, median and 95th percentile of the position and heading errors.
 //
-//   perception_report [--placements N] [--first-seed S] [--quiet]
+//   perception_report [--placements N] [--first-seed S] [--calibration FILE] [--quiet]
 //
 // N placements are object placements (each scene places every object once, so a scene
 // gives several); seeds S, S+1, ... generate the scenes. Tuning used seeds 1-20 only; the
-// held-out figure is seeds 101-200.
+// held-out figure is seeds 101-200. Without --calibration the camera is taken as the simulator's
+// true one; with it, as that calibration (e.g. from apprentice camera calibrate) says.
 //
 // With PERCEPTION_DEBUG=DIR set, an object not found is searched again accepting any fit, its
 // best region and inlier count are printed, and the scene image is written to DIR.
@@ -43,13 +44,15 @@ int main(int argc, char** argv) {
   int placements = 100;
   uint64_t first_seed = 101;
   bool quiet = false;
+  std::string calibration_path;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--placements" && i + 1 < argc) placements = std::atoi(argv[++i]);
     else if (a == "--first-seed" && i + 1 < argc) first_seed = std::strtoull(argv[++i], nullptr, 10);
     else if (a == "--quiet") quiet = true;
+    else if (a == "--calibration" && i + 1 < argc) calibration_path = argv[++i];
     else {
-      std::fprintf(stderr, "usage: perception_report [--placements N] [--first-seed S] [--quiet]\n");
+      std::fprintf(stderr, "usage: perception_report [--placements N] [--first-seed S] [--calibration FILE] [--quiet]\n");
       return 2;
     }
   }
@@ -61,7 +64,8 @@ int main(int argc, char** argv) {
     sim::SimWorld world;
     sim::SimCameras cameras;
     renderScene(world, cameras, emptyScene());
-    const CalibratedCamera cal = calibrationFromSpec(sceneCameraTruth(cameras, world));
+    const CalibratedCamera cal = calibration_path.empty() ? calibrationFromSpec(sceneCameraTruth(cameras, world))
+                                                          : loadCalibration(calibration_path);
     const auto kinds = objectSet();
     const auto objects = learnObjectSet(cal, kinds);
     for (const auto& o : objects) {
