@@ -231,6 +231,17 @@ const std::vector<std::string>& emulatedGraspNames() {
   return names;
 }
 
+GraspPlacement graspPlacement(int gi, double hand_scale, double size_m) {
+  if (gi < 0 || gi >= kGraspCount) throw std::invalid_argument("grasp index out of range");
+  const GraspSpec& spec = kGrasps[gi];
+  GraspPlacement p;
+  const Eigen::Vector3d grasp_wrist(spec.wrist_deg[0] * kDeg, spec.wrist_deg[1] * kDeg, spec.wrist_deg[2] * kDeg);
+  p.hand_axes = baseOrientation(spec.approach) * yawPitchRoll(grasp_wrist);
+  p.object_in_hand_m = objectInHand(spec.approach, hand_scale, size_m);
+  p.preshape_opens = spec.preshape_opens;
+  return p;
+}
+
 HumanUser HumanUser::fromSeed(uint64_t seed) {
   std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + 0x5DEECE66Dull);
   std::uniform_real_distribution<double> u(0.0, 1.0);

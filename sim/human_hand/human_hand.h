@@ -72,6 +72,21 @@ FingertipPositions fingertips(const HandGeometry& geometry, const HandPosture& p
 /// The ten grasp types of fig. 4.15, in the order of Cutkosky's taxonomy numbers.
 const std::vector<std::string>& emulatedGraspNames();
 
+/// Where a hand is on an object it holds with a grasp type (the emulator's own final grasp
+/// pose, before any personal or per-trial wrist variation).
+struct GraspPlacement {
+  /// The hand frame's axes (columns: distal, radial, dorsal) in a frame with z up and x away
+  /// from the person.
+  Eigen::Matrix3d hand_axes;
+  /// The object's centre in the hand frame (m).
+  Eigen::Vector3d object_in_hand_m;
+  /// Whether the hand opens into a preshape on the way (false for the platform: flat throughout).
+  bool preshape_opens = true;
+};
+/// How grasp type grasp_index (emulatedGraspNames() order) takes an object of size_m with a
+/// hand of scale hand_scale. Throws std::invalid_argument for an index out of range.
+GraspPlacement graspPlacement(int grasp_index, double hand_scale, double size_m);
+
 /// The person demonstrating: everything a seed fixes about them.
 struct HumanUser {
   uint64_t seed = 0;

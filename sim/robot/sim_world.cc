@@ -738,6 +738,37 @@ RigidPose SimWorld::objectPose(const std::string& name) const {
   throw Error("sim: no object named '" + name + "' in scene '" + model_->scene.name() + "'");
 }
 
+void SimWorld::setObjectPose(const std::string& name, const RigidPose& pose, const double linear_m_s[3],
+                             const double angular_rad_s[3]) {
+  Model& m = *model_;
+  int index = -1;
+  for (int i = 0; i < m.scene.objects_size(); ++i)
+    if (m.scene.objects(i).name() == name) index = i;
+  if (index < 0) throw Error("sim: no object named '" + name + "' in scene '" + m.scene.name() + "'");
+  double norm2 = 0;
+  for (int k = 0; k < 4; ++k) {
+    if (!std::isfinite(pose.quaternion[k]))
+      throw Error("sim: object '" + name + "': the pose's quaternion is not finite");
+    norm2 += pose.quaternion[k] * pose.quaternion[k];
+  }
+  if (std::abs(std::sqrt(norm2) - 1.0) > 1e-3)
+    throw Error("sim: object '" + name + "': the pose's quaternion is not of unit norm");
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(pose.position_m[k]) || !std::isfinite(linear_m_s[k]) || !std::isfinite(angular_rad_s[k]))
+      throw Error("sim: object '" + name + "': a position or velocity is not finite");
+  const SimTK::Quaternion q(SimTK::Vec4(pose.quaternion[0], pose.quaternion[1], pose.quaternion[2], pose.quaternion[3]));
+  const SimTK::Transform X(SimTK::Rotation(q), SimTK::Vec3(pose.position_m[0], pose.position_m[1], pose.position_m[2]));
+  // A Free mobilizer's u is the angular velocity, then the origin's linear velocity, both in
+  // Ground (the base frame).
+  SimTK::State& s = m.integrator->updAdvancedState();
+  m.objects[static_cast<size_t>(index)].setQToFitTransform(s, X);
+  m.objects[static_cast<size_t>(index)].setUToFitVelocity(
+      s, SimTK::SpatialVec(SimTK::Vec3(angular_rad_s[0], angular_rad_s[1], angular_rad_s[2]),
+                    SimTK::Vec3(linear_m_s[0], linear_m_s[1], linear_m_s[2])));
+  m.system.realize(s, SimTK::Stage::Velocity);
+  m.integrator->reinitialize(SimTK::Stage::Position, false);
+}
+
 RigidPose SimWorld::toolPose() const {
   const SimTK::Transform X = model_->flange.getBodyTransform(model_->state()) *
                              SimTK::Transform(SimTK::Vec3(0, 0, ur5::kTcpOffsetZ_m));

@@ -99,6 +99,14 @@ class SimWorld {
   std::vector<ObjectPose> objectPoses() const;
   /// Ground-truth pose of the named object; throws apprentice::Error if there is none.
   RigidPose objectPose(const std::string& name) const;
+  /// Moves the named object kinematically: its free mobilizer is set to `pose` (position and
+  /// quaternion; the rotation matrix is not read) with the given velocities of its centre
+  /// (m/s) and angular velocity (rad/s), both in the base frame. Physics takes over from
+  /// there at the next step(), so a hand that holds an object sets it before every step. Throws
+  /// apprentice::Error, changing nothing, for an unknown object, a non-finite value or a
+  /// quaternion not of unit norm (tolerance 1e-3; it is normalized).
+  void setObjectPose(const std::string& name, const RigidPose& pose, const double linear_m_s[3],
+                     const double angular_rad_s[3]);
   /// Tool centre point now, from Simbody's kinematics.
   RigidPose toolPose() const;
   /// The arm's last link frame (the flange the gripper and the wrist camera are mounted on).

@@ -302,6 +302,67 @@ TEST(WorldObjects, DroppedBoxLandsAndStacks) {
   EXPECT_NEAR(p.position_m[0], -0.5, 2e-3);
 }
 
+// A hand carries a box kinematically: set before every step it is where it was set (within
+// one step's free motion), moving as set; once no longer set it falls and settles physically.
+TEST(WorldObjects, SetObjectPoseCarriesAnObjectThatThenFallsAndSettles) {
+  SimWorld w;
+  Scene s = defaultScene();
+  *s.add_objects() = box("a", -0.5, 0.0, 0.05, 0.05, 0.05, 0.2);
+  *s.add_objects() = box("b", -0.3, 0.2, 0.05, 0.05, 0.05, 0.2);
+  w.loadScene(s);
+  const double v[3] = {0.0, 0.2, 0.0}, still[3] = {0, 0, 0};
+  const double yaw_rate = 0.5;  // rad/s about z
+  const double omega[3] = {0, 0, yaw_rate};
+  RigidPose set{};
+  for (int k = 0; k < 500; ++k) {
+    const double t = k * 1e-3;
+    const double yaw = yaw_rate * t;
+    set = RigidPose{{-0.5, v[1] * t, 0.10}, {std::cos(yaw / 2), 0, 0, std::sin(yaw / 2)}, {}};
+    w.setObjectPose("a", set, v, omega);
+    const RigidPose now = w.objectPose("a");
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(now.position_m[i], set.position_m[i], 1e-9);
+    w.step();
+  }
+  // One step later it moved on as set (gravity pulled it down by g dt^2 / 2 only).
+  RigidPose after = w.objectPose("a");
+  EXPECT_NEAR(after.position_m[1], set.position_m[1] + v[1] * 1e-3, 1e-6);
+  EXPECT_NEAR(after.position_m[2], 0.10, 1e-5);
+  EXPECT_NEAR(2 * std::atan2(after.quaternion[3], after.quaternion[0]), yaw_rate * 0.5, 1e-4);
+  // Put down 0.3 mm above the table at rest, then left to physics: it settles there.
+  const RigidPose down{{-0.5, 0.1, 0.025 + 0.0003}, {1, 0, 0, 0}, {}};
+  w.setObjectPose("a", down, still, still);
+  for (int k = 0; k < 1000; ++k) w.step();
+  after = w.objectPose("a");
+  EXPECT_NEAR(after.position_m[0], -0.5, 1e-4);
+  EXPECT_NEAR(after.position_m[1], 0.1, 1e-4);
+  EXPECT_NEAR(after.position_m[2], 0.025, 3e-4);
+  EXPECT_NEAR(after.quaternion[0], 1.0, 1e-6);
+  // Dropped from 5 cm it falls: physics, not the last pose set.
+  const RigidPose high{{-0.5, 0.1, 0.075}, {1, 0, 0, 0}, {}};
+  w.setObjectPose("a", high, still, still);
+  for (int k = 0; k < 50; ++k) w.step();
+  EXPECT_LT(w.objectPose("a").position_m[2], 0.075 - 0.5 * 9.81 * 0.05 * 0.05 + 1e-3);
+  for (int k = 0; k < 1000; ++k) w.step();
+  EXPECT_NEAR(w.objectPose("a").position_m[2], 0.025, 5e-4);
+  // The other object was not touched.
+  EXPECT_NEAR(w.objectPose("b").position_m[0], -0.3, 1e-4);
+  EXPECT_NEAR(w.objectPose("b").position_m[1], 0.2, 1e-4);
+}
+
+TEST(WorldObjects, SetObjectPoseRefusesBadInputAndChangesNothing) {
+  SimWorld w;
+  Scene s = defaultScene();
+  *s.add_objects() = box("a", -0.5, 0.0, 0.05, 0.05, 0.05, 0.2);
+  w.loadScene(s);
+  const double z[3] = {0, 0, 0}, nan3[3] = {0, std::nan(""), 0};
+  const RigidPose ok{{-0.5, 0.0, 0.2}, {1, 0, 0, 0}, {}};
+  const RigidPose not_unit{{-0.5, 0.0, 0.2}, {0.5, 0, 0, 0}, {}};
+  EXPECT_THROW(w.setObjectPose("nothing", ok, z, z), Error);
+  EXPECT_THROW(w.setObjectPose("a", not_unit, z, z), Error);
+  EXPECT_THROW(w.setObjectPose("a", ok, nan3, z), Error);
+  EXPECT_NEAR(w.objectPose("a").position_m[2], 0.025, 1e-6);
+}
+
 TEST(WorldScene, ExampleSceneFileLoadsAndSettles) {
   Scene s;
   readJsonFile(std::string(APPRENTICE_SOURCE_DIR) + "/sim/robot/scenes/tabletop.json", s);
