@@ -171,7 +171,8 @@ cv::Mat loadTexture(const std::string& source) {
 SimCameras::SimCameras()
     : cameras_(defaultCameras()),
       link_colour_(solid(cv::Scalar(200, 196, 190))),
-      gripper_colour_(solid(cv::Scalar(60, 60, 64))) {}
+      gripper_colour_(solid(cv::Scalar(60, 60, 64))),
+      glove_colour_(solid(cv::Scalar(120, 170, 215))) {}
 
 void SimCameras::loadScene(const Scene& scene) {
   std::map<std::string, cv::Mat> loaded;
@@ -261,7 +262,8 @@ Eigen::Isometry3d SimCameras::baseFromCamera(const CameraSpec& spec, const SimWo
   return spec.on_flange() ? isometryOf(world.flangePose()) * pose : pose;
 }
 
-camera::RenderOutput SimCameras::render(const std::string& name, const SimWorld& world) {
+camera::RenderOutput SimCameras::render(const std::string& name, const SimWorld& world,
+                                        const std::vector<VisualPart>& person) {
   const CameraSpec& spec = find(name);
   const Eigen::Isometry3d base_from_camera = baseFromCamera(spec, world);
 
@@ -280,6 +282,15 @@ camera::RenderOutput SimCameras::render(const std::string& name, const SimWorld&
     o.size_m = Eigen::Vector3d(part.size_m[0], part.size_m[1], part.size_m[2]);
     o.world_from_object = isometryOf(part.pose);
     o.front = part.shape == VisualPart::Shape::kBox ? gripper_colour_ : link_colour_;
+    scene.objects.push_back(std::move(o));
+  }
+  for (const VisualPart& part : person) {
+    camera::TexturedObject o;
+    o.name = "person";
+    o.shape = part.shape == VisualPart::Shape::kBox ? camera::Shape::kBox : camera::Shape::kCylinder;
+    o.size_m = Eigen::Vector3d(part.size_m[0], part.size_m[1], part.size_m[2]);
+    o.world_from_object = isometryOf(part.pose);
+    o.front = glove_colour_;
     scene.objects.push_back(std::move(o));
   }
   if (target_shown_) {
@@ -306,8 +317,9 @@ camera::RenderOutput SimCameras::render(const std::string& name, const SimWorld&
   return out;
 }
 
-CameraFrame SimCameras::grab(const std::string& name, const SimWorld& world, uint64_t time_us) {
-  const camera::RenderOutput out = render(name, world);
+CameraFrame SimCameras::grab(const std::string& name, const SimWorld& world, uint64_t time_us,
+                             const std::vector<VisualPart>& person) {
+  const camera::RenderOutput out = render(name, world, person);
   CameraFrame f;
   f.set_camera(name);
   f.set_width(uint32_t(out.bgr.cols));

@@ -43,10 +43,15 @@ class SimCameras {
 
   /// Renders the named camera's view of the world now: an image for the host, taken at
   /// firmware time time_us. Throws apprentice::Error for an unknown camera.
-  CameraFrame grab(const std::string& camera, const SimWorld& world, uint64_t time_us);
-  /// The same view with its object-index image (scene objects by index, -1 elsewhere), for
-  /// tests and evaluations; one fresh noise draw per call.
-  camera::RenderOutput render(const std::string& camera, const SimWorld& world);
+  /// `person` are solids of a person in the view (the demonstrating hand, sim/person), drawn
+  /// in the glove's colour.
+  CameraFrame grab(const std::string& camera, const SimWorld& world, uint64_t time_us,
+                   const std::vector<VisualPart>& person = {});
+  /// The same view with its object-index image (scene objects by index, -1 elsewhere: the
+  /// robot and the person read as background), for tests and evaluations; one fresh noise
+  /// draw per call.
+  camera::RenderOutput render(const std::string& camera, const SimWorld& world,
+                              const std::vector<VisualPart>& person = {});
 
   /// Shows the calibration target (or hides it when it has no squares), in the base frame or
   /// held before a camera. Throws apprentice::Error on a bad target (fewer than 2 x 2 or more
@@ -69,7 +74,7 @@ class SimCameras {
   Eigen::Isometry3d target_from_box_ = Eigen::Isometry3d::Identity();  // the plate's centre
   std::string target_camera_;  // the pose is in this camera's frame; empty: the base frame
   bool target_shown_ = false;
-  cv::Mat link_colour_, gripper_colour_;
+  cv::Mat link_colour_, gripper_colour_, glove_colour_;
   uint64_t frames_ = 0;  // noise seed of the next frame
 };
 

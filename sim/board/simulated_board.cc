@@ -10,6 +10,7 @@
 #include "firmware/core/board_storage.h"
 #include "sim/glove/glove_samples.h"
 #include "sim/link/sim_endpoint_server.h"
+#include "sim/person/hand_parts.h"
 
 namespace apprentice::sim {
 
@@ -28,6 +29,26 @@ class SharedOperatorMotion final : public HandMotionSource {
  private:
   std::shared_ptr<Teleoperator> op_;
 };
+
+/// Plays a shared demonstrating person on the glove, so the board can still ask them what
+/// the hand holds while the glove owns the source.
+class SharedPersonMotion final : public HandMotionSource {
+ public:
+  explicit SharedPersonMotion(std::shared_ptr<DemonstratingPerson> p) : p_(std::move(p)) {}
+  bool poseAt(double t_s, hal::SensorPose out[hal::kGloveSensors]) override { return p_->poseAt(t_s, out); }
+
+ private:
+  std::shared_ptr<DemonstratingPerson> p_;
+};
+
+Eigen::Isometry3d isometryOfRigid(const RigidPose& p) {
+  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+  x.linear() = Eigen::Quaterniond(p.quaternion[0], p.quaternion[1], p.quaternion[2], p.quaternion[3])
+                   .normalized()
+                   .toRotationMatrix();
+  x.translation() = Eigen::Vector3d(p.position_m[0], p.position_m[1], p.position_m[2]);
+  return x;
+}
 
 std::string newStorePath() {
   char tmpl[] = "/tmp/apprentice-nv-XXXXXX";
@@ -84,6 +105,7 @@ SimulatedBoard::~SimulatedBoard() {
 
 void SimulatedBoard::tick() {
   firmware_->tick();
+  moveHeldObject();
   world_.step();
 }
 
@@ -153,7 +175,19 @@ void SimulatedBoard::serve(const SimRequest& req, SimResponse& resp) {
       glove_.setNoise(req.glove_noise_m());
       break;
     case SimRequest::kGrabFrame:
-      *resp.mutable_frame() = cameras().grab(req.grab_frame(), world_, clock_.micros());
+      *resp.mutable_frame() = cameras().grab(req.grab_frame(), world_, clock_.micros(), personParts());
+      break;
+    case SimRequest::kStartDemonstration: {
+      const Demonstration& d = req.start_demonstration();
+      std::vector<ScriptedMove> moves;
+      for (const DemonstrationMove& m : d.moves())
+        moves.push_back(ScriptedMove{m.object(), m.x(), m.y(), m.theta_deg(), m.grasp()});
+      startDemonstration(std::move(moves), d.seed(), d.speed() == 0 ? 1.0 : d.speed());
+      *resp.mutable_demonstration() = demonstrationStatus();
+      break;
+    }
+    case SimRequest::kGetDemonstration:
+      *resp.mutable_demonstration() = demonstrationStatus();
       break;
     case SimRequest::kShowTarget:
       cameras().showTarget(req.show_target());
@@ -179,6 +213,7 @@ void SimulatedBoard::loadScene(const Scene& scene) {
   const Scene valid = validateScene(scene);
   SimCameras cameras = cameras_;
   cameras.loadScene(valid);
+  stopDemonstration();  // the person planned on the old world's objects
   world_.loadScene(valid);
   cameras_ = std::move(cameras);
   clock_.worldRestarted(before);
@@ -200,6 +235,7 @@ void SimulatedBoard::startOperator(std::vector<Eigen::Vector3d> path_m, const Te
       },
       Eigen::Vector3d(hand.position_m[0], hand.position_m[1], hand.position_m[2]));
   if (operator_) operator_->stop();
+  stopDemonstration();
   glove_.setNoise(options.glove_noise_m);
   glove_.load(std::make_unique<SharedOperatorMotion>(next));
   operator_ = std::move(next);
@@ -209,6 +245,7 @@ void SimulatedBoard::startOperator(std::vector<Eigen::Vector3d> path_m, const Te
 
 void SimulatedBoard::stopOperator() {
   // The hand rests where it is, whether the operator was playing or not.
+  stopDemonstration();
   if (operator_ && operator_on_glove_) operator_->stop();
   else glove_.load(std::make_unique<RestingHand>(glove_.lastTruePoses()));
 }
@@ -220,6 +257,94 @@ void SimulatedBoard::playGlove(const grasp::GloveRecording& recording) {
     glove_.load(std::make_unique<KeyframeHandMotion>(keyframesFromRecording(recording)));
   if (operator_) operator_->stop();  // the glove no longer plays the operator
   operator_on_glove_ = false;
+  stopDemonstration();
+}
+
+void SimulatedBoard::startDemonstration(std::vector<ScriptedMove> moves, uint64_t seed, double speed) {
+  // The script is checked (the constructor throws) before anything changes.
+  auto next = std::make_shared<DemonstratingPerson>(world_.scene(), world_.objectPoses(), std::move(moves), seed, speed);
+  if (operator_) operator_->stop();
+  operator_on_glove_ = false;
+  stopDemonstration();
+  glove_.load(std::make_unique<SharedPersonMotion>(next));
+  person_ = std::move(next);
+  person_on_glove_ = true;
+  person_stopped_ = false;
+  person_start_us_ = clock_.micros();
+  held_move_ = -1;
+}
+
+void SimulatedBoard::stopDemonstration() {
+  if (!person_ || !person_on_glove_) return;
+  if (demonstrationTime_s() < person_->endTime_s()) {
+    person_stopped_ = true;
+    person_stop_us_ = clock_.micros();
+  }
+  person_on_glove_ = false;
+  held_move_ = -1;  // physics takes the object from where it is
+}
+
+double SimulatedBoard::demonstrationTime_s() const {
+  const uint64_t now = person_stopped_ ? person_stop_us_ : clock_.micros();
+  return static_cast<double>(now - person_start_us_) * 1e-6;
+}
+
+void SimulatedBoard::moveHeldObject() {
+  if (!person_ || !person_on_glove_) return;
+  const double t = demonstrationTime_s();
+  const int holding = person_->holdingAt(t);
+  if (held_move_ >= 0 && holding != held_move_) {
+    // The release: the object stands at the scripted pose, at rest, and settles physically.
+    const size_t m = static_cast<size_t>(held_move_);
+    const double zero[3] = {0, 0, 0};
+    world_.setObjectPose(person_->move(m).object, rigidPoseOf(person_->placedPose(m)), zero, zero);
+    held_move_ = -1;
+  }
+  if (holding < 0) return;
+  const std::string& object = person_->move(static_cast<size_t>(holding)).object;
+  if (holding != held_move_) {  // the hand just closed: it holds the object where it is
+    hand_from_object_ = person_->handPoseAt(t).inverse() * isometryOfRigid(world_.objectPose(object));
+    held_move_ = holding;
+  }
+  // The pose now and the velocity that carries it to the hand's next pose in one period.
+  const double dt = world_.controlPeriod_us() * 1e-6;
+  const Eigen::Isometry3d now = person_->handPoseAt(t) * hand_from_object_;
+  const Eigen::Isometry3d next = person_->handPoseAt(t + dt) * hand_from_object_;
+  const Eigen::Vector3d v = (next.translation() - now.translation()) / dt;
+  const Eigen::AngleAxisd turn(next.linear() * now.linear().transpose());
+  const Eigen::Vector3d w = turn.axis() * (turn.angle() / dt);
+  world_.setObjectPose(object, rigidPoseOf(now), v.data(), w.data());
+}
+
+std::vector<VisualPart> SimulatedBoard::personParts() const {
+  if (!person_ || !person_on_glove_) return {};
+  const double t = demonstrationTime_s();
+  if (t >= person_->endTime_s()) return {};  // done: the person stepped back from the table
+  return person_->handParts(t);
+}
+
+DemonstrationStatus SimulatedBoard::demonstrationStatus() const {
+  DemonstrationStatus s;
+  if (!person_) return s;
+  const DemonstratingPerson& p = *person_;
+  const double t = demonstrationTime_s();
+  const bool done = !person_stopped_ && t >= p.endTime_s();
+  s.set_active(!person_stopped_ && !done);
+  s.set_done(done);
+  s.set_stopped(person_stopped_);
+  s.set_move(static_cast<uint32_t>(p.moveAt(t)));
+  s.set_moves(static_cast<uint32_t>(p.moveCount()));
+  s.set_start_us(person_start_us_);
+  s.set_end_us(person_start_us_ + micros(p.endTime_s()));
+  for (size_t i = 0; i < p.moveCount(); ++i) {
+    if (t < p.releaseTime_s(i)) break;
+    DemonstratedMoveTimes* m = s.add_completed();
+    m->set_object(p.move(i).object);
+    m->set_grasp(p.grasp(i));
+    m->set_grasp_closed_us(person_start_us_ + micros(p.graspClosedTime_s(i)));
+    m->set_released_us(person_start_us_ + micros(p.releaseTime_s(i)));
+  }
+  return s;
 }
 
 OperatorStatus SimulatedBoard::operatorStatus() const {

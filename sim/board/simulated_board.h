@@ -3,7 +3,8 @@
 // firmware's monotonic clock, the HAL devices the board has (optional slots: arm, parallel
 // jaw, glove), the flash store, the firmware itself, the pacer that runs the lockstep loop at
 // a multiple of wall time, the cameras, and the sim endpoint's requests (scenes, ground
-// truth, camera frames, the simulated operator, glove playback and noise). The link to the host is the caller's: a TCP
+// truth, camera frames, the simulated operator, the demonstrating person, glove playback and
+// noise). The link to the host is the caller's: a TCP
 // socket or pty in apprentice-firmware, an in-memory byte link in tests.
 //
 //                       +------------------- SimulatedBoard --------------------+
@@ -12,6 +13,7 @@
 //   host --sim endpoint--+-> handle(SimRequest)         glove (SimGlove)        |
 //                        |     scenes, poses, operator    <- Teleoperator,      |
 //                        |     glove playback, noise         recordings         |
+//                        |     demonstration     <- DemonstratingPerson     |
 //                        |     camera frames  <--------  cameras (SimCameras):  |
 //                        |                                scene, wrist          |
 //                       +--------------------------------------------------------+
@@ -24,6 +26,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "firmware/core/firmware.h"
 #include "hal/hal.h"
@@ -33,6 +36,7 @@
 #include "sim/board/sim_nv_store.h"
 #include "sim/glove/sim_glove.h"
 #include "sim/operator/teleoperator.h"
+#include "sim/person/demonstrating_person.h"
 #include "sim/robot/sim_arm.h"
 #include "sim/robot/sim_world.h"
 
@@ -107,6 +111,22 @@ class SimulatedBoard {
   OperatorStatus operatorStatus() const;
   /// The operator started last, for in-process observers; nullptr before the first.
   const Teleoperator* activeOperator() const { return operator_.get(); }
+  /// The simulated person performs `moves` on the glove from now on (DemonstratingPerson,
+  /// planned on the objects where they stand now), replacing any operator, glove playback or
+  /// earlier demonstration (an object a stopped demonstration held is let go where it is).
+  /// From the next tick on, while the person's hand holds an object, the board sets the
+  /// object's pose before every world step: the hand's pose times the hand-from-object
+  /// transform taken from the world when the hand closed; at the release it puts the object
+  /// down at the scripted pose at rest and physics takes over. Throws apprentice::Error on a
+  /// bad script (nothing changes then).
+  void startDemonstration(std::vector<ScriptedMove> moves, uint64_t seed, double speed = 1.0);
+  /// The demonstration's status, in firmware time (the person's own account: see sim.proto).
+  DemonstrationStatus demonstrationStatus() const;
+  /// The demonstration started last, for in-process observers; nullptr before the first.
+  const DemonstratingPerson* activeDemonstration() const { return person_.get(); }
+  /// The person's solids the cameras see now: the demonstrating hand and forearm while a
+  /// demonstration plays on the glove, none otherwise.
+  std::vector<VisualPart> personParts() const;
 
   SimWorld& world() { return world_; }
   fw::Firmware& firmware() { return *firmware_; }
@@ -137,6 +157,11 @@ class SimulatedBoard {
   void serve(const SimRequest& request, SimResponse& response);
   void stopOperator();
   void playGlove(const grasp::GloveRecording& recording);
+  /// Ends a demonstration that plays on the glove: a held object is let go where it is.
+  void stopDemonstration();
+  /// Sets the pose of the object the demonstrating hand holds (or puts it down at the release).
+  void moveHeldObject();
+  double demonstrationTime_s() const;
 
   SimWorld world_;
   SimCameras cameras_;
@@ -158,6 +183,13 @@ class SimulatedBoard {
   std::shared_ptr<Teleoperator> operator_;
   bool operator_on_glove_ = false;  // the glove plays operator_ (not a recording or a resting hand)
   uint64_t operator_start_us_ = 0;
+  std::shared_ptr<DemonstratingPerson> person_;
+  bool person_on_glove_ = false;  // the glove plays person_
+  uint64_t person_start_us_ = 0;
+  uint64_t person_stop_us_ = 0;   // when it was stopped (if it was)
+  bool person_stopped_ = false;
+  int held_move_ = -1;            // the move whose object the board moves with the hand, or -1
+  Eigen::Isometry3d hand_from_object_ = Eigen::Isometry3d::Identity();
 };
 
 }  // namespace apprentice::sim
