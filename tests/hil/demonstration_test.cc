@@ -86,6 +86,9 @@ TEST(Demonstration, TwoMovesPutTheObjectsWhereTheScriptSaysAndTheyStay) {
   EXPECT_EQ(person.grasp(0), "three_finger_thumb");  // a small box: the fingertips
   EXPECT_EQ(person.grasp(1), "large_diameter");      // a 66 mm can: wrapped
   const double end_s = person.endTime_s();
+  for (size_t m = 0; m < 2; ++m)
+    std::printf("move %zu: starts %.2f s, hand closed %.2f s, release %.2f s; demonstration ends %.2f s\n", m + 1,
+                person.moveStartTime_s(m), person.graspClosedTime_s(m), person.releaseTime_s(m), end_s);
   EXPECT_GT(end_s, 2 * 4.0);
   EXPECT_LT(end_s, 2 * 8.0);
 
