@@ -84,7 +84,7 @@ class DemonstratingPerson final : public HandMotionSource {
   /// The hand and forearm as the cameras see them at t (visual parts in the base frame).
   std::vector<VisualPart> handParts(double t_s) const;
   const HumanUser& user() const { return user_; }
-  /// The right shoulder and the hand's rest pose (base frame).
+  /// The person's right shoulder (base frame), where the reach is measured from.
   const Eigen::Vector3d& shoulder_m() const { return shoulder_; }
 
  private:
