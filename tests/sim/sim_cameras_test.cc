@@ -60,6 +60,22 @@ cv::Point2d project(const CameraSpec& c, const Eigen::Vector3d& p_base) {
   return out[0];
 }
 
+/// A world with a scene and the board's cameras on it.
+struct Rig {
+  explicit Rig(const Scene& scene) {
+    world.loadScene(scene);
+    cameras.loadScene(world.scene());
+  }
+  /// One frame of `camera`, saved for a look when APPRENTICE_TEST_IMAGES is set.
+  camera::RenderOutput shot(const std::string& camera) {
+    camera::RenderOutput out = cameras.render(camera, world);
+    dump(camera + ".png", out.bgr);
+    return out;
+  }
+  SimWorld world;
+  SimCameras cameras;
+};
+
 const CameraSpec& named(const std::vector<CameraSpec>& cameras, const std::string& name) {
   for (const CameraSpec& c : cameras)
     if (c.name() == name) return c;
@@ -67,12 +83,10 @@ const CameraSpec& named(const std::vector<CameraSpec>& cameras, const std::strin
 }
 
 TEST(SimCameras, SceneCameraSeesEachObjectWhereTheWorldHasIt) {
-  SimWorld world;
-  world.loadScene(tableScene());
-  SimCameras cameras;
-  cameras.loadScene(world.scene());
-  const camera::RenderOutput out = cameras.render("scene", world);
-  dump("scene.png", out.bgr);
+  Rig rig(tableScene());
+  const camera::RenderOutput out = rig.shot("scene");
+  const SimWorld& world = rig.world;
+  SimCameras& cameras = rig.cameras;
   ASSERT_EQ(out.bgr.cols, 640);
   ASSERT_EQ(out.bgr.rows, 480);
   const CameraSpec& spec = named(cameras.truth(world), "scene");
@@ -92,21 +106,17 @@ TEST(SimCameras, SceneCameraSeesEachObjectWhereTheWorldHasIt) {
 }
 
 TEST(SimCameras, WristCameraRidesOnTheFlangeAndSeesTheJaws) {
-  SimWorld world;
-  world.loadScene(tableScene());
-  SimCameras cameras;
-  cameras.loadScene(world.scene());
-  const camera::RenderOutput out = cameras.render("wrist", world);
-  dump("wrist.png", out.bgr);
+  Rig rig(tableScene());
+  const camera::RenderOutput out = rig.shot("wrist");
+  const SimWorld& world = rig.world;
+  SimCameras& cameras = rig.cameras;
   // The true pose is the flange's pose times the mount.
   const CameraSpec mount = named(cameras.cameras(), "wrist");
   const CameraSpec truth = named(cameras.truth(world), "wrist");
   const RigidPose f = world.flangePose();
   Eigen::Isometry3d flange = Eigen::Isometry3d::Identity();
-  for (int r = 0; r < 3; ++r) {
-    flange.translation()[r] = f.position_m[r];
-    for (int c = 0; c < 3; ++c) flange.linear()(r, c) = f.rotation[r][c];
-  }
+  flange.linear() = Eigen::Quaterniond(f.quaternion[0], f.quaternion[1], f.quaternion[2], f.quaternion[3]).toRotationMatrix();
+  flange.translation() << f.position_m[0], f.position_m[1], f.position_m[2];
   const Eigen::Isometry3d expected = flange * isometry(mount.pose());
   EXPECT_LT((isometry(truth.pose()).translation() - expected.translation()).norm(), 1e-9);
   EXPECT_LT((isometry(truth.pose()).linear() - expected.linear()).norm(), 1e-9);
@@ -117,10 +127,9 @@ TEST(SimCameras, WristCameraRidesOnTheFlangeAndSeesTheJaws) {
 }
 
 TEST(SimCameras, DistortionFollowsOpenCvsModel) {
-  SimWorld world;
-  world.loadScene(defaultScene());
-  SimCameras cameras;
-  cameras.loadScene(world.scene());
+  Rig rig(defaultScene());
+  SimWorld& world = rig.world;
+  SimCameras& cameras = rig.cameras;
   const CameraSpec spec = named(cameras.truth(world), "scene");
   ASSERT_NE(spec.k1(), 0.0);
   // A 9 x 7 chessboard held up before the scene camera, tilted.
@@ -164,10 +173,9 @@ TEST(SimCameras, DistortionFollowsOpenCvsModel) {
 }
 
 TEST(SimCameras, BadTexturesColoursAndCamerasAreRefusedAndTheOldSceneStays) {
-  SimWorld world;
-  world.loadScene(tableScene());
-  SimCameras cameras;
-  cameras.loadScene(world.scene());
+  Rig rig(tableScene());
+  SimWorld& world = rig.world;
+  SimCameras& cameras = rig.cameras;
   Scene bad = tableScene();
   bad.mutable_objects(1)->set_texture("opencv:no-such-image.png");
   try {
@@ -195,10 +203,9 @@ TEST(SimCameras, BadTexturesColoursAndCamerasAreRefusedAndTheOldSceneStays) {
 }
 
 TEST(SimCameras, EachFrameHasFreshNoise) {
-  SimWorld world;
-  world.loadScene(tableScene());
-  SimCameras cameras;
-  cameras.loadScene(world.scene());
+  Rig rig(tableScene());
+  SimWorld& world = rig.world;
+  SimCameras& cameras = rig.cameras;
   const cv::Mat a = cameras.render("scene", world).bgr, b = cameras.render("scene", world).bgr;
   cv::Mat diff;
   cv::absdiff(a, b, diff);

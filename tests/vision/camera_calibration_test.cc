@@ -14,6 +14,7 @@
 
 #include "common/error.h"
 #include "common/files.h"
+#include "tests/common/expect_error.h"
 #include "host/vision/chessboard.h"
 #include "host/vision/hand_eye_calibration.h"
 #include "sim/camera/pinhole_renderer.h"
@@ -186,15 +187,7 @@ double angleDeg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle() / kDeg;
 }
 
-template <class F>
-void expectErrorIn(F&& f, const std::vector<std::string>& needles) {
-  try {
-    f();
-    ADD_FAILURE() << "no Error thrown";
-  } catch (const Error& e) {
-    for (const auto& n : needles) EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what();
-  }
-}
+using apprentice::test::expectErrorIn;
 
 // Expects `f` to throw an Error whose message contains each of the needles; failures name
 // the line of the call.

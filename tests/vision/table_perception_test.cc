@@ -13,6 +13,7 @@
 
 #include "common/error.h"
 #include "common/files.h"
+#include "tests/common/expect_error.h"
 #include "host/vision/chessboard.h"
 #include "tests/vision/table_scenes.h"
 
@@ -21,15 +22,7 @@ namespace {
 
 using namespace table_scenes;
 
-template <class F>
-void expectErrorIn(F&& f, const std::vector<std::string>& needles) {
-  try {
-    f();
-    ADD_FAILURE() << "no Error thrown";
-  } catch (const Error& e) {
-    for (const auto& n : needles) EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what();
-  }
-}
+using apprentice::test::expectErrorIn;
 
 std::string tempDir(const std::string& name) {
   const auto d = std::filesystem::temp_directory_path() / ("apprentice_table_perception_" + name);
@@ -92,6 +85,15 @@ double median(std::vector<double> v) {
   return v.empty() ? 0 : v[v.size() / 2];
 }
 double maxOf(const std::vector<double>& v) { return v.empty() ? 0 : *std::max_element(v.begin(), v.end()); }
+
+/// The targets: median at most 5 mm and 3 degrees; here every error (not only the
+/// 95th percentile) within 15 mm and 8 degrees.
+void expectWithinTargets(const Errors& e) {
+  EXPECT_LE(median(e.position_mm), 5.0);
+  EXPECT_LE(median(e.angle_deg), 3.0);
+  EXPECT_LE(maxOf(e.position_mm), 15.0);
+  EXPECT_LE(maxOf(e.angle_deg), 8.0);
+}
 
 // ---- the rigid fit -------------------------------------------------------------------------
 
@@ -160,10 +162,7 @@ TEST(TablePerception, FindsEveryObjectAtRandomPlacementsWithinTheTargets) {
   ASSERT_EQ(e.placements, 15);
   // Every box is found; the can (features on a curved wrap only) may be missed.
   EXPECT_GE(e.found, 12);
-  EXPECT_LE(median(e.position_mm), 5.0);
-  EXPECT_LE(median(e.angle_deg), 3.0);
-  EXPECT_LE(maxOf(e.position_mm), 15.0);
-  EXPECT_LE(maxOf(e.angle_deg), 8.0);
+  expectWithinTargets(e);
 }
 
 TEST(TablePerception, ObjectsNotOnTheTableAreLeftOut) {
@@ -251,10 +250,7 @@ TEST(TablePerception, CameraCalibratedByAUserLocatesObjectsAsWell) {
   const auto objects = learnObjectSet(cal, kinds);
   const Errors e = measure(w, cal, kinds, objects, 1, 2);
   EXPECT_EQ(e.found, e.placements);
-  EXPECT_LE(median(e.position_mm), 5.0);
-  EXPECT_LE(median(e.angle_deg), 3.0);
-  EXPECT_LE(maxOf(e.position_mm), 15.0);
-  EXPECT_LE(maxOf(e.angle_deg), 8.0);
+  expectWithinTargets(e);
 }
 
 // ---- files ---------------------------------------------------------------------------------
