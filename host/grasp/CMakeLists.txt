@@ -10,7 +10,7 @@ configure_file(${CMAKE_CURRENT_BINARY_DIR}/gen/host/grasp/grasp_mapping_data.h.t
 add_library(apprentice_grasp STATIC
   grasp_type.cc recording.cc features.cc recognizer.cc hmm_recognizer.cc grasp_eval.cc
   trajectory_recognizer.cc final_posture_recognizer.cc grasp_mapping.cc evaluation.cc plot.cc
-  segmentation.cc intention_recognizer.cc)
+  segmentation.cc handling_segmentation.cc intention_recognizer.cc)
 target_include_directories(apprentice_grasp PUBLIC ${APPRENTICE_ROOT}
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(apprentice_grasp PUBLIC apprentice_learning apprentice_common apprentice_host_common

@@ -1,0 +1,44 @@
+// Where a person took hold of an object and let go of it, in the glove stream of a whole
+// demonstration (thesis 5.2: the robot segments the demonstration into the moves of objects).
+// A grasp closes the fingers onto the object and a release opens them again: the mean
+// distance of the three fingertip sensors from the back-of-hand sensor (the hand's closure)
+// drops and rises. The stream is smoothed, and the two levels are found from the recording
+// itself (its 10th and 90th percentiles), so hand size and grasp type need no tuning: the
+// hand counts as closed below 35 % of the way from the low level to the high one and as open
+// again above 65 % (hysteresis against the tracker's noise).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "proto/grasp.pb.h"
+
+namespace apprentice::grasp {
+
+struct HandlingOptions {
+  double smoothing_s = 0.2;    ///< centred moving average of the closure
+  double min_hold_s = 0.4;     ///< shorter closures are fidgeting, not handling
+  double min_contrast_m = 0.008;  ///< levels closer than this: the hand never closed
+  double close_fraction = 0.35, open_fraction = 0.65;
+  double grasp_window_s = 1.5; ///< how much of the stream before the closure is the grasp
+};
+
+/// One object handled: frame indices and firmware times of the closure and the release.
+struct Handling {
+  size_t close_index = 0, open_index = 0;
+  uint64_t close_us = 0, open_us = 0;
+  size_t grasp_start_index = 0;  ///< start of the reach and hand closure (for recognition)
+};
+
+/// The mean fingertip distance from the back-of-hand sensor of one frame (m).
+double handClosure_m(const link::GloveSample& frame);
+
+/// Every handling in the recording, in time order. Throws Error on a frame without four
+/// sensors, on a rate that is not positive, or on options out of range.
+std::vector<Handling> segmentHandlings(const GloveRecording& recording, const HandlingOptions& options = {});
+
+/// The frames of the grasp of one handling (its reach and closure), as a recording for a grasp
+/// recognizer.
+GloveRecording graspOf(const GloveRecording& recording, const Handling& handling);
+
+}  // namespace apprentice::grasp

@@ -1,0 +1,118 @@
+// Segmenting a whole demonstration's glove stream into handlings: a simulated person moves
+// three objects (sim/person); the closures and releases found in the noisy 30 Hz stream must
+// match the person's own account, and a stream in which the hand never closes gives none.
+#include "host/grasp/handling_segmentation.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "sim/person/demonstrating_person.h"
+#include "sim/robot/sim_world.h"
+#include "tests/sim/test_objects.h"
+
+namespace apprentice::grasp {
+namespace {
+
+sim::Scene scene() {
+  using sim::SceneObject;
+  sim::Scene s = sim::defaultScene();
+  *s.add_objects() = sim::testing::restingObject("box", SceneObject::SHAPE_BOX, -0.50, -0.30, 0.05, 0.05, 0.07, 0.2);
+  *s.add_objects() = sim::testing::restingObject("block", SceneObject::SHAPE_BOX, -0.55, 0.15, 0.06, 0.06, 0.06, 0.3);
+  *s.add_objects() = sim::testing::restingObject("can", SceneObject::SHAPE_CYLINDER, -0.40, 0.15, 0.066, 0, 0.12, 0.35);
+  return s;
+}
+
+/// The glove stream of a person's demonstration: 30 Hz, white noise of sigma_m per axis on
+/// every sensor. (The simulated glove's default, white 1.5 cm per axis, defeats this
+/// segmenter: the thesis's 1-2 cm is mostly slow field distortion that the four sensors
+/// share, which the emulator's GloveNoise models and the board's glove does not yet.)
+GloveRecording glove(const sim::DemonstratingPerson& person_in, double sigma_m, uint64_t seed) {
+  sim::DemonstratingPerson person = person_in;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma_m);
+  GloveRecording r;
+  r.set_rate_hz(30);
+  for (int i = 0;; ++i) {
+    const double t = i / 30.0;
+    hal::SensorPose p[hal::kGloveSensors];
+    const bool more = person.poseAt(t, p);
+    link::GloveSample* f = r.add_frames();
+    f->set_time_us(uint64_t(std::llround(t * 1e6)));
+    for (const hal::SensorPose& s : p) {
+      link::Pose* q = f->add_sensors();
+      q->set_x_m(s.position_m[0] + noise(rng));
+      q->set_y_m(s.position_m[1] + noise(rng));
+      q->set_z_m(s.position_m[2] + noise(rng));
+      q->set_qw(s.quaternion[0]);
+      q->set_qx(s.quaternion[1]);
+      q->set_qy(s.quaternion[2]);
+      q->set_qz(s.quaternion[3]);
+    }
+    if (!more) break;
+  }
+  return r;
+}
+
+sim::DemonstratingPerson person(uint64_t seed) {
+  const sim::Scene s = sim::validateScene(scene());
+  sim::SimWorld world;
+  world.loadScene(s);
+  return sim::DemonstratingPerson(s, world.objectPoses(),
+                                  {{"box", -0.62, -0.12, 30.0, ""}, {"can", -0.30, -0.05, 0.0, ""},
+                                   {"block", -0.40, 0.10, -20.0, ""}},
+                                  seed);
+}
+
+TEST(HandlingSegmentation, FindsEveryGraspAndReleaseOfADemonstration) {
+  for (uint64_t seed : {1, 2, 3}) {
+    for (double sigma : {0.002, 0.005}) {
+      const sim::DemonstratingPerson p = person(seed);
+      const GloveRecording rec = glove(p, sigma, seed);
+      const std::vector<Handling> h = segmentHandlings(rec);
+      ASSERT_EQ(h.size(), p.moveCount()) << "seed " << seed << ", noise " << sigma;
+      for (size_t i = 0; i < h.size(); ++i) {
+        // The person's account marks the end of the closing and the start of the opening,
+        // each of which takes 0.3-0.6 s; the segmenter marks the hand 35 % of the way closed
+        // and 65 % of the way open again (measured: up to 0.28 s early, 0.34 s late).
+        EXPECT_NEAR(h[i].close_us * 1e-6, p.graspClosedTime_s(i), 0.45) << "seed " << seed << " move " << i;
+        EXPECT_NEAR(h[i].open_us * 1e-6, p.releaseTime_s(i), 0.5) << "seed " << seed << " move " << i;
+        EXPECT_GT(h[i].open_us * 1e-6, p.releaseTime_s(i)) << "open before the release began";
+        const GloveRecording g = graspOf(rec, h[i]);
+        EXPECT_GE(g.frames_size(), 15);
+        EXPECT_EQ(g.frames(g.frames_size() - 1).time_us(), h[i].close_us);
+      }
+    }
+  }
+}
+
+TEST(HandlingSegmentation, AHandThatNeverClosesHandlesNothing) {
+  GloveRecording rec;
+  rec.set_rate_hz(30);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  for (int i = 0; i < 300; ++i) {
+    link::GloveSample* f = rec.add_frames();
+    f->set_time_us(uint64_t(i) * 33333);
+    const double x = -0.5 + 0.1 * std::sin(i / 30.0);  // the hand wanders, fingers stay open
+    for (double dx : {0.0, 0.09, 0.12, 0.10}) {
+      link::Pose* q = f->add_sensors();
+      q->set_x_m(x + dx + noise(rng));
+      q->set_y_m(noise(rng));
+      q->set_z_m(0.3 + noise(rng));
+      q->set_qw(1);
+    }
+  }
+  EXPECT_TRUE(segmentHandlings(rec).empty());
+  GloveRecording bad = rec;
+  bad.mutable_frames(3)->mutable_sensors()->RemoveLast();
+  EXPECT_THROW(segmentHandlings(bad), Error);
+  bad = rec;
+  bad.set_rate_hz(0);
+  EXPECT_THROW(segmentHandlings(bad), Error);
+}
+
+}  // namespace
+}  // namespace apprentice::grasp
