@@ -36,11 +36,16 @@ sim::Scene cameraScene(const Connection& con) {
   return s;
 }
 
+/// The calibration file, or, for a simulated robot started here, a calibration made now on
+/// the cleared table (the arm out of view).
 vision::CalibratedCamera calibrationFor(Connection& con, link::SimClient& sim, const std::string& path) {
   if (!path.empty()) return vision::loadCalibration(path);
   if (!con.process)
     throw Error("give --calibration FILE (from apprentice camera calibrate) for a robot given by --link");
   std::fprintf(stderr, "calibrating the scene camera first (no --calibration given)\n");
+  sim::Scene cleared = cameraScene(con);
+  cleared.clear_objects();
+  sim.loadScene(cleared);
   return robot::calibrateSimulatedCamera(sim, "scene").camera;
 }
 
