@@ -133,6 +133,7 @@ void addCalibrate(CLI::App* camera) {
       r.set_camera(*name);
       r.set_views_shown(uint32_t(res.views_shown));
       r.set_views_found(uint32_t(res.views_found));
+      // Only to score the calibration, after it is made: the simulator's true camera.
       sim::SimRequest truth;
       truth.set_get_cameras(true);
       sim::SimResponse t;

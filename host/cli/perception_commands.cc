@@ -8,12 +8,10 @@
 #include <string>
 
 #include "common/error.h"
-#include "common/files.h"
 #include "host/cli/registry.h"
 #include "host/cli/report_output.h"
 #include "host/cli/robot_connection.h"
 #include "host/robot/camera_setup.h"
-#include "host/robot/demo.h"
 #include "host/robot/object_teaching.h"
 #include "host/robot/sim_camera.h"
 #include "host/vision/camera_calibration.h"
@@ -23,30 +21,17 @@
 namespace apprentice::cli {
 namespace {
 
-/// The scene of a command: --scene or the demo's, with the arm out of the camera's view
-/// when the scene does not say where it is.
-sim::Scene cameraScene(const Connection& con) {
-  sim::Scene s = robot::demoScene();
-  if (!con.scene_path.empty()) {
-    s.Clear();
-    readJsonFile(con.scene_path, s);
-  }
-  if (s.initial_joints_rad_size() == 0)
-    for (double q : robot::cameraClearJoints()) s.add_initial_joints_rad(q);
-  return s;
-}
+/// The command's scene with the arm out of the camera's view when it does not say where it is.
+sim::Scene cameraScene(const Connection& con) { return robot::withArmOutOfView(con.scene()); }
 
 /// The calibration file, or, for a simulated robot started here, a calibration made now on
-/// the cleared table (the arm out of view).
+/// the cleared table.
 vision::CalibratedCamera calibrationFor(Connection& con, link::SimClient& sim, const std::string& path) {
   if (!path.empty()) return vision::loadCalibration(path);
   if (!con.process)
     throw Error("give --calibration FILE (from apprentice camera calibrate) for a robot given by --link");
   std::fprintf(stderr, "calibrating the scene camera first (no --calibration given)\n");
-  sim::Scene cleared = cameraScene(con);
-  cleared.clear_objects();
-  sim.loadScene(cleared);
-  return robot::calibrateSimulatedCamera(sim, "scene").camera;
+  return robot::calibrateOnClearedTable(sim, con.scene());
 }
 
 void addTeachObjects(CLI::App* teach) {

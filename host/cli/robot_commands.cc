@@ -214,15 +214,6 @@ std::string placeText(const robot::PlaceResult& r, const std::string& object) {
   return buf;
 }
 
-sim::Scene sceneFor(const Connection& con) {
-  sim::Scene s = robot::demoScene();
-  if (!con.scene_path.empty()) {
-    s.Clear();
-    readJsonFile(con.scene_path, s);
-  }
-  return s;
-}
-
 void addPickPlace(CLI::App& root) {
   auto* c = root.add_subcommand("pick", "pick a named object from the table (ground-truth pose) and hold it");
   auto con = std::make_shared<Connection>();
@@ -232,7 +223,7 @@ void addPickPlace(CLI::App& root) {
   c->callback([=] {
     auto& l = con->open();
     auto sim = con->sim();
-    const sim::Scene scene = sceneFor(*con);
+    const sim::Scene scene = con->scene();
     if (con->process) sim.loadScene(scene);
     robot::Robot r(l);
     robot::PickPlace pp(r);
@@ -257,7 +248,7 @@ void addPickPlace(CLI::App& root) {
   pl->callback([=] {
     auto& l = con2->open();
     auto sim = con2->sim();
-    const sim::Scene scene = sceneFor(*con2);
+    const sim::Scene scene = con2->scene();
     if (con2->process) sim.loadScene(scene);
     const auto target = parseTarget(*x, *y, *th);
     const auto r = robot::pickAndPlace(l, sim, scene, *obj2, target);
@@ -337,14 +328,9 @@ robot::PlaceReport visionDemo(link::LinkClient& l, link::SimClient& sim, const s
   const sim::SceneObject& obj = robot::findObject(scene, object);
   const double table_z = scene.has_table() ? scene.table().center_m().z() : 0.0;
   const uint64_t t0 = sim.getTime_us();
-  sim::Scene out_of_view = scene;  // scene loads put the arm at the scene's initial joints
-  if (out_of_view.initial_joints_rad_size() == 0)
-    for (double q : robot::cameraClearJoints()) out_of_view.add_initial_joints_rad(q);
-  sim::Scene cleared = out_of_view;  // the camera is calibrated on the empty table
-  cleared.clear_objects();
-  sim.loadScene(cleared);
-  const vision::CalibratedCamera cal = robot::calibrateSimulatedCamera(sim, "scene").camera;
-  const std::vector<vision::TableObject> models = robot::teachSceneObjects(sim, out_of_view, cal).learned;
+  const vision::CalibratedCamera cal = robot::calibrateOnClearedTable(sim, scene);
+  const std::vector<vision::TableObject> models =
+      robot::teachSceneObjects(sim, robot::withArmOutOfView(scene), cal).learned;
   robot::SimCamera camera(sim, "scene");
   const robot::VisionPickPlaceResult v = robot::pickAndPlaceWithVision(l, camera, cal, models, obj, target, table_z);
   const uint64_t t1 = sim.getTime_us();
@@ -391,7 +377,7 @@ void addDemo(CLI::App& root) {
     con->no_ground_truth = vision;
     auto& l = con->open();
     auto sim = con->sim();
-    const sim::Scene scene = sceneFor(*con);
+    const sim::Scene scene = con->scene();
     sim.loadScene(scene);
     const auto t0 = std::chrono::steady_clock::now();
     robot::PlaceReport o;

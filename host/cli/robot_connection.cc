@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/files.h"
+#include "host/robot/demo.h"
 
 namespace apprentice::cli {
 
@@ -34,6 +36,13 @@ link::LinkClient& Connection::open() {
   client = std::make_unique<link::LinkClient>();
   client->open(link_url);
   return *client;
+}
+
+sim::Scene Connection::scene() const {
+  if (scene_path.empty()) return robot::demoScene();
+  sim::Scene s;
+  readJsonFile(scene_path, s);
+  return s;
 }
 
 link::SimClient Connection::sim(const std::string& what) {

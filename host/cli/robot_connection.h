@@ -28,6 +28,8 @@ struct Connection {
   /// Starts the simulated robot when no --link was given; opens nothing (for what needs only
   /// the sim endpoint, such as the simulator's cameras).
   void startSimulatorIfNeeded();
+  /// The command's scene: --scene, or the demo's table.
+  sim::Scene scene() const;
   /// A client of the sim endpoint; `what` says what it is needed for, in the error when there
   /// is none (--link without --sim).
   link::SimClient sim(const std::string& what = "ground-truth object poses");

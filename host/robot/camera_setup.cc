@@ -58,7 +58,7 @@ bool plateInView(const cv::Mat& bgr) {
   int best = 0;
   for (int i = 1; i < n; ++i)
     if (best == 0 || stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = i;
-  if (best == 0 || stats.at<int>(best, cv::CC_STAT_AREA) < bgr.total() / 50) return false;
+  if (best == 0 || size_t(stats.at<int>(best, cv::CC_STAT_AREA)) < bgr.total() / 50) return false;
   const int x = stats.at<int>(best, cv::CC_STAT_LEFT), y = stats.at<int>(best, cv::CC_STAT_TOP);
   const int w = stats.at<int>(best, cv::CC_STAT_WIDTH), h = stats.at<int>(best, cv::CC_STAT_HEIGHT);
   return x > 2 && y > 2 && x + w < bgr.cols - 2 && y + h < bgr.rows - 2;
@@ -67,6 +67,23 @@ bool plateInView(const cv::Mat& bgr) {
 }  // namespace
 
 Joints cameraClearJoints() { return {M_PI, -1.571, 1.571, -1.571, -1.571, 0.0}; }
+
+sim::Scene withArmOutOfView(sim::Scene scene) {
+  if (scene.initial_joints_rad_size() == 0)
+    for (double q : cameraClearJoints()) scene.add_initial_joints_rad(q);
+  return scene;
+}
+
+sim::Scene withoutObjects(sim::Scene scene) {
+  scene.clear_objects();
+  return scene;
+}
+
+vision::CalibratedCamera calibrateOnClearedTable(link::SimClient& sim, const sim::Scene& scene,
+                                                 const CameraSetupOptions& options) {
+  sim.loadScene(withoutObjects(withArmOutOfView(scene)));
+  return calibrateSimulatedCamera(sim, "scene", options).camera;
+}
 
 CameraSetupResult calibrateSimulatedCamera(link::SimClient& sim, const std::string& camera_name,
                                            const CameraSetupOptions& o) {

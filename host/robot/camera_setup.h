@@ -18,6 +18,11 @@ namespace apprentice::robot {
 
 /// The arm's posture out of the scene camera's view: home turned half round on its base.
 Joints cameraClearJoints();
+/// `scene` with the arm at cameraClearJoints() when the scene does not say where it starts
+/// (loading a scene puts the arm at its initial joints).
+sim::Scene withArmOutOfView(sim::Scene scene);
+/// `scene` without its objects.
+sim::Scene withoutObjects(sim::Scene scene);
 
 struct CameraSetupOptions {
   vision::ChessboardSpec board;  ///< the target (default 9 x 6 inner corners, 25 mm squares)
@@ -40,6 +45,12 @@ struct CameraSetupResult {
 /// simulator refuses, or the calibration does not converge or fit (vision's messages).
 CameraSetupResult calibrateSimulatedCamera(link::SimClient& sim, const std::string& camera,
                                            const CameraSetupOptions& options = {});
+
+/// Calibrates the scene camera on `scene`'s table cleared of its objects, with the arm out of
+/// view: loads that scene into the simulator first (as a person clears the table before
+/// calibrating). Throws what calibrateSimulatedCamera throws.
+vision::CalibratedCamera calibrateOnClearedTable(link::SimClient& sim, const sim::Scene& scene,
+                                                 const CameraSetupOptions& options = {});
 
 /// How far a calibration is from the simulator's true camera.
 struct CalibrationError {

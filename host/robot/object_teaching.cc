@@ -5,6 +5,8 @@
 #include <Eigen/Geometry>
 
 #include "common/error.h"
+#include "host/robot/camera_setup.h"
+#include "host/robot/pick_place.h"
 #include "host/robot/sim_camera.h"
 
 namespace apprentice::robot {
@@ -18,18 +20,11 @@ cv::Mat snapWith(link::SimClient& sim, const sim::Scene& scene) {
   return frame;
 }
 
-sim::Scene withoutObjects(const sim::Scene& scene) {
-  sim::Scene s = scene;
-  s.clear_objects();
-  return s;
-}
-
 }  // namespace
 
 vision::TableObjectPose tablePoseOf(const sim::Pose3& p) {
-  const Eigen::Quaterniond q(p.qw(), p.qx(), p.qy(), p.qz());
-  const Eigen::Vector3d x = q.normalized() * Eigen::Vector3d::UnitX();
-  return {p.position_m().x(), p.position_m().y(), std::atan2(x.y(), x.x()) * 180 / M_PI};
+  const Eigen::Isometry3d X = toIsometry(p);
+  return {X.translation().x(), X.translation().y(), yawOf(X) * 180 / M_PI};
 }
 
 vision::TableObjectSolid solidOf(const sim::SceneObject& o) {
@@ -56,12 +51,11 @@ TaughtObjects teachSceneObjects(link::SimClient& sim, const sim::Scene& scene,
       sim::Scene alone = withoutObjects(scene);
       sim::SceneObject* placed = alone.add_objects();
       *placed = o;
-      const double yaw = (at.theta_deg + 45.0 * k) * M_PI / 180;
-      placed->mutable_pose()->set_qw(std::cos(yaw / 2));
-      placed->mutable_pose()->set_qx(0);
-      placed->mutable_pose()->set_qy(0);
-      placed->mutable_pose()->set_qz(std::sin(yaw / 2));
-      poses.push_back({at.x_m, at.y_m, at.theta_deg + 45.0 * k});
+      const vision::TableObjectPose pose{at.x_m, at.y_m, at.theta_deg + 45.0 * k};
+      const double bottom_z = o.pose().position_m().z() - o.size_m().z() / 2;
+      *placed->mutable_pose() =
+          toPose3(standingPose({pose.x_m, pose.y_m, pose.theta_deg * M_PI / 180}, bottom_z, o.size_m().z()));
+      poses.push_back(pose);
       images.push_back(snapWith(sim, alone));
     }
     try {

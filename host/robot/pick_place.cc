@@ -35,6 +35,13 @@ double yawOf(const Eigen::Isometry3d& T) {
   return std::atan2(T.linear()(1, 0), T.linear()(0, 0));
 }
 
+Eigen::Isometry3d standingPose(const TablePose& at, double bottom_z_m, double height_m) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(at.theta_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X.translation() << at.x_m, at.y_m, bottom_z_m + height_m / 2;
+  return X;
+}
+
 Eigen::Isometry3d graspPose(const sim::SceneObject& obj, const Eigen::Isometry3d& pose,
                             const PickPlaceOptions& o) {
   // Jaws close along the object's narrower horizontal axis (a cylinder: any).
@@ -81,10 +88,7 @@ void PickPlace::place(const sim::SceneObject& obj, const Eigen::Isometry3d& obje
                       double table_z_m) {
   // Where the object must be, then the TCP that carries it there (the object keeps its pose
   // relative to the jaws).
-  Eigen::Isometry3d goal = Eigen::Isometry3d::Identity();
-  goal.linear() = Eigen::AngleAxisd(target.theta_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  goal.translation() << target.x_m, target.y_m,
-      table_z_m + obj.size_m().z() / 2 + opt_.place_clearance_m;
+  const Eigen::Isometry3d goal = standingPose(target, table_z_m + opt_.place_clearance_m, obj.size_m().z());
   // Keep the object's tilt as grasped; only its yaw and position change.
   const Eigen::Isometry3d tcp_in_object = object_at_grasp.inverse() * tcp_at_grasp;
   Eigen::Isometry3d tcp = goal * tcp_in_object;

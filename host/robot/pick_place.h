@@ -30,6 +30,9 @@ Eigen::Isometry3d toIsometry(const sim::Pose3& p);
 sim::Pose3 toPose3(const Eigen::Isometry3d& X);
 /// Yaw (rad) of a pose's x axis about the vertical.
 double yawOf(const Eigen::Isometry3d& T);
+/// The pose of an upright object of height_m whose bottom is at bottom_z_m, at `at` on the
+/// table.
+Eigen::Isometry3d standingPose(const TablePose& at, double bottom_z_m, double height_m);
 
 /// TCP pose that grasps `object` (size from its SceneObject) standing at `pose`; jaws close
 /// across the narrower horizontal side, wrist turned as little as possible from home.

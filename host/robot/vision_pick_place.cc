@@ -19,13 +19,6 @@ std::optional<TablePose> look(Robot& robot, vision::Camera& camera, const vision
   return std::nullopt;
 }
 
-Eigen::Isometry3d standing(const TablePose& p, double table_z_m, double height_m) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(p.x_m, p.y_m, table_z_m + height_m / 2);
-  X.linear() = Eigen::AngleAxisd(p.theta_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return X;
-}
-
 /// Heading difference modulo the object's symmetry (a half turn for a box, any for a cylinder).
 double headingError_deg(const sim::SceneObject& o, double a_rad, double b_rad) {
   if (o.shape() == sim::SceneObject::SHAPE_CYLINDER) return 0.0;
@@ -49,7 +42,7 @@ VisionPickPlaceResult pickAndPlaceWithVision(link::LinkClient& link, vision::Cam
   PickPlace pp(robot, o.motion);
   while (r.attempts < o.max_attempts) {
     robot.moveJoints(homeJoints());
-    const Eigen::Isometry3d at = standing(*seen, table_z_m, object.size_m().z());
+    const Eigen::Isometry3d at = standingPose(*seen, table_z_m, object.size_m().z());
     const Eigen::Isometry3d tcp = pp.pick(object, at);
     ++r.attempts;
     // The object is taken to sit in the hand as it stood when seen.

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "sim/robot/pose_conversions.h"
 
 namespace apprentice::sim {
 namespace {
@@ -14,33 +15,17 @@ namespace {
 constexpr const char* kOpenCvSamples = "/usr/share/doc/opencv-doc/examples/data";
 constexpr const char* kOpenCvPrefix = "opencv:";
 
-Eigen::Isometry3d isometryOf(const Pose3& p) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond(p.qw(), p.qx(), p.qy(), p.qz()).normalized().toRotationMatrix();
-  X.translation() = Eigen::Vector3d(p.position_m().x(), p.position_m().y(), p.position_m().z());
-  return X;
-}
-
-Eigen::Isometry3d isometryOf(const RigidPose& p) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  for (int r = 0; r < 3; ++r) {
-    X.translation()[r] = p.position_m[r];
-    for (int c = 0; c < 3; ++c) X.linear()(r, c) = p.rotation[r][c];
-  }
-  return X;
-}
-
-Pose3 poseOf(const Eigen::Isometry3d& X) {
-  Pose3 p;
-  Eigen::Quaterniond q(X.linear());
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  p.mutable_position_m()->set_x(X.translation().x());
-  p.mutable_position_m()->set_y(X.translation().y());
-  p.mutable_position_m()->set_z(X.translation().z());
-  p.set_qw(q.w());
-  p.set_qx(q.x());
-  p.set_qy(q.y());
-  p.set_qz(q.z());
+/// The pose with its quaternion normalized; throws apprentice::Error, prefixed by `who`, on
+/// a position that is not finite or a quaternion farther than 1e-3 from unit length.
+Pose3 checkedPose(Pose3 p, const std::string& who) {
+  const double qn = std::sqrt(p.qw() * p.qw() + p.qx() * p.qx() + p.qy() * p.qy() + p.qz() * p.qz());
+  if (!std::isfinite(qn) || std::abs(qn - 1.0) > 1e-3 || !std::isfinite(p.position_m().x()) ||
+      !std::isfinite(p.position_m().y()) || !std::isfinite(p.position_m().z()))
+    throw Error(who + ": pose needs a finite position and a unit quaternion (norm " + std::to_string(qn) + ")");
+  p.set_qw(p.qw() / qn);
+  p.set_qx(p.qx() / qn);
+  p.set_qy(p.qy() / qn);
+  p.set_qz(p.qz() / qn);
   return p;
 }
 
@@ -141,15 +126,7 @@ CameraSpec validateCamera(const CameraSpec& in) {
   if (!(finite(c.exposure()) && c.exposure() >= 0 && c.exposure() <= 10))
     throw Error(who + ": exposure must be 0 to 10 (0 = 1)");
   if (c.exposure() == 0) c.set_exposure(1.0);
-  Pose3& p = *c.mutable_pose();
-  const double qn = std::sqrt(p.qw() * p.qw() + p.qx() * p.qx() + p.qy() * p.qy() + p.qz() * p.qz());
-  if (!finite(qn) || std::abs(qn - 1.0) > 1e-3 || !finite(p.position_m().x()) ||
-      !finite(p.position_m().y()) || !finite(p.position_m().z()))
-    throw Error(who + ": pose needs a finite position and a unit quaternion (norm " + std::to_string(qn) + ")");
-  p.set_qw(p.qw() / qn);
-  p.set_qx(p.qx() / qn);
-  p.set_qy(p.qy() / qn);
-  p.set_qz(p.qz() / qn);
+  *c.mutable_pose() = checkedPose(c.pose(), who);
   return c;
 }
 
@@ -230,17 +207,13 @@ void SimCameras::showTarget(const CalibrationTarget& t) {
     throw Error("calibration target: 2 to 40 squares each way");
   if (!(std::isfinite(t.square_m()) && t.square_m() > 0.001 && t.square_m() < 0.5))
     throw Error("calibration target: square_m must be 1 mm to 0.5 m");
-  Pose3 pose = t.pose();
-  const double qn = std::sqrt(pose.qw() * pose.qw() + pose.qx() * pose.qx() + pose.qy() * pose.qy() +
-                              pose.qz() * pose.qz());
-  if (!std::isfinite(qn) || std::abs(qn - 1.0) > 1e-3)
-    throw Error("calibration target: pose needs a unit quaternion");
+  const Pose3 pose = checkedPose(t.pose(), "calibration target");
+  if (!t.camera().empty()) find(t.camera());  // throws for an unknown camera
   const int sx = int(t.squares_x()), sy = int(t.squares_y());
   constexpr double kThickness_m = 0.002;
   target_ = camera::TexturedObject{};
   target_.name = "calibration-target";
   target_.size_m = Eigen::Vector3d((sx + 2) * t.square_m(), (sy + 2) * t.square_m(), kThickness_m);
-  if (!t.camera().empty()) find(t.camera());  // throws for an unknown camera
   target_from_box_ = Eigen::Translation3d(0, 0, -kThickness_m / 2);
   target_pose_ = isometryOf(pose);
   target_camera_ = t.camera();

@@ -11,6 +11,7 @@
 #include "sim/glove/glove_samples.h"
 #include "sim/link/sim_endpoint_server.h"
 #include "sim/person/hand_parts.h"
+#include "sim/robot/pose_conversions.h"
 
 namespace apprentice::sim {
 
@@ -40,15 +41,6 @@ class SharedPersonMotion final : public HandMotionSource {
  private:
   std::shared_ptr<DemonstratingPerson> p_;
 };
-
-Eigen::Isometry3d isometryOfRigid(const RigidPose& p) {
-  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
-  x.linear() = Eigen::Quaterniond(p.quaternion[0], p.quaternion[1], p.quaternion[2], p.quaternion[3])
-                   .normalized()
-                   .toRotationMatrix();
-  x.translation() = Eigen::Vector3d(p.position_m[0], p.position_m[1], p.position_m[2]);
-  return x;
-}
 
 std::string newStorePath() {
   char tmpl[] = "/tmp/apprentice-nv-XXXXXX";
@@ -303,7 +295,7 @@ void SimulatedBoard::moveHeldObject() {
   if (holding < 0) return;
   const std::string& object = person_->move(static_cast<size_t>(holding)).object;
   if (holding != held_move_) {  // the hand just closed: it holds the object where it is
-    hand_from_object_ = person_->handPoseAt(t).inverse() * isometryOfRigid(world_.objectPose(object));
+    hand_from_object_ = person_->handPoseAt(t).inverse() * isometryOf(world_.objectPose(object));
     held_move_ = holding;
   }
   // The pose now and the velocity that carries it to the hand's next pose in one period.

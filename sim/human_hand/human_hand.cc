@@ -69,14 +69,6 @@ const GraspSpec kGrasps[] = {
 constexpr int kGraspCount = sizeof(kGrasps) / sizeof(kGrasps[0]);
 constexpr int kFourFingerThumb = 5;
 
-HandPosture fromDegrees(const double* d) {
-  HandPosture p;
-  p.thumb = {d[0] * kDeg, d[1] * kDeg, d[2] * kDeg, d[3] * kDeg};
-  p.index = {d[4] * kDeg, d[5] * kDeg, d[6] * kDeg};
-  p.little = {d[7] * kDeg, d[8] * kDeg, d[9] * kDeg};
-  return p;
-}
-
 Eigen::Matrix<double, 10, 1> toVector(const HandPosture& p) {
   Eigen::Matrix<double, 10, 1> v;
   v << p.thumb.radial_rad, p.thumb.palmar_rad, p.thumb.mcp_flexion_rad, p.thumb.ip_flexion_rad,
@@ -199,6 +191,25 @@ struct GaussMarkov3 {
 
 HandPosture interpolate(const HandPosture& a, const HandPosture& b, double s) {
   return fromVector((1 - s) * toVector(a) + s * toVector(b));
+}
+
+HandPosture fromDegrees(const double d[10]) {
+  HandPosture p;
+  p.thumb = {d[0] * kDeg, d[1] * kDeg, d[2] * kDeg, d[3] * kDeg};
+  p.index = {d[4] * kDeg, d[5] * kDeg, d[6] * kDeg};
+  p.little = {d[7] * kDeg, d[8] * kDeg, d[9] * kDeg};
+  return p;
+}
+
+HandPosture preshapeOf(const HandPosture& final_posture, double opening) {
+  HandPosture p = final_posture;
+  p.thumb.mcp_flexion_rad *= opening;
+  p.thumb.ip_flexion_rad *= opening;
+  p.index.mcp_flexion_rad *= opening;
+  p.index.pip_flexion_rad *= opening;
+  p.little.mcp_flexion_rad *= opening;
+  p.little.pip_flexion_rad *= opening;
+  return p;
 }
 
 HandGeometry HandGeometry::scaled(double s) const {
@@ -328,12 +339,7 @@ GraspTrial HumanGraspEmulator::perform(const std::string& grasp, uint64_t trial_
   HandPosture preshape = final_posture;
   if (spec.preshape_opens) {
     const double k = std::clamp(user_.preshape_opening + 0.05 * n(rng), 0.1, 0.8);
-    preshape.thumb.mcp_flexion_rad *= k;
-    preshape.thumb.ip_flexion_rad *= k;
-    preshape.index.mcp_flexion_rad *= k;
-    preshape.index.pip_flexion_rad *= k;
-    preshape.little.mcp_flexion_rad *= k;
-    preshape.little.pip_flexion_rad *= k;
+    preshape = preshapeOf(final_posture, k);
   }
   const double relaxed_deg[10] = {30, 20, 20, 15, 3, 25, 30, 3, 30, 35};
   HandPosture relaxed = fromDegrees(relaxed_deg);

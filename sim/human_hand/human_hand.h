@@ -49,6 +49,12 @@ struct HandPosture {
 
 /// Linear interpolation of every joint angle, s in [0, 1].
 HandPosture interpolate(const HandPosture& a, const HandPosture& b, double s);
+/// A posture from 10 joint angles in degrees: thumb radial, palmar, mcp, ip; index
+/// abduction, mcp, pip; little abduction, mcp, pip.
+HandPosture fromDegrees(const double degrees[10]);
+/// The preshape of a grasp: its final posture with every flexion scaled by `opening`
+/// (abductions and the thumb's placement kept).
+HandPosture preshapeOf(const HandPosture& final_posture, double opening);
 
 /// Hand dimensions (m) in the hand frame; scaled per user.
 struct HandGeometry {

@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "sim/person/hand_parts.h"
+#include "sim/robot/pose_conversions.h"
 
 namespace apprentice::sim {
 namespace {
@@ -27,36 +28,9 @@ double wrapAngle(double a) {
   return a - M_PI;
 }
 
-Eigen::Isometry3d isometryOf(const Pose3& p) {
-  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
-  x.linear() = Eigen::Quaterniond(p.qw(), p.qx(), p.qy(), p.qz()).normalized().toRotationMatrix();
-  x.translation() = Eigen::Vector3d(p.position_m().x(), p.position_m().y(), p.position_m().z());
-  return x;
-}
-
 double yawOf(const Eigen::Isometry3d& x) { return std::atan2(x.linear()(1, 0), x.linear()(0, 0)); }
 
 Eigen::Matrix3d rotZ(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
-
-HandPosture fromDegrees(const double d[10]) {
-  HandPosture p;
-  p.thumb = {d[0] * kDeg, d[1] * kDeg, d[2] * kDeg, d[3] * kDeg};
-  p.index = {d[4] * kDeg, d[5] * kDeg, d[6] * kDeg};
-  p.little = {d[7] * kDeg, d[8] * kDeg, d[9] * kDeg};
-  return p;
-}
-
-// The preshape: the final posture with every flexion scaled by `opening` (abductions kept).
-HandPosture preshapeOf(const HandPosture& final_posture, double opening) {
-  HandPosture p = final_posture;
-  p.thumb.mcp_flexion_rad *= opening;
-  p.thumb.ip_flexion_rad *= opening;
-  p.index.mcp_flexion_rad *= opening;
-  p.index.pip_flexion_rad *= opening;
-  p.little.mcp_flexion_rad *= opening;
-  p.little.pip_flexion_rad *= opening;
-  return p;
-}
 
 // An object's footprint on the table as a convex polygon (a cylinder's as a 16-gon around it).
 std::vector<Eigen::Vector2d> footprint(const SceneObject& o, double x, double y, double yaw) {

@@ -2,22 +2,6 @@
 
 namespace apprentice::sim {
 
-RigidPose rigidPoseOf(const Eigen::Isometry3d& pose) {
-  RigidPose p{};
-  const Eigen::Quaterniond q(pose.linear());
-  const Eigen::Quaterniond u = q.normalized();
-  const Eigen::Matrix3d r = u.toRotationMatrix();
-  for (int i = 0; i < 3; ++i) {
-    p.position_m[i] = pose.translation()(i);
-    for (int j = 0; j < 3; ++j) p.rotation[i][j] = r(i, j);
-  }
-  p.quaternion[0] = u.w();
-  p.quaternion[1] = u.x();
-  p.quaternion[2] = u.y();
-  p.quaternion[3] = u.z();
-  return p;
-}
-
 namespace {
 
 // A cylinder of diameter d from a to b (its z along the segment); nothing if a == b.

@@ -6,12 +6,10 @@
 #include <Eigen/Geometry>
 
 #include "sim/human_hand/human_hand.h"
+#include "sim/robot/pose_conversions.h"
 #include "sim/robot/sim_world.h"
 
 namespace apprentice::sim {
-
-/// A RigidPose from an isometry (rotation orthonormalized into a unit quaternion).
-RigidPose rigidPoseOf(const Eigen::Isometry3d& pose);
 
 /// The visible hand: a palm box under the back-of-hand sensor (hand frame of human_hand.h),
 /// five fingers as thin cylinders from their bases to their fingertips (the middle and ring
