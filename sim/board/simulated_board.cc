@@ -174,7 +174,9 @@ void SimulatedBoard::serve(const SimRequest& req, SimResponse& resp) {
       std::vector<ScriptedMove> moves;
       for (const DemonstrationMove& m : d.moves())
         moves.push_back(ScriptedMove{m.object(), m.x(), m.y(), m.theta_deg(), m.grasp()});
-      startDemonstration(std::move(moves), d.seed(), d.speed() == 0 ? 1.0 : d.speed());
+      std::optional<double> white;
+      if (d.has_white_glove_noise_m()) white = d.white_glove_noise_m();
+      startDemonstration(std::move(moves), d.seed(), d.speed() == 0 ? 1.0 : d.speed(), white);
       *resp.mutable_demonstration() = demonstrationStatus();
       break;
     }
@@ -252,9 +254,15 @@ void SimulatedBoard::playGlove(const grasp::GloveRecording& recording) {
   stopDemonstration();
 }
 
-void SimulatedBoard::startDemonstration(std::vector<ScriptedMove> moves, uint64_t seed, double speed) {
-  // The script is checked (the constructor throws) before anything changes.
+void SimulatedBoard::startDemonstration(std::vector<ScriptedMove> moves, uint64_t seed, double speed,
+                                        std::optional<double> white_glove_noise_m) {
+  // The script and the noise are checked (the constructor throws) before anything changes.
+  if (white_glove_noise_m && (!std::isfinite(*white_glove_noise_m) || *white_glove_noise_m < 0 ||
+                              *white_glove_noise_m > 0.05))
+    throw Error("demonstration: white_glove_noise_m must be in [0, 0.05]");
   auto next = std::make_shared<DemonstratingPerson>(world_.scene(), world_.objectPoses(), std::move(moves), seed, speed);
+  if (white_glove_noise_m) glove_.setNoise(*white_glove_noise_m);
+  else glove_.setTrackerNoise(GloveNoise{});
   if (operator_) operator_->stop();
   operator_on_glove_ = false;
   stopDemonstration();

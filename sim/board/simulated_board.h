@@ -22,6 +22,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -118,8 +119,10 @@ class SimulatedBoard {
   /// object's pose before every world step: the hand's pose times the hand-from-object
   /// transform taken from the world when the hand closed; at the release it puts the object
   /// down at the scripted pose at rest and physics takes over. Throws apprentice::Error on a
-  /// bad script (nothing changes then).
-  void startDemonstration(std::vector<ScriptedMove> moves, uint64_t seed, double speed = 1.0);
+  /// bad script (nothing changes then). The glove the person wears has a magnetic tracker's
+  /// error (GloveNoise's defaults), or white noise of white_glove_noise_m per axis when given.
+  void startDemonstration(std::vector<ScriptedMove> moves, uint64_t seed, double speed = 1.0,
+                          std::optional<double> white_glove_noise_m = std::nullopt);
   /// The demonstration's status, in firmware time (the person's own account: see sim.proto).
   DemonstrationStatus demonstrationStatus() const;
   /// The demonstration started last, for in-process observers; nullptr before the first.

@@ -171,22 +171,6 @@ int graspIndex(const std::string& name) {
   throw std::invalid_argument("unknown grasp type '" + name + "'");
 }
 
-// Slowly varying tracker error: first-order Gauss-Markov process per axis.
-struct GaussMarkov3 {
-  Eigen::Vector3d x;
-  double phi, drive;
-  GaussMarkov3(double sigma, double dt, double tau, std::mt19937_64& rng)
-      : phi(std::exp(-dt / tau)), drive(sigma * std::sqrt(1 - phi * phi)) {
-    std::normal_distribution<double> n(0, sigma);
-    x = {n(rng), n(rng), n(rng)};
-  }
-  const Eigen::Vector3d& step(std::mt19937_64& rng) {
-    std::normal_distribution<double> n(0, drive);
-    x = phi * x + Eigen::Vector3d(n(rng), n(rng), n(rng));
-    return x;
-  }
-};
-
 }  // namespace
 
 HandPosture interpolate(const HandPosture& a, const HandPosture& b, double s) {
@@ -286,11 +270,6 @@ HumanUser HumanUser::fromSeed(uint64_t seed) {
 }
 
 std::string HumanUser::name() const { return "user" + std::to_string(seed); }
-
-double GloveNoise::sensorAxisSigma() const {
-  return std::sqrt(common_sigma_m * common_sigma_m + sensor_sigma_m * sensor_sigma_m +
-                   position_jitter_m * position_jitter_m);
-}
 
 HumanGraspEmulator::HumanGraspEmulator(HumanUser user, GloveNoise noise)
     : user_(std::move(user)), noise_(noise) {

@@ -22,6 +22,7 @@
 #include <Eigen/Dense>
 
 #include "hal/glove.h"
+#include "sim/glove/tracker_noise.h"
 
 namespace apprentice::sim {
 
@@ -113,21 +114,6 @@ struct HumanUser {
   static HumanUser fromSeed(uint64_t seed);
   /// "user<seed>".
   std::string name() const;
-};
-
-/// How the glove measures. A magnetic tracker's error is mostly field distortion, which varies
-/// slowly in space and time: sensors a hand's width apart share most of it (the common part),
-/// the rest is per sensor. The defaults give each sensor an absolute error of about 1.5 cm
-/// (thesis 4.3.6.3: "up to 1 or 2 cm"), of which the fingertip features, being relative to
-/// the back-of-hand sensor, see the per-sensor part only.
-struct GloveNoise {
-  double common_sigma_m = 0.008;      ///< per-axis std of the error all four sensors share
-  double sensor_sigma_m = 0.004;      ///< per-axis std of each sensor's own slow error
-  double position_jitter_m = 0.0015;  ///< per-axis white jitter per sensor
-  double correlation_time_s = 0.3;    ///< time constant of the slow errors
-  double orientation_sigma_rad = 0.015;  ///< back-of-hand orientation error (per axis)
-  /// Total per-axis std of one sensor's position error (m).
-  double sensorAxisSigma() const;
 };
 
 /// One performed grasp: the glove samples and what was grasped.

@@ -176,6 +176,57 @@ TEST(HalGlove, NoiseIsSeededGaussianOfTheRequestedSize) {
   EXPECT_NEAR(sd, 0.015, 0.0015);
 }
 
+// The tracker model: each sensor's absolute error has the model's total std, but most of it
+// is shared, so a fingertip's position relative to the back of the hand is much steadier
+// than either; the slow errors are correlated from sample to sample.
+TEST(HalGlove, TrackerNoiseIsMostlySharedBetweenSensorsAndSlow) {
+  std::vector<HandKeyframe> still(1);
+  still[0].time_s = 0;
+  for (int s = 0; s < 4; ++s) still[0].sensor[s] = at(-0.4, 0.1 * s, 0.3);
+  ManualClock clock;
+  SimGlove glove(clock, 5, 0.015);
+  const GloveNoise model;
+  glove.setTrackerNoise(model);
+  EXPECT_EQ(glove.noise_m(), 0.0);
+  ASSERT_TRUE(glove.trackerNoise().has_value());
+  glove.load(std::make_unique<KeyframeHandMotion>(still));
+  std::vector<double> abs_err, rel_err;
+  for (clock.now_us = 0; clock.now_us < 300000000; clock.now_us += 33334) {
+    hal::GloveReading r;
+    if (glove.read(r) != hal::Status::kOk) continue;
+    abs_err.push_back(r.sensor[2].position_m[1] - 0.2);
+    rel_err.push_back((r.sensor[2].position_m[1] - r.sensor[0].position_m[1]) - 0.2);
+    const double* q = r.sensor[0].quaternion;
+    ASSERT_NEAR(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3], 1.0, 1e-9);
+  }
+  auto sd = [](const std::vector<double>& v) {
+    double m = 0, s = 0;
+    for (double x : v) m += x;
+    m /= v.size();
+    for (double x : v) s += (x - m) * (x - m);
+    return std::sqrt(s / (v.size() - 1));
+  };
+  ASSERT_GT(abs_err.size(), 8000u);
+  EXPECT_NEAR(sd(abs_err), model.sensorAxisSigma(), 0.25 * model.sensorAxisSigma());
+  // Relative: two sensors' own slow errors and jitter, sqrt(2 (4^2 + 1.5^2)) = 6.0 mm.
+  EXPECT_NEAR(sd(rel_err), std::sqrt(2 * (0.004 * 0.004 + 0.0015 * 0.0015)), 0.0012);
+  // Lag-one correlation of the absolute error: exp(-dt / tau) of the slow part.
+  double num = 0, den = 0;
+  for (size_t i = 1; i < abs_err.size(); ++i) num += abs_err[i] * abs_err[i - 1];
+  for (double x : abs_err) den += x * x;
+  EXPECT_GT(num / den, 0.85);
+  // White noise again on request; bad models are refused and change nothing.
+  glove.setNoise(0.01);
+  EXPECT_FALSE(glove.trackerNoise().has_value());
+  GloveNoise bad;
+  bad.correlation_time_s = 0;
+  EXPECT_THROW(glove.setTrackerNoise(bad), Error);
+  bad = GloveNoise{};
+  bad.sensor_sigma_m = -1;
+  EXPECT_THROW(glove.setTrackerNoise(bad), Error);
+  EXPECT_EQ(glove.noise_m(), 0.01);
+}
+
 TEST(HalGlove, KeyframesAreInterpolatedAndValidated) {
   std::vector<HandKeyframe> f(2);
   f[0].time_s = 0;
