@@ -24,16 +24,6 @@ namespace {
 /// The command's scene with the arm out of the camera's view when it does not say where it is.
 sim::Scene cameraScene(const Connection& con) { return robot::withArmOutOfView(con.scene()); }
 
-/// The calibration file, or, for a simulated robot started here, a calibration made now on
-/// the cleared table.
-vision::CalibratedCamera calibrationFor(Connection& con, link::SimClient& sim, const std::string& path) {
-  if (!path.empty()) return vision::loadCalibration(path);
-  if (!con.process)
-    throw Error("give --calibration FILE (from apprentice camera calibrate) for a robot given by --link");
-  std::fprintf(stderr, "calibrating the scene camera first (no --calibration given)\n");
-  return robot::calibrateOnClearedTable(sim, con.scene());
-}
-
 void addTeachObjects(CLI::App* teach) {
   auto* c = teach->add_subcommand("objects",
                                   "learn the scene's objects with the scene camera: each stood alone where the scene "
@@ -49,7 +39,7 @@ void addTeachObjects(CLI::App* teach) {
     if (scene.objects_size() == 0) throw Error("teach objects: the scene has no objects");
     con->startSimulatorIfNeeded();
     link::SimClient sim = con->sim("the simulator's camera and scenes");
-    const vision::CalibratedCamera cal = calibrationFor(*con, sim, *calibration);
+    const vision::CalibratedCamera cal = con->calibration(sim, *calibration, con->scene());
     const robot::TaughtObjects taught = robot::teachSceneObjects(sim, scene, cal);
     if (taught.learned.empty()) throw Error("teach objects: no object could be learned (" +
                                             taught.not_learned.front().second + ")");
@@ -91,7 +81,7 @@ void addPerceive(CLI::App& root) {
     const std::vector<vision::TableObject> objects = vision::loadTableObjects(*models);
     con->startSimulatorIfNeeded();
     link::SimClient sim = con->sim("the simulator's camera");
-    const vision::CalibratedCamera cal = calibrationFor(*con, sim, *calibration);
+    const vision::CalibratedCamera cal = con->calibration(sim, *calibration, con->scene());
     if (con->process) sim.loadScene(cameraScene(*con));
     robot::SimCamera camera(sim, "scene");
     robot::PerceiveReport r;
@@ -117,7 +107,7 @@ void addPerceive(CLI::App& root) {
 }
 
 static CommandRegistrar reg([](CLI::App& root) {
-  auto* teach = subcommandGroup(root, "teach", "teaching by showing: objects");
+  auto* teach = subcommandGroup(root, "teach", kTeachHelp);
   addTeachObjects(teach);
   addPerceive(root);
 });

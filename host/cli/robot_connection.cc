@@ -1,11 +1,13 @@
 #include "host/cli/robot_connection.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
 #include "common/error.h"
 #include "common/files.h"
+#include "host/robot/camera_setup.h"
 #include "host/robot/demo.h"
 
 namespace apprentice::cli {
@@ -43,6 +45,15 @@ sim::Scene Connection::scene() const {
   sim::Scene s;
   readJsonFile(scene_path, s);
   return s;
+}
+
+vision::CalibratedCamera Connection::calibration(link::SimClient& sim, const std::string& path,
+                                                 const sim::Scene& scene) {
+  if (!path.empty()) return vision::loadCalibration(path);
+  if (!process)
+    throw Error("give --calibration FILE (from apprentice camera calibrate) for a robot given by --link");
+  std::fprintf(stderr, "calibrating the scene camera first (no --calibration given)\n");
+  return robot::calibrateOnClearedTable(sim, scene);
 }
 
 link::SimClient Connection::sim(const std::string& what) {

@@ -10,6 +10,7 @@
 #include "host/link/link_client.h"
 #include "host/link/sim_client.h"
 #include "host/robot/sim_process.h"
+#include "host/vision/camera_calibration.h"
 
 namespace apprentice::cli {
 
@@ -33,10 +34,16 @@ struct Connection {
   /// A client of the sim endpoint; `what` says what it is needed for, in the error when there
   /// is none (--link without --sim).
   link::SimClient sim(const std::string& what = "ground-truth object poses");
+  /// The scene camera's calibration: the file at `path`, or, for a simulated robot started
+  /// here, one made now on the cleared table of `scene` (said on stderr).
+  vision::CalibratedCamera calibration(link::SimClient& sim, const std::string& path, const sim::Scene& scene);
 
   std::unique_ptr<robot::SimProcess> process;
   std::unique_ptr<link::LinkClient> client;
 };
+
+/// The help of the `teach` group, whichever area adds it first.
+inline constexpr const char* kTeachHelp = "teaching by showing: objects, demonstrations, tasks (thesis 5.2-5.5)";
 
 /// Comma-separated finite numbers, n_min to n_max of them; what names the option in errors.
 std::vector<double> parseList(const std::string& text, const std::string& what, size_t n_min, size_t n_max);

@@ -28,28 +28,6 @@ std::string fixed(double v, int digits) {
   return s.str();
 }
 
-std::string taskText(const TaskModel& t) {
-  std::ostringstream s;
-  s << "State  Object   Rel.pos   Rel.ori   x [m]     y [m]     theta [deg]  samples\n";
-  for (const GeneratedState& st : t.states)
-    s << std::left << std::setw(7) << st.id << std::setw(9) << st.object << std::setw(10)
-      << st.position_relative_to.value_or("-") << std::setw(10)
-      << st.orientation_relative_to.value_or("-") << std::setw(10) << fixed(st.x_m, 4)
-      << std::setw(10) << fixed(st.y_m, 4) << std::setw(13) << fixed(st.theta_deg, 1)
-      << st.samples << "\n";
-  for (size_t q = 0; q < t.sequences.size(); ++q) {
-    s << "sequence " << q + 1 << ": ";
-    for (size_t k = 0; k < t.sequences[q].size(); ++k) s << (k ? "-" : "") << t.sequences[q][k];
-    s << "\n";
-  }
-  s << "constraints (" << t.constraints.size() << "):";
-  for (const auto& c : t.constraints) s << " " << c.first << "<" << c.second;
-  s << "\ngoal:";
-  for (const auto& g : t.goal) s << " " << g;
-  s << "\n";
-  return s.str();
-}
-
 void learn(const std::string& path, bool as_json, const std::string& out, double min_dist_m) {
   DemonstrationSet spec;
   readJsonFile(path, spec);
@@ -58,7 +36,7 @@ void learn(const std::string& path, bool as_json, const std::string& out, double
   const TaskModel task = learnTask(demonstrationsFromSpec(spec, path), opt);
   const google::protobuf::Struct doc = taskToJson(task);
   if (!out.empty()) writeFileAtomic(out, reportJson(doc));
-  printReport(doc, as_json, taskText(task) + (out.empty() ? "" : "written to " + out + "\n"));
+  printReport(doc, as_json, formatTask(task) + (out.empty() ? "" : "written to " + out + "\n"));
 }
 
 std::vector<std::vector<std::string>> pairRows(const std::vector<std::pair<std::string, std::string>>& pairs) {

@@ -1,10 +1,14 @@
 #include "host/task/task_model.h"
 
 #include <cmath>
+#include <iomanip>
+#include <map>
 #include <set>
+#include <sstream>
 
 #include "common/error.h"
 #include "host/common/report_values.h"
+#include "host/task/task_planning.h"
 
 namespace apprentice::task {
 
@@ -173,6 +177,60 @@ std::vector<std::vector<LabelledStep>> labelledSequencesFromJson(const Struct& d
                             stringOf(field(s, "object", sf), sf + ".object")});
     }
   }
+  return out;
+}
+
+namespace {
+std::string fixedDigits(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+}  // namespace
+
+std::string formatTask(const TaskModel& t) {
+  std::ostringstream s;
+  s << "State  Object   Rel.pos   Rel.ori   x [m]     y [m]     theta [deg]  samples\n";
+  for (const GeneratedState& st : t.states)
+    s << std::left << std::setw(7) << st.id << std::setw(9) << st.object << std::setw(10)
+      << st.position_relative_to.value_or("-") << std::setw(10)
+      << st.orientation_relative_to.value_or("-") << std::setw(10) << fixedDigits(st.x_m, 4)
+      << std::setw(10) << fixedDigits(st.y_m, 4) << std::setw(13) << fixedDigits(st.theta_deg, 1)
+      << st.samples << "\n";
+  for (size_t q = 0; q < t.sequences.size(); ++q) {
+    s << "sequence " << q + 1 << ": ";
+    for (size_t k = 0; k < t.sequences[q].size(); ++k) s << (k ? "-" : "") << t.sequences[q][k];
+    s << "\n";
+  }
+  s << "constraints (" << t.constraints.size() << "):";
+  for (const auto& c : t.constraints) s << " " << c.first << "<" << c.second;
+  s << "\ngoal:";
+  for (const auto& g : t.goal) s << " " << g;
+  s << "\n";
+  return s.str();
+}
+
+std::vector<Constraint> adviceConstraints(const TaskModel& task, const std::string& advice) {
+  // The advice grammar is the planner's (parseAdvice), over a scene of the task's objects
+  // in which every object with a goal state has a target.
+  Scene scene;
+  scene.types.push_back(ObjectType{});
+  std::map<std::string, std::vector<std::string>> goals;  // object -> its goal states
+  for (const std::string& g : task.goal) goals[task.state(g, "goal").object].push_back(g);
+  for (const GeneratedState& st : task.states) {
+    if (scene.findObject(st.object) >= 0) continue;
+    SceneObject o;
+    o.name = st.object;
+    o.type = 0;
+    if (goals.count(st.object)) o.target = Pose2{};
+    scene.objects.push_back(o);
+  }
+  std::vector<Constraint> out;
+  std::set<Constraint> have(task.constraints.begin(), task.constraints.end());
+  for (const ObjectOrder& order : parseAdvice(scene, advice))
+    for (const std::string& a : goals[scene.objects[order.before].name])
+      for (const std::string& b : goals[scene.objects[order.after].name])
+        if (have.insert({a, b}).second) out.push_back({a, b});
   return out;
 }
 

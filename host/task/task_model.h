@@ -34,6 +34,16 @@ google::protobuf::Struct taskToJson(const TaskModel& task);
 /// constraints and goal naming states. `where` prefixes error messages.
 TaskModel taskFromJson(const google::protobuf::Struct& doc, const std::string& where);
 
+/// The task as text, as Tables 5.6 (states) and 5.7 (sequences) lay it out, then the
+/// constraints ("A<B") and the goal.
+std::string formatTask(const TaskModel& task);
+
+/// Human advice (section 5.3.4) as constraints between the task's goal states: "X first"
+/// (X's goal state before every other object's) or "X before Y", clauses separated by ',' or
+/// ';'. Constraints the task already has are not repeated. Throws Error naming the clause
+/// or an object without a goal state.
+std::vector<Constraint> adviceConstraints(const TaskModel& task, const std::string& advice);
+
 /// Reads {"sequences": [[{"state": "A", "object": "plate"}, ...], ...]}.
 std::vector<std::vector<LabelledStep>> labelledSequencesFromJson(const google::protobuf::Struct& doc,
                                                                  const std::string& where);

@@ -176,7 +176,9 @@ void SimulatedBoard::serve(const SimRequest& req, SimResponse& resp) {
         moves.push_back(ScriptedMove{m.object(), m.x(), m.y(), m.theta_deg(), m.grasp()});
       std::optional<double> white;
       if (d.has_white_glove_noise_m()) white = d.white_glove_noise_m();
-      startDemonstration(std::move(moves), d.seed(), d.speed() == 0 ? 1.0 : d.speed(), white);
+      const double speed = d.speed() == 0 ? 1.0 : d.speed();
+      if (d.check_only()) planDemonstration(std::move(moves), d.seed(), speed, white);
+      else startDemonstration(std::move(moves), d.seed(), speed, white);
       *resp.mutable_demonstration() = demonstrationStatus();
       break;
     }
@@ -254,13 +256,19 @@ void SimulatedBoard::playGlove(const grasp::GloveRecording& recording) {
   stopDemonstration();
 }
 
-void SimulatedBoard::startDemonstration(std::vector<ScriptedMove> moves, uint64_t seed, double speed,
-                                        std::optional<double> white_glove_noise_m) {
-  // The script and the noise are checked (the constructor throws) before anything changes.
+std::shared_ptr<DemonstratingPerson> SimulatedBoard::planDemonstration(std::vector<ScriptedMove> moves, uint64_t seed,
+                                                                      double speed,
+                                                                      std::optional<double> white_glove_noise_m) const {
   if (white_glove_noise_m && (!std::isfinite(*white_glove_noise_m) || *white_glove_noise_m < 0 ||
                               *white_glove_noise_m > 0.05))
     throw Error("demonstration: white_glove_noise_m must be in [0, 0.05]");
-  auto next = std::make_shared<DemonstratingPerson>(world_.scene(), world_.objectPoses(), std::move(moves), seed, speed);
+  return std::make_shared<DemonstratingPerson>(world_.scene(), world_.objectPoses(), std::move(moves), seed, speed);
+}
+
+void SimulatedBoard::startDemonstration(std::vector<ScriptedMove> moves, uint64_t seed, double speed,
+                                        std::optional<double> white_glove_noise_m) {
+  // The script and the noise are checked (planning throws) before anything changes.
+  auto next = planDemonstration(std::move(moves), seed, speed, white_glove_noise_m);
   if (white_glove_noise_m) glove_.setNoise(*white_glove_noise_m);
   else glove_.setTrackerNoise(GloveNoise{});
   if (operator_) operator_->stop();

@@ -123,6 +123,10 @@ class SimulatedBoard {
   /// error (GloveNoise's defaults), or white noise of white_glove_noise_m per axis when given.
   void startDemonstration(std::vector<ScriptedMove> moves, uint64_t seed, double speed = 1.0,
                           std::optional<double> white_glove_noise_m = std::nullopt);
+  /// Plans the demonstration startDemonstration would start, on the world as it is now, and
+  /// throws what it would throw; changes nothing.
+  std::shared_ptr<DemonstratingPerson> planDemonstration(std::vector<ScriptedMove> moves, uint64_t seed, double speed,
+                                                         std::optional<double> white_glove_noise_m) const;
   /// The demonstration's status, in firmware time (the person's own account: see sim.proto).
   DemonstrationStatus demonstrationStatus() const;
   /// The demonstration started last, for in-process observers; nullptr before the first.

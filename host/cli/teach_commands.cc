@@ -1,0 +1,203 @@
+// Teaching by demonstration from the command line (thesis 5.2-5.5): teach record (the
+// simulated person shows, the robot watches: glove and scene camera), teach learn (a task from
+// several recorded demonstrations), teach show (its states, sequences and constraints).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "common/files.h"
+#include "host/cli/registry.h"
+#include "host/cli/report_output.h"
+#include "host/cli/robot_connection.h"
+#include "host/cli/synthetic_sources.h"
+#include "host/grasp/hmm_recognizer.h"
+#include "host/robot/camera_setup.h"
+#include "host/robot/object_teaching.h"
+#include "host/task/task_model.h"
+#include "host/teaching/demonstration_recording.h"
+#include "host/teaching/teaching_script.h"
+#include "host/vision/table_object.h"
+#include "proto/task.pb.h"
+#include "proto/teaching.pb.h"
+#include "sim/human_hand/human_hand.h"
+
+namespace apprentice::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The grasp recognizer the robot brings to a demonstration: a model file, or an HMM
+/// recognizer (4.3.4) trained now on emulated users 901-903 (10 trials of every grasp type
+/// each), people other than the demonstrating person.
+std::unique_ptr<grasp::GraspRecognizer> teachingGraspRecognizer(const std::string& model_path) {
+  if (!model_path.empty()) {
+    grasp::GraspRecognizerModel model;
+    readProtoFile(model_path, model);
+    return grasp::recognizerFromProto(model, model_path);
+  }
+  std::vector<grasp::GloveRecording> training;
+  for (uint64_t user : {901, 902, 903})
+    for (auto& r : emulatedRecordings(user, sim::emulatedGraspNames(), 0, 10)) training.push_back(std::move(r));
+  return std::make_unique<grasp::HmmGraspRecognizer>(grasp::HmmGraspRecognizer::train(training, {}));
+}
+
+struct RecordArgs {
+  std::string script, out, calibration, models, grasp_model;
+  teaching::RecordOptions options;
+  double white_glove_noise_m = -1;
+  Connection con;
+};
+
+std::string recordText(const teaching::RecordingReport& r) {
+  std::ostringstream t;
+  char line[256];
+  t << "seen before the demonstration:";
+  for (const auto& m : r.initial()) {
+    std::snprintf(line, sizeof(line), " %s (%.3f, %.3f, %.1f deg)", m.object().c_str(), m.x(), m.y(), m.theta_deg());
+    t << line;
+  }
+  t << "\n";
+  for (int i = 0; i < r.handlings_size(); ++i) {
+    const auto& h = r.handlings(i);
+    std::snprintf(line, sizeof(line), "handling %d: closed %.2f s, released %.2f s, grasp %s: ", i + 1,
+                  h.grasp_closed_s(), h.released_s(), h.grasp().empty() ? "?" : h.grasp().c_str());
+    t << line;
+    if (h.object().empty()) {
+      t << "nothing seen moved\n";
+    } else {
+      std::snprintf(line, sizeof(line), "%s to (%.3f, %.3f) m, %.1f deg (moved %.0f mm, seen in %s)\n",
+                    h.object().c_str(), h.x(), h.y(), h.theta_deg(), h.moved_m() * 1000, h.frame().c_str());
+      t << line;
+    }
+  }
+  for (const auto& w : r.warnings()) t << "warning: " << w << "\n";
+  t << r.glove_samples() << " glove samples, " << r.frames_grabbed() << " frames over "
+    << r.duration_s() << " s; written to " << r.out();
+  return t.str();
+}
+
+void addRecord(CLI::App* teach) {
+  auto* c = teach->add_subcommand("record", "the simulated person performs a script while the robot watches "
+                                            "(glove and scene camera, no ground truth); writes what it observed");
+  auto a = std::make_shared<RecordArgs>();
+  c->add_option("--script", a->script, "{\"scene\": FILE or inline scene, \"moves\": [{\"object\", \"x\", \"y\", "
+                                       "\"theta_deg\"[, \"grasp\"]}]}")
+      ->required();
+  c->add_option("--out", a->out, "new folder: observations.json, recording.json, glove.pb, frames/")->required();
+  c->add_option("--seed", a->options.seed, "who the person is, and their variation")->capture_default_str();
+  c->add_option("--person-speed", a->options.person_speed, "divides the person's durations (0.2 .. 5)")
+      ->capture_default_str();
+  c->add_option("--calibration", a->calibration, "the scene camera's calibration (default: calibrate now)");
+  c->add_option("--models", a->models, "folder of object models (default: teach the scene's objects now)");
+  c->add_option("--grasp-model", a->grasp_model,
+                "grasp recognizer model (grasp train; default: an HMM trained now on emulated users 901-903)");
+  c->add_option("--white-glove-noise", a->white_glove_noise_m,
+                "the person's glove with white noise of this std per axis (m) instead of a tracker's error");
+  a->con.addOptions(c);
+  c->callback([a] {
+    if (fs::exists(a->out)) throw Error(a->out + " exists: give a new folder for the recording");
+    const teaching::TeachingScript script = teaching::loadScript(a->script);
+    if (a->white_glove_noise_m >= 0) a->options.white_glove_noise_m = a->white_glove_noise_m;
+    const std::vector<vision::TableObject> given_models =
+        a->models.empty() ? std::vector<vision::TableObject>{} : vision::loadTableObjects(a->models);
+    auto recognizer = teachingGraspRecognizer(a->grasp_model);
+    a->con.no_ground_truth = true;
+    link::LinkClient& link = a->con.open();
+    link::SimClient sim = a->con.sim("the simulator's camera and person");
+    const sim::Scene scene = robot::withArmOutOfView(script.scene);
+    sim.loadScene(scene);
+    teaching::checkDemonstration(sim, script.moves, a->options);  // before calibrating and teaching
+    const vision::CalibratedCamera cal = a->con.calibration(sim, a->calibration, scene);
+    std::vector<vision::TableObject> models = given_models;
+    if (models.empty()) {
+      std::fprintf(stderr, "teaching the scene's objects first (no --models given)\n");
+      models = robot::teachSceneObjects(sim, scene, cal).learned;
+      if (models.empty()) throw Error("teach record: no object of the scene could be learned");
+    }
+    sim.loadScene(scene);
+    const teaching::RecordedDemonstration rec =
+        teaching::recordDemonstration(link, sim, cal, models, *recognizer, script.moves, a->options);
+    teaching::writeRecording(a->out, rec);
+    const teaching::RecordingReport report = teaching::recordingReport(rec, a->out);
+    printReport(report, a->con.json, recordText(report));
+  });
+}
+
+struct LearnArgs {
+  std::vector<std::string> dirs, advice;
+  std::string out;
+  double min_dist_m = 0.10;
+  bool json = false;
+};
+
+void addLearn(CLI::App* teach) {
+  auto* c = teach->add_subcommand("learn", "learn states, sequences, constraints and goal (5.4) from recorded "
+                                           "demonstrations (teach record folders)");
+  auto a = std::make_shared<LearnArgs>();
+  c->add_option("dirs", a->dirs, "recording folders (each with observations.json)")->required();
+  c->add_option("--out", a->out, "task model file (JSON)")->required();
+  c->add_option("--advice", a->advice, "human advice (5.3.4): \"X first\" or \"X before Y\" (repeatable)");
+  c->add_option("--min-cluster-distance", a->min_dist_m, "state generation: smallest distance between states (m)")
+      ->capture_default_str();
+  c->add_flag("--json", a->json, "print the task as JSON");
+  c->callback([a] {
+    if (!(a->min_dist_m > 0) || !std::isfinite(a->min_dist_m)) throw Error("--min-cluster-distance must be positive");
+    task::DemonstrationSet all;
+    for (const std::string& d : a->dirs) {
+      const std::string path = (fs::path(d) / "observations.json").string();
+      if (!fs::exists(path)) throw Error(d + ": no observations.json (not a teach record folder)");
+      task::DemonstrationSet one;
+      readJsonFile(path, one);
+      for (const auto& demo : one.demonstrations()) *all.add_demonstrations() = demo;
+    }
+    task::StateGenerationOptions opt;
+    opt.min_cluster_distance_m = a->min_dist_m;
+    task::TaskModel model = task::learnTask(task::demonstrationsFromSpec(all, "the recordings"), opt);
+    std::vector<task::Constraint> advised;
+    for (const std::string& adv : a->advice)
+      for (const auto& c : task::adviceConstraints(model, adv)) {
+        model.constraints.push_back(c);
+        advised.push_back(c);
+      }
+    google::protobuf::Struct doc = task::taskToJson(model);
+    auto* list = (*doc.mutable_fields())["advice"].mutable_list_value();
+    for (const std::string& adv : a->advice) list->add_values()->set_string_value(adv);
+    writeFileAtomic(a->out, reportJson(doc));
+    std::string text = task::formatTask(model);
+    if (!advised.empty()) text += std::to_string(advised.size()) + " constraint(s) from advice\n";
+    printReport(doc, a->json, text + "written to " + a->out);
+  });
+}
+
+void addShow(CLI::App* teach) {
+  auto* c = teach->add_subcommand("show", "print a learned task: states (Table 5.6), sequences (Table 5.7), "
+                                          "constraints and goal");
+  auto path = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  c->add_option("task", *path, "task model file (teach learn or task learn --out)")->required();
+  c->add_flag("--json", *json, "print it as JSON");
+  c->callback([path, json] {
+    google::protobuf::Struct doc;
+    readJsonStruct(*path, doc);
+    const task::TaskModel model = task::taskFromJson(doc, *path);
+    std::string text = task::formatTask(model);
+    text.pop_back();
+    printReport(task::taskToJson(model), *json, text);
+  });
+}
+
+static CommandRegistrar reg([](CLI::App& root) {
+  auto* teach = subcommandGroup(root, "teach", kTeachHelp);
+  addRecord(teach);
+  addLearn(teach);
+  addShow(teach);
+});
+
+}  // namespace
+}  // namespace apprentice::cli
