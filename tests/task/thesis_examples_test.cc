@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/error.h"
 #include "common/files.h"
 #include "host/task/task_planning.h"
 #include "proto/task.pb.h"
@@ -53,6 +54,22 @@ TEST(TaskThesis, Table5_7SequencesAndTheirThreeConstraints) {
   EXPECT_EQ(t.sequences, seqs);
   EXPECT_EQ(t.constraints, (std::vector<Constraint>{{"C", "D"}, {"C", "E"}, {"D", "E"}}));
   EXPECT_EQ(t.goal, (std::vector<std::string>{"C", "D", "E"}));
+}
+
+// Advice (5.3.4) on a learned task becomes constraints between goal states: Table 5.6's goal
+// is C (tape), D (block), E (box), and C<D, C<E, D<E are already learned, so "box before
+// block" adds E<D (the planner then refuses the cycle) and "tape first" adds nothing.
+TEST(TaskThesis, AdviceBecomesConstraintsBetweenGoalStates) {
+  TaskModel t = learnTable5_5();
+  EXPECT_TRUE(adviceConstraints(t, "tape first").empty());
+  EXPECT_EQ(adviceConstraints(t, "box before block"), (std::vector<Constraint>{{"E", "D"}}));
+  t.constraints.clear();
+  const auto both = adviceConstraints(t, "tape first; box before block");
+  EXPECT_EQ(std::set<Constraint>(both.begin(), both.end()), (std::set<Constraint>{{"C", "D"}, {"C", "E"}, {"E", "D"}}));
+  EXPECT_EQ(both.size(), 3u);
+  EXPECT_THROW(adviceConstraints(t, "mug first"), Error);
+  EXPECT_THROW(adviceConstraints(t, "tape, then the box"), Error);
+  EXPECT_THROW(adviceConstraints(t, "box before box"), Error);
 }
 
 TEST(TaskThesis, Table5_4SequencesGiveThirtyTwoConstraints) {
