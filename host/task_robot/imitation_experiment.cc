@@ -13,6 +13,14 @@ namespace apprentice::task_robot {
 
 namespace {
 task::Pose2 P(double x, double y, double th_deg) { return {x, y, th_deg * M_PI / 180.0}; }
+
+void countTask(ExperimentResult& out, const ExperimentTask& et) {
+  out.successes += et.result.success ? 1 : 0;
+  out.outcomes[outcomeName(et.result.outcome)]++;
+  out.replans += et.result.replans;
+  out.sim_time_s += et.result.sim_time_s;
+  out.tasks.push_back(et);
+}
 }  // namespace
 
 std::vector<Configuration> imitationConfigurations() {
@@ -71,11 +79,7 @@ ExperimentResult runImitationExperiment(link::LinkClient& link, link::SimClient&
     et.source = s;
     et.target = t;
     et.result = runTask(link, sim, scene, {}, options);
-    out.successes += et.result.success ? 1 : 0;
-    out.outcomes[outcomeName(et.result.outcome)]++;
-    out.replans += et.result.replans;
-    out.sim_time_s += et.result.sim_time_s;
-    out.tasks.push_back(et);
+    countTask(out, et);
     if (progress) progress(out.tasks.back());
   }
   return out;
@@ -105,16 +109,10 @@ void validateImitationOptions(const ImitationOptions& o) {
                   "' is not SOURCE-TARGET with two different configurations 1.." + std::to_string(n));
 }
 
-ImitationReport runImitationEvaluation(link::LinkClient& link, link::SimClient& sim, const ImitationOptions& o,
-                                       const std::function<void(const ExperimentTask&)>& progress) {
-  validateImitationOptions(o);
-  std::vector<std::pair<int, int>> pairs;
-  for (const auto& [s, t] : o.tasks) pairs.push_back({s - 1, t - 1});
-  RunOptions opt;
-  opt.max_replans = o.max_replans;
-  const auto t0 = std::chrono::steady_clock::now();
-  const ExperimentResult res = runImitationExperiment(link, sim, opt, pairs, progress);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+namespace {
+
+// Table 5.2's report of the tasks run.
+ImitationReport imitationReport(const ExperimentResult& res, double wall_s, Perception perception) {
   const int n = static_cast<int>(imitationConfigurations().size());
   const int total = static_cast<int>(res.tasks.size());
   std::vector<std::vector<std::string>> table(n, std::vector<std::string>(n, "-"));
@@ -126,7 +124,7 @@ ImitationReport runImitationEvaluation(link::LinkClient& link, link::SimClient& 
   for (const auto& [k, v] : res.outcomes) (*r.mutable_outcomes())[k] = static_cast<uint32_t>(v);
   r.set_replans(static_cast<uint32_t>(res.replans));
   r.set_sim_time_s(res.sim_time_s);
-  r.set_wall_time_s(wall);
+  r.set_wall_time_s(wall_s);
   *r.mutable_table() = report::stringRows(table);
   for (const auto& t : res.tasks) {
     ImitationRun* run = r.add_runs();
@@ -134,7 +132,67 @@ ImitationReport runImitationEvaluation(link::LinkClient& link, link::SimClient& 
     run->set_source(static_cast<uint32_t>(t.source + 1));
     run->set_target(static_cast<uint32_t>(t.target + 1));
   }
+  r.set_perception(perceptionName(perception));
   return r;
+}
+
+std::vector<std::pair<int, int>> zeroBasedPairs(const ImitationOptions& o) {
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& [s, t] : o.tasks) pairs.push_back({s - 1, t - 1});
+  if (pairs.empty()) {
+    const int n = static_cast<int>(imitationConfigurations().size());
+    for (int s = 0; s < n; ++s)
+      for (int t = 0; t < n; ++t)
+        if (s != t) pairs.push_back({s, t});
+  }
+  return pairs;
+}
+
+}  // namespace
+
+ImitationReport runImitationEvaluation(link::LinkClient& link, link::SimClient& sim, const ImitationOptions& o,
+                                       const std::function<void(const ExperimentTask&)>& progress) {
+  validateImitationOptions(o);
+  if (o.perception != Perception::kGroundTruth)
+    throw Error("runImitationEvaluation reads ground truth: use runVisionImitationEvaluation for vision");
+  RunOptions opt;
+  opt.max_replans = o.max_replans;
+  const auto t0 = std::chrono::steady_clock::now();
+  const ExperimentResult res = runImitationExperiment(link, sim, opt, zeroBasedPairs(o), progress);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return imitationReport(res, wall, Perception::kGroundTruth);
+}
+
+ImitationReport runVisionImitationEvaluation(const robot::SimProcessOptions& simulator, const ImitationOptions& o,
+                                             const std::function<void(const ExperimentTask&)>& progress) {
+  validateImitationOptions(o);
+  if (o.perception != Perception::kVision)
+    throw Error("runVisionImitationEvaluation runs with vision: use runImitationEvaluation for ground truth");
+  checkVisionSetupSources(o.vision_sources);
+  const auto t0 = std::chrono::steady_clock::now();
+  VisionSetup setup;
+  {
+    // The objects are taught once, standing at configuration 1 (the robot scene's start).
+    SimulatedRobot teacher(simulator);
+    setup = setUpVision(teacher.sim, simSceneFor(imitationScene(0, 1)), o.vision_sources);
+  }
+  RunOptions opt;
+  opt.max_replans = o.max_replans;
+  ExperimentResult res;
+  for (const auto& [s, t] : zeroBasedPairs(o)) {
+    // A simulator of its own per task: it refuses ground truth until this task's run is over.
+    SimulatedRobot robot(simulator);
+    const task::Scene scene = imitationScene(s, t);
+    robot.sim.loadScene(simSceneFor(scene));
+    ExperimentTask et;
+    et.source = s;
+    et.target = t;
+    et.result = runTaskWithVision(robot.link, robot.sim, scene, {}, setup, opt);
+    countTask(res, et);
+    if (progress) progress(res.tasks.back());
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return imitationReport(res, wall, Perception::kVision);
 }
 
 }  // namespace apprentice::task_robot

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "host/task_robot/task_execution.h"
+#include "host/task_robot/vision_run.h"
 #include "proto/task_robot_report.pb.h"
 
 namespace apprentice::task_robot {
@@ -55,6 +56,10 @@ struct ImitationOptions {
   /// all 30 ordered pairs.
   std::vector<std::pair<int, int>> tasks;
   int max_replans = 2;  ///< re-plans allowed per task, in [0, 20]
+  /// Vision: each task on a simulator of its own that refuses ground truth until the run is
+  /// over (runVisionImitationEvaluation); ground truth: the simulator's poses.
+  Perception perception = Perception::kVision;
+  VisionSetupSources vision_sources;  ///< calibration and models from files, or made at the start
 };
 
 /// Pairs given as text, "1-2,5-3" (from 1), for ImitationOptions::tasks. Throws
@@ -66,10 +71,22 @@ std::vector<std::pair<int, int>> parseTaskPairs(const std::string& text);
 /// a simulator.
 void validateImitationOptions(const ImitationOptions& options);
 
-/// Runs the experiment (runImitationExperiment) on the robot behind link and sim and returns
-/// its report: Table 5.2's outcomes per source and target, the counts and every task's run.
+/// Runs the experiment (runImitationExperiment) with ground truth on the robot behind link
+/// and sim and returns its report: Table 5.2's outcomes per source and target, the counts and
+/// every task's run. Throws apprentice::Error when options.perception is not ground truth.
 ImitationReport runImitationEvaluation(link::LinkClient& link, link::SimClient& sim,
                                        const ImitationOptions& options,
                                        const std::function<void(const ExperimentTask&)>& progress = {});
+
+/// Runs the experiment with the robot's own eyes: a first simulator (started with
+/// `simulator`, which should refuse ground truth) calibrates the scene camera on the cleared
+/// table and teaches box, block and tape standing at configuration 1 (or the files of
+/// options.vision_sources are used); then every task runs on a fresh simulator started with
+/// `simulator`, observed by the camera alone, and is scored with the ground truth revealed
+/// after it (runTaskWithVision). The report is that of runImitationEvaluation, with
+/// perception "vision"; `successes` and the outcomes are the scored ones.
+ImitationReport runVisionImitationEvaluation(const robot::SimProcessOptions& simulator,
+                                             const ImitationOptions& options,
+                                             const std::function<void(const ExperimentTask&)>& progress = {});
 
 }  // namespace apprentice::task_robot

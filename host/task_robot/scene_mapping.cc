@@ -107,8 +107,16 @@ sim::Scene simSceneFor(const task::Scene& scene, const SimSceneOptions& o) {
     p->set_qw(std::cos(ob.pose.theta_rad / 2));
     p->set_qz(std::sin(ob.pose.theta_rad / 2));
     so->set_color(i == 0 ? "#c03020" : i == 1 ? "#30a040" : "#2050c0");
+    so->set_texture_top(printedTopOf(t.name));
   }
   return s;
+}
+
+std::string printedTopOf(const std::string& type) {
+  if (type == "box") return "opencv:graf1.png";
+  if (type == "block") return "opencv:graf3.png";
+  if (type == "tape") return "opencv:messi5.jpg";
+  return "";
 }
 
 task::Pose2 tablePoseOf(const Eigen::Isometry3d& T) {
@@ -148,7 +156,8 @@ std::vector<ObservedObject> observeObjects(const task::Scene& scene,
 }
 
 void updateScenePoses(task::Scene& scene, const std::vector<ObservedObject>& observed) {
-  for (const auto& o : observed) scene.objects.at(scene.objectIndex(o.name, "observed object")).pose = o.table_pose;
+  for (const auto& o : observed)
+    if (o.seen) scene.objects.at(scene.objectIndex(o.name, "observed object")).pose = o.table_pose;
 }
 
 GoalError goalError(const task::Pose2& a, const task::Pose2& t) {

@@ -23,9 +23,20 @@ struct SimSceneOptions {
 
 /// The simulator scene of a planner scene: every object a box of its type's footprint and
 /// height, standing on the table (its centre at half its height) at its current pose; the
-/// table of the robot demo (1.6 x 1.2 m, top at z = 0). Throws apprentice::Error when an
-/// object's type is not graspable by the parallel jaws (see checkGripperFits).
+/// table of the robot demo (1.6 x 1.2 m, top at z = 0). Objects of the types of
+/// robotSceneSpec() carry a printed top face (printedTopOf) so the scene camera can learn
+/// them and tell them apart; their sides keep a plain colour. Throws apprentice::Error when
+/// an object's type is not graspable by the parallel jaws (see checkGripperFits).
 sim::Scene simSceneFor(const task::Scene& scene, const SimSceneOptions& options = {});
+
+/// The image printed on the top face of objects of type `type` ("opencv:NAME", one of
+/// OpenCV's sample photographs), or "" for a type without one (plain colour). The box, block
+/// and tape get graf1.png, graf3.png and messi5.jpg: of 21 sample photographs these kept the
+/// most SIFT features on a 4 to 7 cm face seen by the scene camera, and perception found
+/// each object in 59 of 60 random placements within 2 mm and 2 degrees (README). Only the top
+/// is printed: one image on all four sides would let a side seen after a quarter turn match
+/// the side that was learned, and pull the heading off by 90 degrees.
+std::string printedTopOf(const std::string& type);
 
 /// Throws apprentice::Error naming the type and grasp when a grasp closes across a side
 /// wider than kMaxGraspWidth_m.
@@ -40,9 +51,13 @@ task::Pose2 tablePoseOf(const Eigen::Isometry3d& pose);
 /// Angle (rad) between the body's z axis and the vertical: 0 for an object standing upright.
 double tilt_rad(const Eigen::Isometry3d& pose);
 
-/// Ground truth read back from the simulator for the planner's objects.
+/// Where one of the planner's objects is: ground truth read back from the simulator, or what
+/// the scene camera saw (see world_observer.h).
 struct ObservedObject {
   std::string name;
+  /// False when the object was looked for and not found (vision only); pose and table_pose
+  /// are then meaningless.
+  bool seen = true;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< 3-D, base frame
   task::Pose2 table_pose;                                  ///< projected on the table
   double tilt_rad = 0.0;
@@ -53,7 +68,7 @@ struct ObservedObject {
 std::vector<ObservedObject> observeObjects(const task::Scene& scene,
                                            const std::vector<sim::ObjectPose>& poses);
 
-/// Sets every object's current pose in scene to the observed table pose.
+/// Sets every seen object's current pose in scene to the observed table pose.
 void updateScenePoses(task::Scene& scene, const std::vector<ObservedObject>& observed);
 
 /// Error of an object against its target, on the table plane.

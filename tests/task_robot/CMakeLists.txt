@@ -9,3 +9,11 @@ target_compile_definitions(task_robot_run_tests PRIVATE APPRENTICE_SOURCE_DIR="$
 if(TARGET apprentice-firmware)
   add_dependencies(task_robot_run_tests apprentice-firmware)
 endif()
+# With the robot's own eyes (apprentice-firmware --no-ground-truth): a disturbance recovered by
+# camera, F1, one imitation task with vision.
+apprentice_test(task_robot_vision_tests SOURCES vision_run_test.cc
+  LIBS apprentice_task_robot apprentice_report_output LABELS sim)
+target_compile_definitions(task_robot_vision_tests PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
+if(TARGET apprentice-firmware)
+  add_dependencies(task_robot_vision_tests apprentice-firmware)
+endif()

@@ -16,6 +16,7 @@ TEST(task_robot_report, OneTaskOfTheImitationExperiment) {
   UnpacedRobot robot;
   ImitationOptions o;
   o.tasks = {{1, 2}};
+  o.perception = Perception::kGroundTruth;
   int progress = 0;
   const ImitationReport r = runImitationEvaluation(robot.client, robot.sim, o, [&](const ExperimentTask& t) {
     EXPECT_EQ(t.source, 0);
@@ -23,6 +24,8 @@ TEST(task_robot_report, OneTaskOfTheImitationExperiment) {
     ++progress;
   });
   EXPECT_EQ(progress, 1);
+  EXPECT_EQ(r.perception(), "ground-truth");
+  EXPECT_EQ(r.runs(0).run().perception(), "ground-truth");
   EXPECT_EQ(r.tasks(), 1u);
   EXPECT_LE(r.successes(), r.tasks());
   EXPECT_DOUBLE_EQ(r.success_rate(), r.successes() / 1.0);

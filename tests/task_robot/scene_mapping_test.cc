@@ -31,7 +31,14 @@ TEST(task_robot_mapping, SimSceneHasEveryObjectAsABoxOfItsTypeStandingOnTheTable
     EXPECT_DOUBLE_EQ(o.size_m().z(), t.height_m);
     EXPECT_DOUBLE_EQ(o.pose().position_m().z(), t.height_m / 2);
     EXPECT_NEAR(o.mass_kg(), 400.0 * t.size_m.x() * t.size_m.y() * t.height_m, 1e-12);
+    // A printed top face of its own for the camera; plain sides (see printedTopOf).
+    EXPECT_EQ(o.texture_top(), printedTopOf(t.name));
+    EXPECT_EQ(o.texture_top().rfind("opencv:", 0), 0u) << o.name();
+    EXPECT_EQ(o.texture(), "");
   }
+  EXPECT_NE(s.objects(0).texture_top(), s.objects(1).texture_top());
+  EXPECT_NE(s.objects(1).texture_top(), s.objects(2).texture_top());
+  EXPECT_EQ(printedTopOf("unknown type"), "");
   const auto& block = s.objects(1);
   EXPECT_DOUBLE_EQ(block.pose().position_m().x(), -0.45);
   EXPECT_DOUBLE_EQ(block.pose().position_m().y(), 0.02);

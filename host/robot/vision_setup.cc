@@ -1,0 +1,68 @@
+#include "host/robot/vision_setup.h"
+
+#include "common/error.h"
+#include "host/robot/camera_setup.h"
+#include "host/robot/object_teaching.h"
+
+namespace apprentice::robot {
+
+const char* perceptionName(Perception p) { return p == Perception::kVision ? "vision" : "ground-truth"; }
+
+Perception parsePerception(const std::string& text) {
+  if (text == "vision") return Perception::kVision;
+  if (text == "ground-truth") return Perception::kGroundTruth;
+  throw Error("--perception: '" + text + "' is neither vision nor ground-truth");
+}
+
+namespace {
+vision::CalibratedCamera loadCalibrationOption(const std::string& path) {
+  try {
+    return vision::loadCalibration(path);
+  } catch (const Error& e) {
+    throw Error(std::string("--calibration: ") + e.what());
+  }
+}
+std::vector<vision::TableObject> loadModelsOption(const std::string& dir) {
+  try {
+    return vision::loadTableObjects(dir);
+  } catch (const Error& e) {
+    throw Error(std::string("--models: ") + e.what());
+  }
+}
+}  // namespace
+
+void checkVisionSetupSources(const VisionSetupSources& s) {
+  if (!s.calibration_path.empty()) {
+    const vision::CalibratedCamera c = loadCalibrationOption(s.calibration_path);
+    if (!c.base_from_camera)
+      throw Error("--calibration: " + s.calibration_path +
+                  " has no camera pose on the table (calibrate the scene camera, not the wrist camera)");
+  }
+  if (!s.models_dir.empty()) loadModelsOption(s.models_dir);
+}
+
+VisionSetup setUpVision(link::SimClient& sim, const sim::Scene& scene, const VisionSetupSources& sources) {
+  checkVisionSetupSources(sources);
+  VisionSetup v;
+  v.calibration = sources.calibration_path.empty() ? calibrateOnClearedTable(sim, scene)
+                                                   : loadCalibrationOption(sources.calibration_path);
+  if (sources.models_dir.empty()) {
+    const TaughtObjects taught = teachSceneObjects(sim, withArmOutOfView(scene), v.calibration);
+    if (!taught.not_learned.empty())
+      throw Error("the scene camera could not learn object '" + taught.not_learned.front().first +
+                  "': " + taught.not_learned.front().second);
+    v.models = taught.learned;
+  } else {
+    v.models = loadModelsOption(sources.models_dir);
+  }
+  for (const sim::SceneObject& o : scene.objects()) {
+    bool found = false;
+    for (const auto& m : v.models) found = found || m.name == o.name();
+    if (!found) throw Error("--models: " + sources.models_dir + " has no model of object '" + o.name() + "'");
+  }
+  // Calibrating and teaching changed the world: put the scene back as it was asked for.
+  if (sources.calibration_path.empty() || sources.models_dir.empty()) sim.loadScene(scene);
+  return v;
+}
+
+}  // namespace apprentice::robot

@@ -1,0 +1,49 @@
+// What the robot needs before it can see its objects (thesis 5.3.1, 6.3.1): the scene
+// camera's calibration and the objects learned by the camera, from files (`camera
+// calibrate`, `teach objects`) or made on the simulator now, the way a person would: the
+// table cleared for the chessboard, then each object stood alone where the scene puts it.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "host/link/sim_client.h"
+#include "host/vision/camera_calibration.h"
+#include "host/vision/table_object.h"
+#include "proto/sim.pb.h"
+
+namespace apprentice::robot {
+
+/// Where a run's object poses come from.
+enum class Perception { kVision, kGroundTruth };
+/// "vision", "ground-truth".
+const char* perceptionName(Perception p);
+/// The command line's --perception value; throws apprentice::Error naming --perception and
+/// the value otherwise.
+Perception parsePerception(const std::string& text);
+
+/// What vision needs: the scene camera's calibration and the learned objects.
+struct VisionSetup {
+  vision::CalibratedCamera calibration;
+  std::vector<vision::TableObject> models;
+};
+
+/// Where the calibration and the models come from: files, or, left empty, made on the
+/// simulator now.
+struct VisionSetupSources {
+  std::string calibration_path;  ///< a calibration file; empty: calibrate on the cleared table
+  std::string models_dir;        ///< a folder of NAME.table.pb; empty: teach the scene's objects
+};
+
+/// Throws apprentice::Error naming the option (--calibration, --models) when a given file or
+/// folder cannot be read or is not what it should be; callers check before a simulator starts.
+void checkVisionSetupSources(const VisionSetupSources& sources);
+
+/// Calibrates the scene camera on `scene`'s cleared table and teaches each object of `scene`
+/// standing where the scene puts it (the arm out of view), unless the sources give the
+/// calibration or the models; when it calibrated or taught, it loads `scene` again at the
+/// end (with both from files it changes nothing in the simulator). Throws apprentice::Error
+/// when the calibration fails, or an object of `scene` cannot be learned or has no model in
+/// the folder (naming it and why).
+VisionSetup setUpVision(link::SimClient& sim, const sim::Scene& scene, const VisionSetupSources& sources = {});
+
+}  // namespace apprentice::robot
