@@ -25,6 +25,7 @@
 #include "host/robot/object_teaching.h"
 #include "host/robot/sim_camera.h"
 #include "host/robot/vision_pick_place.h"
+#include "host/robot/vision_setup.h"
 #include "host/robot/sim_process.h"
 #include "proto/robot.pb.h"
 #include "proto/robot_report.pb.h"
@@ -214,46 +215,156 @@ std::string placeText(const robot::PlaceResult& r, const std::string& object) {
   return buf;
 }
 
+// --perception, --calibration and --models of pick and place.
+struct PerceptionOptions {
+  std::string perception = "vision";
+  robot::VisionSetupSources sources;
+
+  void add(CLI::App* c) {
+    c->add_option("--perception", perception,
+                  "vision: the scene camera finds the object (the simulator started here refuses ground truth "
+                  "until the end, then it scores); ground-truth: the simulator's object poses")
+        ->capture_default_str();
+    c->add_option("--calibration", sources.calibration_path,
+                  "vision: the scene camera's calibration (camera calibrate); default: calibrate on the cleared table");
+    c->add_option("--models", sources.models_dir,
+                  "vision: folder of object models (teach objects); default: teach the scene's objects first");
+  }
+  /// Checks before a simulator starts; returns whether the run is with vision.
+  bool check(const Connection& con) const {
+    const bool vision = robot::parsePerception(perception) == robot::Perception::kVision;
+    if (!vision && (!sources.calibration_path.empty() || !sources.models_dir.empty()))
+      throw Error("--calibration and --models are for --perception vision");
+    robot::checkVisionSetupSources(sources);
+    if (vision && !con.link_url.empty() && (sources.calibration_path.empty() || sources.models_dir.empty()))
+      throw Error("--perception vision with --link needs --calibration and --models: teaching here would "
+                  "replace the world of that simulator");
+    return vision;
+  }
+};
+
+void revealGroundTruth(link::SimClient& sim) {
+  sim::SimRequest reveal;
+  reveal.set_reveal_ground_truth(true);
+  sim.request(reveal);
+}
+
+/// A pick and place with the robot's own eyes (the demo, and place with vision): calibrate the
+/// scene camera and learn the scene's objects (or read them from files), then find the
+/// object, pick, place and check it by camera; ground truth only to score.
+robot::PlaceReport visionPlace(link::LinkClient& l, link::SimClient& sim, const sim::Scene& scene,
+                               const std::string& object, const robot::TablePose& target,
+                               const robot::VisionSetupSources& sources, std::string& text) {
+  const sim::SceneObject& obj = robot::findObject(scene, object);
+  const double table_z = scene.has_table() ? scene.table().center_m().z() : 0.0;
+  const uint64_t t0 = sim.getTime_us();
+  const robot::VisionSetup setup = robot::setUpVision(sim, scene, sources);
+  robot::SimCamera camera(sim, "scene");
+  const robot::VisionPickPlaceResult v =
+      robot::pickAndPlaceWithVision(l, camera, setup.calibration, setup.models, obj, target, table_z);
+  const uint64_t t1 = sim.getTime_us();
+  // The run is over: only now is the simulator asked where things really are.
+  revealGroundTruth(sim);
+  robot::PlaceResult r = robot::measurePlacement(obj, robot::toIsometry(sim.getPose(object)), target, table_z);
+  r.sim_time_s = (t1 - t0) * 1e-6;
+  robot::PlaceReport o = placeReport(r, object, target);
+  o.set_perception("vision");
+  o.set_perceived_error_m(std::hypot(v.perceived_pick.x_m - obj.pose().position_m().x(),
+                                     v.perceived_pick.y_m - obj.pose().position_m().y()));
+  o.set_attempts(uint32_t(v.attempts));
+  for (double a : {v.perceived_final.x_m, v.perceived_final.y_m, v.perceived_final.theta_rad * 180 / M_PI})
+    o.add_perceived_final(a);
+  char line[200];
+  std::snprintf(line, sizeof(line), " (vision: seen %.1f mm from where it stood, %d pick(s))",
+                o.perceived_error_m() * 1000, v.attempts);
+  text = placeText(r, object) + line;
+  return o;
+}
+
 void addPickPlace(CLI::App& root) {
-  auto* c = root.add_subcommand("pick", "pick a named object from the table (ground-truth pose) and hold it");
+  auto* c = root.add_subcommand("pick", "pick a named object from the table, found by the scene camera "
+                                        "(or its ground-truth pose), and hold it");
   auto con = std::make_shared<Connection>();
   auto object = std::make_shared<std::string>();
+  auto pick_perception = std::make_shared<PerceptionOptions>();
   con->addOptions(c);
   c->add_option("--object", *object, "object name in the scene")->required();
+  pick_perception->add(c);
   c->callback([=] {
+    const bool vision = pick_perception->check(*con);
+    con->no_ground_truth = vision;
     auto& l = con->open();
     auto sim = con->sim();
     const sim::Scene scene = con->scene();
+    const sim::SceneObject& obj = robot::findObject(scene, *object);
     if (con->process) sim.loadScene(scene);
     robot::Robot r(l);
     robot::PickPlace pp(r);
-    pp.pick(robot::findObject(scene, *object), robot::toIsometry(sim.getPose(*object)));
+    std::string seen_text;
+    if (vision) {
+      const robot::VisionSetup setup = robot::setUpVision(sim, scene, pick_perception->sources);
+      r.moveJoints(robot::cameraClearJoints());
+      robot::SimCamera camera(sim, "scene");
+      std::optional<vision::PerceivedObject> seen;
+      for (const vision::PerceivedObject& p : robot::perceiveTable(camera, setup.calibration, setup.models))
+        if (p.name == *object) seen = p;
+      if (!seen) throw Error("the scene camera does not see '" + *object + "' on the table");
+      r.moveJoints(robot::homeJoints());
+      const double table_z = scene.has_table() ? scene.table().center_m().z() : 0.0;
+      pp.pick(obj, robot::standingPose({seen->x_m, seen->y_m, seen->theta_deg * M_PI / 180}, table_z,
+                                       obj.size_m().z()));
+      // Picked: only now is the simulator asked where the object really is.
+      revealGroundTruth(sim);
+      char line[160];
+      std::snprintf(line, sizeof(line), " (seen by the scene camera at %.4f, %.4f m, %.1f deg)", seen->x_m, seen->y_m,
+                    seen->theta_deg);
+      seen_text = line;
+    } else {
+      pp.pick(obj, robot::toIsometry(sim.getPose(*object)));
+    }
     const auto p = robot::toIsometry(sim.getPose(*object));
     robot::PickReport o;
     o.set_object(*object);
     o.set_held(r.telemetry().gripper().contact());
     *o.mutable_pose() = poseReport(p);
-    printReport(o, con->json, "holding " + *object);
+    o.set_perception(vision ? "vision" : "ground-truth");
+    printReport(o, con->json, (o.held() ? "holding " : "not holding ") + *object + seen_text);
+    if (!o.held()) throw Error("the gripper holds nothing");
   });
 
-  auto* pl = root.add_subcommand("place", "pick a named object and place it at --x --y --theta-deg");
+  auto* pl = root.add_subcommand("place", "pick a named object and place it at --x --y --theta-deg: found and "
+                                          "checked by the scene camera (or ground truth), scored after");
   auto con2 = std::make_shared<Connection>();
   auto obj2 = std::make_shared<std::string>();
   auto x = std::make_shared<double>(NAN), y = std::make_shared<double>(NAN), th = std::make_shared<double>(0.0);
+  auto place_perception = std::make_shared<PerceptionOptions>();
   con2->addOptions(pl);
   pl->add_option("--object", *obj2, "object name in the scene")->required();
   pl->add_option("--x", *x, "target x of the object's centre (m, base frame)")->required();
   pl->add_option("--y", *y, "target y (m)")->required();
   pl->add_option("--theta-deg", *th, "target yaw about the vertical (deg)");
+  place_perception->add(pl);
   pl->callback([=] {
+    const auto target = parseTarget(*x, *y, *th);
+    const bool vision = place_perception->check(*con2);
+    con2->no_ground_truth = vision;
     auto& l = con2->open();
     auto sim = con2->sim();
     const sim::Scene scene = con2->scene();
+    robot::findObject(scene, *obj2);
     if (con2->process) sim.loadScene(scene);
-    const auto target = parseTarget(*x, *y, *th);
-    const auto r = robot::pickAndPlace(l, sim, scene, *obj2, target);
-    printReport(placeReport(r, *obj2, target), con2->json, placeText(r, *obj2));
-    if (!r.success) throw Error("placement outside tolerance");
+    robot::PlaceReport o;
+    std::string text;
+    if (vision) {
+      o = visionPlace(l, sim, scene, *obj2, target, place_perception->sources, text);
+    } else {
+      const auto r = robot::pickAndPlace(l, sim, scene, *obj2, target);
+      o = placeReport(r, *obj2, target);
+      o.set_perception("ground-truth");
+      text = placeText(r, *obj2);
+    }
+    printReport(o, con2->json, text);
+    if (!o.success()) throw Error("placement outside tolerance");
   });
 }
 
@@ -321,39 +432,6 @@ void addTelemetry(CLI::App& root) {
   });
 }
 
-/// The demo with the robot's own eyes: calibrate the scene camera, learn the scene's objects,
-/// then find the object, pick, place and check it by camera; ground truth only to score.
-robot::PlaceReport visionDemo(link::LinkClient& l, link::SimClient& sim, const sim::Scene& scene,
-                              const std::string& object, const robot::TablePose& target, std::string& text) {
-  const sim::SceneObject& obj = robot::findObject(scene, object);
-  const double table_z = scene.has_table() ? scene.table().center_m().z() : 0.0;
-  const uint64_t t0 = sim.getTime_us();
-  const vision::CalibratedCamera cal = robot::calibrateOnClearedTable(sim, scene);
-  const std::vector<vision::TableObject> models =
-      robot::teachSceneObjects(sim, robot::withArmOutOfView(scene), cal).learned;
-  robot::SimCamera camera(sim, "scene");
-  const robot::VisionPickPlaceResult v = robot::pickAndPlaceWithVision(l, camera, cal, models, obj, target, table_z);
-  const uint64_t t1 = sim.getTime_us();
-  // The run is over: only now is the simulator asked where things really are.
-  sim::SimRequest reveal;
-  reveal.set_reveal_ground_truth(true);
-  sim.request(reveal);
-  robot::PlaceResult r = robot::measurePlacement(obj, robot::toIsometry(sim.getPose(object)), target, table_z);
-  r.sim_time_s = (t1 - t0) * 1e-6;
-  robot::PlaceReport o = placeReport(r, object, target);
-  o.set_perception("vision");
-  o.set_perceived_error_m(std::hypot(v.perceived_pick.x_m - obj.pose().position_m().x(),
-                                     v.perceived_pick.y_m - obj.pose().position_m().y()));
-  o.set_attempts(uint32_t(v.attempts));
-  for (double a : {v.perceived_final.x_m, v.perceived_final.y_m, v.perceived_final.theta_rad * 180 / M_PI})
-    o.add_perceived_final(a);
-  char line[200];
-  std::snprintf(line, sizeof(line), " (vision: seen %.1f mm from where it stood, %d pick(s))",
-                o.perceived_error_m() * 1000, v.attempts);
-  text = placeText(r, object) + line;
-  return o;
-}
-
 void addDemo(CLI::App& root) {
   auto* c = root.add_subcommand("demo", "find the box with the scene camera, pick it, place it at a target pose "
                                         "and check it by camera; scored against the simulator's ground truth after");
@@ -383,7 +461,7 @@ void addDemo(CLI::App& root) {
     robot::PlaceReport o;
     std::string text;
     if (vision) {
-      o = visionDemo(l, sim, scene, *object, target, text);
+      o = visionPlace(l, sim, scene, *object, target, {}, text);
     } else {
       const auto r = robot::pickAndPlace(l, sim, scene, *object, target);
       o = placeReport(r, *object, target);

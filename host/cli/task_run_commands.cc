@@ -1,8 +1,9 @@
 // Task execution on the (simulated) robot: `task run` plans a learned task from the
-// configuration the simulator reports and executes it, re-planning after F2/F3 failures;
-// `task eval-robot` runs the 30-task imitation experiment of thesis section 5.5.2 (Table
-// 5.2, host/task_robot/imitation_experiment.h); `task robot-scene` prints the default
-// planner scene of the simulated arm.
+// configuration the scene camera sees (or, with --perception ground-truth, the simulator
+// reports) and executes it, re-planning after F1/F2/F3 failures; `task eval-robot` runs the
+// 30-task imitation experiment of thesis section 5.5.2 (Table 5.2,
+// host/task_robot/imitation_experiment.h); `task robot-scene` prints the default planner
+// scene of the simulated arm.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,6 +23,7 @@
 #include "host/task/task_planning.h"
 #include "host/task_robot/imitation_experiment.h"
 #include "host/task_robot/scene_mapping.h"
+#include "host/task_robot/vision_run.h"
 #include "proto/task.pb.h"
 #include "proto/task_robot_report.pb.h"
 
@@ -34,20 +36,23 @@ namespace tr = apprentice::task_robot;
 struct RobotConnection {
   std::string link_url, sim_url;
   double speedup = 1.0;
+  /// The simulator started here refuses ground truth until the run reveals it (vision).
+  bool no_ground_truth = false;
   std::unique_ptr<robot::SimProcess> process;
   std::unique_ptr<link::LinkClient> client;
   std::unique_ptr<link::SimClient> sim;
 
   void addOptions(CLI::App* c) {
     c->add_option("--link", link_url, "firmware link URL; without it a simulated robot is started");
-    c->add_option("--sim", sim_url, "sim-only endpoint URL of that firmware (ground-truth poses)");
+    c->add_option("--sim", sim_url, "sim-only endpoint URL of that firmware (scenes, cameras, ground truth "
+                                    "to score)");
     c->add_option("--speedup", speedup, "embedded simulator: sim time per wall time (0 = unpaced)")
         ->capture_default_str();
   }
   void check() const {
     if (!std::isfinite(speedup) || speedup < 0) throw Error("--speedup must be >= 0");
     if (!link_url.empty() && sim_url.empty())
-      throw Error("--link needs --sim URL too: the task run reads ground-truth object poses");
+      throw Error("--link needs --sim URL too: the task run reads the scene camera and scores with ground truth");
     if (link_url.empty() && !sim_url.empty()) throw Error("--sim needs --link URL of the same firmware");
   }
   /// True when this started the simulator (so the scene may be loaded into it).
@@ -55,8 +60,8 @@ struct RobotConnection {
     check();
     const bool own = link_url.empty();
     if (own) {
-      robot::SimProcessOptions o;
-      o.speedup = speedup;
+      const robot::SimProcessOptions o =
+          tr::simulatorOptions(no_ground_truth ? tr::Perception::kVision : tr::Perception::kGroundTruth, speedup);
       process = std::make_unique<robot::SimProcess>(o);
       link_url = process->linkUrl();
       sim_url = process->simUrl();
@@ -65,6 +70,31 @@ struct RobotConnection {
     client->open(link_url);
     sim = std::make_unique<link::SimClient>(sim_url);
     return own;
+  }
+};
+
+// --perception, --calibration and --models of the commands that run with the robot's eyes.
+struct PerceptionArgs {
+  std::string perception = "vision";
+  tr::VisionSetupSources sources;
+
+  void addOptions(CLI::App* c) {
+    c->add_option("--perception", perception,
+                  "vision: the scene camera finds the objects (the simulator started here refuses ground truth "
+                  "until the run is over, then it scores the run); ground-truth: the simulator's object poses")
+        ->capture_default_str();
+    c->add_option("--calibration", sources.calibration_path,
+                  "vision: the scene camera's calibration (camera calibrate); default: calibrate on the cleared table");
+    c->add_option("--models", sources.models_dir,
+                  "vision: folder of object models (teach objects); default: teach the scene's objects first");
+  }
+  /// Checks the options before a simulator starts; returns the perception.
+  tr::Perception check() const {
+    const tr::Perception p = tr::parsePerception(perception);
+    if (p == tr::Perception::kGroundTruth && (!sources.calibration_path.empty() || !sources.models_dir.empty()))
+      throw Error("--calibration and --models are for --perception vision");
+    tr::checkVisionSetupSources(sources);
+    return p;
   }
 };
 
@@ -91,9 +121,17 @@ std::string runText(const tr::RunResult& r) {
     t << "\n";
   }
   for (const auto& e : r.events) t << "event: " << e << "\n";
-  for (const auto& o : r.objects)
+  const bool vision = r.perception == "vision";
+  for (size_t i = 0; i < r.objects.size(); ++i) {
+    const auto& o = r.objects[i];
     t << o.name << ": " << fmt("%.1f mm", o.position_error_m * 1000) << ", " << fmt("%.2f deg", o.yaw_error_deg)
-      << (o.within_tolerance ? "" : "  (outside tolerance)") << "\n";
+      << (o.within_tolerance ? "" : "  (outside tolerance)");
+    if (vision && i < r.perceived_objects.size())
+      t << "  (seen " << fmt("%.1f mm", r.perceived_objects[i].position_error_m * 1000) << ", "
+        << fmt("%.2f deg", r.perceived_objects[i].yaw_error_deg) << ")";
+    t << "\n";
+  }
+  if (vision) t << "perception: vision (errors scored with the ground truth read after the run)\n";
   t << (r.success ? "success" : std::string("FAILED (") + tr::outcomeName(r.outcome) + "): " + r.reason) << ", "
     << r.plans << " plan(s), " << r.replans << " re-plan(s), " << fmt("%.1f s", r.sim_time_s) << " of robot time";
   return t.str();
@@ -105,6 +143,7 @@ struct RunArgs {
   int max_replans = 2;
   bool json = false;
   RobotConnection con;
+  PerceptionArgs perception;
 };
 
 void addRun(CLI::App* task) {
@@ -118,9 +157,15 @@ void addRun(CLI::App* task) {
   c->add_option("--max-replans", a->max_replans, "re-plans allowed after the first plan")->capture_default_str();
   c->add_flag("--json", a->json, "print the result as JSON");
   a->con.addOptions(c);
+  a->perception.addOptions(c);
   c->callback([a] {
     tr::checkMaxReplans(a->max_replans);
+    const tr::Perception perception = a->perception.check();
     a->con.check();
+    if (perception == tr::Perception::kVision && !a->con.link_url.empty() &&
+        (a->perception.sources.calibration_path.empty() || a->perception.sources.models_dir.empty()))
+      throw Error("--perception vision with --link needs --calibration and --models: teaching here would "
+                  "replace the world of that simulator");
     task::Scene scene = a->scene.empty() ? task::sceneFromSpec(tr::robotSceneSpec(), "default robot scene")
                                          : task::loadScene(a->scene);
     google::protobuf::Struct doc;
@@ -131,12 +176,20 @@ void addRun(CLI::App* task) {
       orders.insert(orders.end(), more.begin(), more.end());
     }
     const sim::Scene world = tr::simSceneFor(scene);  // validates the jaws fit before starting
+    a->con.no_ground_truth = perception == tr::Perception::kVision;
     const bool own = a->con.open();
     if (own) a->con.sim->loadScene(world);
     tr::RunOptions opt;
     opt.max_replans = a->max_replans;
     const auto t0 = std::chrono::steady_clock::now();
-    const tr::RunResult r = tr::runTask(*a->con.client, *a->con.sim, scene, orders, opt);
+    tr::RunResult r;
+    if (perception == tr::Perception::kVision) {
+      // The objects are taught standing where the scene puts them at the start.
+      const tr::VisionSetup setup = tr::setUpVision(*a->con.sim, world, a->perception.sources);
+      r = tr::runTaskWithVision(*a->con.client, *a->con.sim, scene, orders, setup, opt);
+    } else {
+      r = tr::runTask(*a->con.client, *a->con.sim, scene, orders, opt);
+    }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     tr::TaskRunReport report = tr::runReport(r);
     report.set_wall_time_s(wall);
@@ -162,7 +215,8 @@ std::string imitationText(const tr::ImitationReport& r) {
   s << r.successes() << " of " << r.tasks() << " tasks succeeded";
   for (const auto& [k, v] : std::map<std::string, uint32_t>(r.outcomes().begin(), r.outcomes().end()))
     s << ", " << k << " " << v;
-  s << "; " << r.replans() << " re-plans; " << fmt("%.0f s", r.sim_time_s()) << " of robot time";
+  s << "; " << r.replans() << " re-plans; " << fmt("%.0f s", r.sim_time_s()) << " of robot time; perception "
+    << r.perception();
   return s.str();
 }
 
@@ -177,17 +231,31 @@ void addEval(CLI::App* task) {
   c->add_option("--tasks", *tasks, "only these SOURCE-TARGET pairs (1-based), e.g. 1-2,5-3; default all 30");
   c->add_option("--max-replans", options->max_replans, "re-plans allowed per task")->capture_default_str();
   c->add_flag("--json", *json_output, "print the result as JSON");
+  auto perception = std::make_shared<PerceptionArgs>();
+  perception->addOptions(c);
   c->callback([=] {
     if (!tasks->empty()) options->tasks = tr::parseTaskPairs(*tasks);
+    options->perception = perception->check();
+    options->vision_sources = perception->sources;
     tr::validateImitationOptions(*options);  // before a simulator starts
     con->check();
-    con->open();
-    const tr::ImitationReport r =
-        tr::runImitationEvaluation(*con->client, *con->sim, *options, [](const tr::ExperimentTask& t) {
-          std::cerr << "task " << t.source + 1 << " -> " << t.target + 1 << ": " << tr::outcomeName(t.result.outcome)
-                    << (t.result.replans ? " (" + std::to_string(t.result.replans) + " re-plans)" : "")
-                    << (t.result.reason.empty() ? "" : ": " + t.result.reason) << "\n";
-        });
+    auto progress = [](const tr::ExperimentTask& t) {
+      std::cerr << "task " << t.source + 1 << " -> " << t.target + 1 << ": " << tr::outcomeName(t.result.outcome)
+                << (t.result.replans ? " (" + std::to_string(t.result.replans) + " re-plans)" : "")
+                << (t.result.reason.empty() ? "" : ": " + t.result.reason) << "\n";
+    };
+    tr::ImitationReport r;
+    if (options->perception == tr::Perception::kVision) {
+      // Every task needs a simulator that refuses ground truth until its run is over.
+      if (!con->link_url.empty())
+        throw Error("--perception vision starts a simulator of its own for each task (ground truth refused "
+                    "until the task is scored); --link works with --perception ground-truth");
+      r = tr::runVisionImitationEvaluation(tr::simulatorOptions(tr::Perception::kVision, con->speedup), *options,
+                                           progress);
+    } else {
+      con->open();
+      r = tr::runImitationEvaluation(*con->client, *con->sim, *options, progress);
+    }
     printReport(r, *json_output, imitationText(r));
   });
 }

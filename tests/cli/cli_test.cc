@@ -34,6 +34,31 @@ TEST(Cli, BadArgumentsGiveOneLineAndNonZeroExit) {
   }
 }
 
+TEST(Cli, BadPerceptionOptionsAreRefusedBeforeARobotStarts) {
+  const struct {
+    std::string args, names;
+  } cases[] = {
+      {"task eval-robot --perception lidar", "lidar"},
+      {"task run --task none.json --perception sonar", "sonar"},
+      {"pick --object box --perception x", "--perception"},
+      {"place --object box --x -0.4 --y 0 --perception y", "--perception"},
+      {"task eval-robot --models /nonexistent/models", "/nonexistent/models"},
+      {"task run --task none.json --calibration /nonexistent/cal.json", "--calibration"},
+      {"pick --object box --models /nonexistent/models", "--models"},
+      {"task eval-robot --perception ground-truth --models /tmp", "--perception vision"},
+      {"task eval-robot --link tcp://127.0.0.1:1 --sim tcp://127.0.0.1:2", "--perception ground-truth"},
+      {"place --object box --x -0.4 --y 0 --link tcp://127.0.0.1:1", "--calibration and --models"},
+  };
+  for (const auto& c : cases) {
+    const auto r = runCli(c.args);
+    EXPECT_NE(r.status, 0) << c.args;
+    EXPECT_EQ(r.err.rfind("apprentice: error: ", 0), 0u) << c.args << ": " << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(r.out, "") << c.args;
+  }
+}
+
 TEST(Cli, BadLinkUrlNamesIt) {
   const auto r = runCli("status --link udp://x:1");
   EXPECT_NE(r.status, 0);
