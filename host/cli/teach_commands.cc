@@ -1,6 +1,7 @@
 // Teaching by demonstration from the command line (thesis 5.2-5.5): teach record (the
 // simulated person shows, the robot watches: glove and scene camera), teach learn (a task from
 // several recorded demonstrations), teach show (its states, sequences and constraints).
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,8 +19,11 @@
 #include "host/grasp/hmm_recognizer.h"
 #include "host/robot/camera_setup.h"
 #include "host/robot/object_teaching.h"
+#include "host/robot/vision_setup.h"
 #include "host/task/task_model.h"
+#include "host/task_robot/vision_run.h"
 #include "host/teaching/demonstration_recording.h"
+#include "host/teaching/teaching_experiment.h"
 #include "host/teaching/teaching_script.h"
 #include "host/vision/table_object.h"
 #include "proto/task.pb.h"
@@ -192,11 +196,145 @@ void addShow(CLI::App* teach) {
   });
 }
 
+struct EvalArgs {
+  teaching::TeachingExperimentOptions options;
+  std::string starts = "1,2,3";
+  int run_from = 4;
+  robot::VisionSetupSources sources;
+  std::string grasp_model;
+  int max_replans = 2;
+  Connection con;
+};
+
+task::Move moveOf(const sim::DemonstrationMove& m) {
+  task::Move o;
+  o.set_object(m.object());
+  o.set_x(m.x());
+  o.set_y(m.y());
+  o.set_theta_deg(m.theta_deg());
+  o.set_grasp(m.grasp());
+  return o;
+}
+
+teaching::TeachEvalReport evalReport(const teaching::TeachingExperimentResult& r,
+                                     const teaching::TeachingExperimentOptions& o) {
+  teaching::TeachEvalReport rep;
+  const google::protobuf::Struct doc = task::taskToJson(r.task);
+  *rep.mutable_states() = doc.fields().at("states").list_value();
+  *rep.mutable_sequences() = doc.fields().at("sequences").list_value();
+  for (const auto& c : r.task.constraints) rep.add_constraints(c.first + "<" + c.second);
+  for (const auto& g : r.task.goal) rep.add_goal(g);
+  rep.set_tape_first(r.first_object_first);
+  teaching::TeachEvalRun* run = rep.mutable_run();
+  run->set_success(r.run_success);
+  run->set_position_error_m(r.run_position_error_m);
+  run->set_yaw_error_deg(r.run_yaw_error_deg);
+  run->set_start(uint32_t(o.run_start + 1));
+  run->set_goal(uint32_t(o.goal + 1));
+  run->set_outcome(task_robot::outcomeName(r.run.outcome));
+  run->set_reason(r.run.reason);
+  run->set_replans(uint32_t(r.run.replans));
+  run->set_sim_time_s(r.run.sim_time_s);
+  for (size_t i = 0; i < r.demonstrations.size(); ++i) {
+    const auto& d = r.demonstrations[i];
+    teaching::TeachEvalDemonstration* j = rep.add_demonstrations();
+    j->set_start(uint32_t(d.start + 1));
+    j->set_seed(uint32_t(o.first_seed + i));
+    for (const auto& m : d.script) *j->add_script() = moveOf(m);
+    *j->mutable_observed() = teaching::observations(d.recording).moves();
+    for (const auto& g : d.person_grasps) j->add_person_grasps(g);
+    j->set_moves_match(d.moves_match);
+    j->set_max_position_error_m(d.max_position_error_m);
+    j->set_max_yaw_error_deg(d.max_yaw_error_deg);
+    for (const auto& w : d.recording.warnings) j->add_warnings(w);
+  }
+  return rep;
+}
+
+std::string evalText(const teaching::TeachEvalReport& rep, const teaching::TeachingExperimentResult& r) {
+  std::ostringstream t;
+  char line[256];
+  for (const auto& d : rep.demonstrations()) {
+    std::snprintf(line, sizeof(line), "demonstration from configuration %u (person %u): ", d.start(), d.seed());
+    t << line;
+    for (int k = 0; k < d.observed_size(); ++k) t << (k ? ", " : "") << d.observed(k).object() << " (" << d.observed(k).grasp() << ")";
+    std::snprintf(line, sizeof(line), "; against the script %s, at most %.1f mm, %.1f deg\n",
+                  d.moves_match() ? "the same moves" : "DIFFERENT moves", d.max_position_error_m() * 1000,
+                  d.max_yaw_error_deg());
+    t << line;
+  }
+  t << task::formatTask(r.task);
+  t << "tape first: " << (rep.tape_first() ? "yes" : "no") << "\n";
+  const auto& run = rep.run();
+  std::snprintf(line, sizeof(line), "run from configuration %u: %s (%s%s%s), %.1f mm, %.1f deg from configuration %u, "
+                "%u re-plan(s), %.1f s of robot time",
+                run.start(), run.success() ? "success" : "FAILED", run.outcome().c_str(),
+                run.reason().empty() ? "" : ": ", run.reason().c_str(), run.position_error_m() * 1000,
+                run.yaw_error_deg(), run.goal(), run.replans(), run.sim_time_s());
+  t << line;
+  return t.str();
+}
+
+void addEval(CLI::App* teach) {
+  auto* c = teach->add_subcommand("eval", "the experiment of 5.5.4.2: the person shows one task from configurations "
+                                          "1, 2, 3 (tape first); the robot learns it from what it saw and does it "
+                                          "from configuration 4");
+  auto a = std::make_shared<EvalArgs>();
+  c->add_option("--starts", a->starts, "configurations (1-6) the person's demonstrations start from")
+      ->capture_default_str();
+  c->add_option("--run-from", a->run_from, "configuration (1-6) the robot's own run starts from")->capture_default_str();
+  c->add_option("--first-seed", a->options.first_seed, "demonstration i is performed by person first-seed + i")
+      ->capture_default_str();
+  c->add_option("--calibration", a->sources.calibration_path, "the scene camera's calibration (default: calibrate now)");
+  c->add_option("--models", a->sources.models_dir, "folder of object models (default: teach the objects now)");
+  c->add_option("--grasp-model", a->grasp_model,
+                "grasp recognizer model (grasp train; default: an HMM trained now on emulated users 901-903)");
+  c->add_option("--max-replans", a->max_replans, "re-plans allowed in the robot's run")->capture_default_str();
+  c->add_option("--person-speed", a->options.record.person_speed, "divides the person's durations (0.2 .. 5)")
+      ->capture_default_str();
+  a->con.addOptions(c);
+  c->callback([a] {
+    a->options.demonstration_starts.clear();
+    for (double v : parseList(a->starts, "--starts", 1, 6)) {
+      if (v != std::floor(v) || v < 1 || v > 5) throw Error("--starts: configurations 1 to 5 (6 is the goal)");
+      a->options.demonstration_starts.push_back(int(v) - 1);
+    }
+    if (a->run_from < 1 || a->run_from > 5) throw Error("--run-from: a configuration 1 to 5 (6 is the goal)");
+    a->options.run_start = a->run_from - 1;
+    task_robot::checkMaxReplans(a->max_replans);
+    robot::checkVisionSetupSources(a->sources);
+    if (!a->con.link_url.empty() && (a->sources.calibration_path.empty() || a->sources.models_dir.empty()))
+      throw Error("teach eval with --link needs --calibration and --models");
+    const auto t0 = std::chrono::steady_clock::now();
+    auto recognizer = teachingGraspRecognizer(a->grasp_model);
+    a->con.no_ground_truth = true;
+    link::LinkClient& link = a->con.open();
+    link::SimClient sim = a->con.sim("the simulator's camera and person");
+    const sim::Scene first = teaching::teachingScene(a->options.demonstration_starts.front());
+    sim.loadScene(first);
+    std::fprintf(stderr, "setting up vision (calibration, objects)\n");
+    const robot::VisionSetup setup = robot::setUpVision(sim, first, a->sources);
+    task_robot::RunOptions run_options;
+    run_options.max_replans = a->max_replans;
+    const teaching::TeachingExperimentResult r = teaching::runTeachingExperiment(
+        link, sim, setup.calibration, setup.models, *recognizer,
+        [&](const task::Scene& scene, const std::vector<task::ObjectOrder>& orders) {
+          return task_robot::runTaskWithVision(link, sim, scene, orders, setup, run_options);
+        },
+        a->options, [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); });
+    teaching::TeachEvalReport rep = evalReport(r, a->options);
+    rep.set_wall_time_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    printReport(rep, a->con.json, evalText(rep, r));
+    if (!r.run_success) throw Error("teach eval: the robot's run of the learned task failed");
+  });
+}
+
 static CommandRegistrar reg([](CLI::App& root) {
   auto* teach = subcommandGroup(root, "teach", kTeachHelp);
   addRecord(teach);
   addLearn(teach);
   addShow(teach);
+  addEval(teach);
 });
 
 }  // namespace

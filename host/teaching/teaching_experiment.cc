@@ -111,6 +111,10 @@ TeachingExperimentResult runTeachingExperiment(link::LinkClient& link, link::Sim
     RecordOptions ro = o.record;
     ro.seed = o.first_seed + i;
     d.recording = recordDemonstration(link, sim, calibration, models, recognizer, d.script, ro);
+    sim::SimRequest status;
+    status.set_get_demonstration(true);
+    const sim::SimResponse account = sim.request(status);
+    for (const auto& m : account.demonstration().completed()) d.person_grasps.push_back(m.grasp());
     const task::Demonstration obs = observations(d.recording);
     *observed.add_demonstrations() = obs;
     if (obs.moves_size() == int(d.script.size())) {

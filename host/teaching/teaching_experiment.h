@@ -56,6 +56,8 @@ struct ObservedDemonstration {
   /// -1 when the counts differ.
   double max_position_error_m = -1, max_yaw_error_deg = -1;
   bool moves_match = false;  ///< same objects in the same order as the script
+  /// The grasp types the person took, from their own account (for scoring recognition).
+  std::vector<std::string> person_grasps;
 };
 
 struct TeachingExperimentResult {
