@@ -3,6 +3,9 @@
 #include <stdexcept>
 
 #include "common/error.h"
+#include "common/files.h"
+#include "host/grasp/hmm_recognizer.h"
+#include "sim/human_hand/human_hand.h"
 #include "sim/human_hand/glove_recording.h"
 
 namespace apprentice::cli {
@@ -47,6 +50,18 @@ vision::BenchmarkSource codidSource(const std::string& texture_dir) {
   return [texture_dir](uint64_t seed, int arrangements) {
     return detectionBenchmark(codidBenchmark(seed, arrangements, texture_dir));
   };
+}
+
+std::unique_ptr<grasp::GraspRecognizer> teachingGraspRecognizer(const std::string& model_path) {
+  if (!model_path.empty()) {
+    grasp::GraspRecognizerModel model;
+    readProtoFile(model_path, model);
+    return grasp::recognizerFromProto(model, model_path);
+  }
+  std::vector<grasp::GloveRecording> training;
+  for (uint64_t user : {901, 902, 903})
+    for (auto& r : emulatedRecordings(user, sim::emulatedGraspNames(), 0, 10)) training.push_back(std::move(r));
+  return std::make_unique<grasp::HmmGraspRecognizer>(grasp::HmmGraspRecognizer::train(training, {}));
 }
 
 }  // namespace apprentice::cli

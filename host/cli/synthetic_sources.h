@@ -4,10 +4,12 @@
 // these as arguments so that they need no simulator; the command line (and tests) pass these.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "host/grasp/grasp_eval.h"
+#include "host/grasp/recognizer.h"
 #include "host/vision/vision_bench.h"
 #include "sim/camera/codid_benchmark.h"
 
@@ -27,6 +29,12 @@ vision::DetectionBenchmark detectionBenchmark(const sim::camera::CodidBenchmark&
 
 /// codidBenchmark as a vision::BenchmarkSource.
 vision::BenchmarkSource codidSource(const std::string& texture_dir);
+
+/// The grasp recognizer the robot brings to a demonstration (teach record, teach eval): the
+/// model file at model_path, or, when empty, an HMM recognizer (4.3.4) trained now on emulated
+/// users 901-903 (10 trials of every grasp type each), people other than the demonstrating
+/// person. Throws apprentice::Error for a bad model file.
+std::unique_ptr<grasp::GraspRecognizer> teachingGraspRecognizer(const std::string& model_path);
 
 /// Where OpenCV's sample photographs are on Debian (opencv-doc), the textures' default.
 inline constexpr const char* kCodidTextures = "/usr/share/doc/opencv-doc/examples/data";

@@ -16,40 +16,26 @@
 #include "host/cli/report_output.h"
 #include "host/cli/robot_connection.h"
 #include "host/cli/synthetic_sources.h"
-#include "host/grasp/hmm_recognizer.h"
 #include "host/robot/camera_setup.h"
 #include "host/robot/object_teaching.h"
 #include "host/robot/vision_setup.h"
+#include "host/task/geometry.h"
 #include "host/task/task_model.h"
+#include "host/task_robot/scene_mapping.h"
 #include "host/task_robot/vision_run.h"
 #include "host/teaching/demonstration_recording.h"
 #include "host/teaching/teaching_experiment.h"
 #include "host/teaching/teaching_script.h"
+#include "host/vision/image_io.h"
 #include "host/vision/table_object.h"
 #include "proto/task.pb.h"
 #include "proto/teaching.pb.h"
-#include "sim/human_hand/human_hand.h"
 
 namespace apprentice::cli {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-/// The grasp recognizer the robot brings to a demonstration: a model file, or an HMM
-/// recognizer (4.3.4) trained now on emulated users 901-903 (10 trials of every grasp type
-/// each), people other than the demonstrating person.
-std::unique_ptr<grasp::GraspRecognizer> teachingGraspRecognizer(const std::string& model_path) {
-  if (!model_path.empty()) {
-    grasp::GraspRecognizerModel model;
-    readProtoFile(model_path, model);
-    return grasp::recognizerFromProto(model, model_path);
-  }
-  std::vector<grasp::GloveRecording> training;
-  for (uint64_t user : {901, 902, 903})
-    for (auto& r : emulatedRecordings(user, sim::emulatedGraspNames(), 0, 10)) training.push_back(std::move(r));
-  return std::make_unique<grasp::HmmGraspRecognizer>(grasp::HmmGraspRecognizer::train(training, {}));
-}
 
 struct RecordArgs {
   std::string script, out, calibration, models, grasp_model;
@@ -110,13 +96,13 @@ void addRecord(CLI::App* teach) {
     if (a->white_glove_noise_m >= 0) a->options.white_glove_noise_m = a->white_glove_noise_m;
     const std::vector<vision::TableObject> given_models =
         a->models.empty() ? std::vector<vision::TableObject>{} : vision::loadTableObjects(a->models);
-    auto recognizer = teachingGraspRecognizer(a->grasp_model);
     a->con.no_ground_truth = true;
     link::LinkClient& link = a->con.open();
     link::SimClient sim = a->con.sim("the simulator's camera and person");
     const sim::Scene scene = robot::withArmOutOfView(script.scene);
     sim.loadScene(scene);
     teaching::checkDemonstration(sim, script.moves, a->options);  // before calibrating and teaching
+    auto recognizer = teachingGraspRecognizer(a->grasp_model);
     const vision::CalibratedCamera cal = a->con.calibration(sim, a->calibration, scene);
     std::vector<vision::TableObject> models = given_models;
     if (models.empty()) {
@@ -329,12 +315,94 @@ void addEval(CLI::App* teach) {
   });
 }
 
+struct ImitateArgs {
+  std::string goal_image, scene;
+  robot::VisionSetupSources sources;
+  int max_replans = 2;
+  Connection con;
+};
+
+void addImitate(CLI::App* teach) {
+  auto* c = teach->add_subcommand("imitate", "an image of the target configuration as the demonstration (5.5.2): "
+                                             "the robot finds the objects in it and puts them there");
+  auto a = std::make_shared<ImitateArgs>();
+  c->add_option("--goal-image", a->goal_image, "the scene camera's view of the goal (camera snap)")->required();
+  c->add_option("--task-scene", a->scene, "planner scene (JSON SceneSpec: types, grasps, workspace, start poses); "
+                                          "default: `apprentice task robot-scene`");
+  c->add_option("--calibration", a->sources.calibration_path, "the scene camera's calibration (default: calibrate now)");
+  c->add_option("--models", a->sources.models_dir, "folder of object models (default: teach the objects now)");
+  c->add_option("--max-replans", a->max_replans, "re-plans allowed")->capture_default_str();
+  a->con.addOptions(c, true);
+  c->callback([a] {
+    task_robot::checkMaxReplans(a->max_replans);
+    robot::checkVisionSetupSources(a->sources);
+    cv::Mat goal;
+    try {
+      goal = vision::readImage(a->goal_image);
+    } catch (const Error& e) {
+      throw Error(std::string("cannot read the goal image: ") + e.what());
+    }
+    if (goal.channels() != 3) throw Error(a->goal_image + ": the goal image must be a colour image of the scene camera");
+    if (!a->con.link_url.empty() && (a->sources.calibration_path.empty() || a->sources.models_dir.empty()))
+      throw Error("teach imitate with --link needs --calibration and --models");
+    if (!a->con.scene_path.empty())
+      throw Error("teach imitate takes its world from --task-scene (the planner scene), not --scene");
+    task::Scene scene = a->scene.empty() ? task::sceneFromSpec(task_robot::robotSceneSpec(), "default robot scene")
+                                         : task::loadScene(a->scene);
+    const sim::Scene world = robot::withArmOutOfView(task_robot::simSceneFor(scene));
+    a->con.no_ground_truth = true;
+    link::LinkClient& link = a->con.open();
+    link::SimClient sim = a->con.sim("the simulator's camera");
+    if (a->con.process) sim.loadScene(world);
+    const robot::VisionSetup setup = robot::setUpVision(sim, world, a->sources);
+    if (goal.size() != cv::Size(setup.calibration.width_px, setup.calibration.height_px))
+      throw Error(a->goal_image + ": " + std::to_string(goal.cols) + " x " + std::to_string(goal.rows) +
+                  " pixels, but the calibrated camera's images are " + std::to_string(setup.calibration.width_px) +
+                  " x " + std::to_string(setup.calibration.height_px));
+    teaching::TeachImitateReport rep;
+    rep.set_goal_image(a->goal_image);
+    const std::vector<vision::PerceivedObject> seen =
+        vision::perceiveTableObjects(setup.calibration, goal, setup.models);
+    std::ostringstream t;
+    for (auto& ob : scene.objects) {
+      ob.target.reset();
+      for (const auto& p : seen)
+        if (p.name == ob.name) {
+          ob.target = task::Pose2{p.x_m, p.y_m, task::degToRad(p.theta_deg)};
+          task::Move* m = rep.add_goal();
+          m->set_object(p.name);
+          m->set_x(p.x_m);
+          m->set_y(p.y_m);
+          m->set_theta_deg(p.theta_deg);
+          char line[160];
+          std::snprintf(line, sizeof(line), "goal: %s at (%.3f, %.3f) m, %.1f deg\n", p.name.c_str(), p.x_m, p.y_m,
+                        p.theta_deg);
+          t << line;
+        }
+      if (!ob.target) {
+        rep.add_not_in_goal(ob.name);
+        t << "goal: " << ob.name << " not in the goal image (left where it is, or moved out of the way)\n";
+      }
+    }
+    if (rep.goal_size() == 0) throw Error(a->goal_image + ": none of the scene's objects is seen in the goal image");
+    task_robot::RunOptions opt;
+    opt.max_replans = a->max_replans;
+    const task_robot::RunResult r = task_robot::runTaskWithVision(link, sim, scene, {}, setup, opt);
+    *rep.mutable_run() = task_robot::runReport(r);
+    t << (r.success ? "success" : std::string("FAILED (") + task_robot::outcomeName(r.outcome) + "): " + r.reason)
+      << ", " << r.replans << " re-plan(s)";
+    printReport(rep, a->con.json, t.str());
+    if (!r.success) throw Error(std::string("teach imitate failed (") + task_robot::outcomeName(r.outcome) + "): " + r.reason);
+  });
+}
+
 static CommandRegistrar reg([](CLI::App& root) {
   auto* teach = subcommandGroup(root, "teach", kTeachHelp);
   addRecord(teach);
   addLearn(teach);
   addShow(teach);
   addEval(teach);
+  addImitate(teach);
 });
 
 }  // namespace

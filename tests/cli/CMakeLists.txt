@@ -1,4 +1,4 @@
-apprentice_test(cli_tests SOURCES cli_test.cc LIBS apprentice_common opencv_core opencv_imgcodecs opencv_imgproc)
+apprentice_test(cli_tests SOURCES cli_test.cc teach_cli_test.cc LIBS apprentice_common apprentice_proto_host opencv_core opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(cli_tests PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
 add_dependencies(cli_tests apprentice apprentice-firmware)
 

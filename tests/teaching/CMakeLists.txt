@@ -7,3 +7,11 @@ target_compile_definitions(teaching_record_tests PRIVATE APPRENTICE_SOURCE_DIR="
 if(TARGET apprentice-firmware)
   add_dependencies(teaching_record_tests apprentice-firmware)
 endif()
+
+# The observation figure of the README (not a ctest: tens of demonstrations).
+add_executable(recording_report recording_report.cc)
+target_link_libraries(recording_report PRIVATE apprentice_teaching apprentice_synthetic_sources)
+apprentice_warnings(recording_report)
+if(TARGET apprentice-firmware)
+  add_dependencies(recording_report apprentice-firmware)
+endif()
