@@ -15,3 +15,8 @@ apprentice_warnings(recording_report)
 if(TARGET apprentice-firmware)
   add_dependencies(recording_report apprentice-firmware)
 endif()
+
+# teach eval and teach imitate through the command line (minutes: simulators, cameras, runs).
+apprentice_test(teaching_loop_tests SOURCES teach_loop_test.cc LIBS apprentice_teaching LABELS sim)
+target_compile_definitions(teaching_loop_tests PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
+add_dependencies(teaching_loop_tests apprentice apprentice-firmware)
