@@ -28,7 +28,7 @@ double handClosure_m(const link::GloveSample& f) {
 
 std::vector<Handling> segmentHandlings(const GloveRecording& rec, const HandlingOptions& o) {
   if (!(rec.rate_hz() > 0)) throw Error("glove recording: rate_hz must be positive");
-  if (!(o.smoothing_s >= 0 && o.min_hold_s >= 0 && o.min_contrast_m > 0 && o.close_fraction > 0 &&
+  if (!(o.smoothing_s >= 0 && o.min_hold_s >= 0 && o.min_open_s >= 0 && o.min_contrast_m > 0 && o.close_fraction > 0 &&
         o.close_fraction < o.open_fraction && o.open_fraction < 1 && o.grasp_window_s > 0))
     throw Error("handling segmentation: options out of range");
   const int n = rec.frames_size();
@@ -49,25 +49,33 @@ std::vector<Handling> segmentHandlings(const GloveRecording& rec, const Handling
   const double close_at = lo + o.close_fraction * (hi - lo), open_at = lo + o.open_fraction * (hi - lo);
   const int min_hold = int(std::lround(o.min_hold_s * rec.rate_hz()));
   const int window = int(std::lround(o.grasp_window_s * rec.rate_hz()));
+  const int min_open = int(std::lround(o.min_open_s * rec.rate_hz()));
+  // Closed intervals [close, open) by hysteresis, then the ones separated by a short opening
+  // joined, then the short ones dropped.
+  std::vector<std::pair<int, int>> spans;
   bool closed = false;
-  Handling h;
-  size_t last_open = 0;
+  int start = 0;
   for (int i = 0; i < n; ++i) {
     if (!closed && c[size_t(i)] < close_at) {
       closed = true;
-      h = Handling{};
-      h.close_index = size_t(i);
+      start = i;
     } else if (closed && c[size_t(i)] > open_at) {
       closed = false;
-      h.open_index = size_t(i);
-      if (int(h.open_index - h.close_index) >= min_hold) {
-        h.close_us = rec.frames(int(h.close_index)).time_us();
-        h.open_us = rec.frames(i).time_us();
-        h.grasp_start_index = std::max(last_open, h.close_index > size_t(window) ? h.close_index - size_t(window) : 0);
-        out.push_back(h);
-        last_open = h.open_index;
-      }
+      if (!spans.empty() && start - spans.back().second < min_open) spans.back().second = i;
+      else spans.push_back({start, i});
     }
+  }
+  size_t last_open = 0;
+  for (const auto& [a, b] : spans) {
+    if (b - a < min_hold) continue;
+    Handling h;
+    h.close_index = size_t(a);
+    h.open_index = size_t(b);
+    h.close_us = rec.frames(a).time_us();
+    h.open_us = rec.frames(b).time_us();
+    h.grasp_start_index = std::max(last_open, h.close_index > size_t(window) ? h.close_index - size_t(window) : 0);
+    out.push_back(h);
+    last_open = h.open_index;
   }
   return out;
 }

@@ -5,7 +5,8 @@
 // drops and rises. The stream is smoothed, and the two levels are found from the recording
 // itself (its 10th and 90th percentiles), so hand size and grasp type need no tuning: the
 // hand counts as closed below 35 % of the way from the low level to the high one and as open
-// again above 65 % (hysteresis against the tracker's noise).
+// again above 65 % (hysteresis against the tracker's noise), and an opening counts as a
+// release only if the hand stays open for a while.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -18,6 +19,10 @@ namespace apprentice::grasp {
 struct HandlingOptions {
   double smoothing_s = 0.2;    ///< centred moving average of the closure
   double min_hold_s = 0.4;     ///< shorter closures are fidgeting, not handling
+  /// A hand that opens and closes again within this long still holds the object: the
+  /// tracker's slow error lifted the closure over the threshold for a moment, or the fingers
+  /// shifted their grip (a real release is followed by the hand's retreat, seconds long).
+  double min_open_s = 1.0;
   double min_contrast_m = 0.008;  ///< levels closer than this: the hand never closed
   double close_fraction = 0.35, open_fraction = 0.65;
   double grasp_window_s = 1.5; ///< how much of the stream before the closure is the grasp

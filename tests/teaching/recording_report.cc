@@ -6,7 +6,7 @@
 // and heading error against the script, and whether the recognized grasp is the one the
 // person took (their own account). Prints a summary; --json the same as JSON.
 //
-//   recording_report [--demonstrations N] [--first-seed S] [--white-glove-noise M] [--json]
+//   recording_report [--demonstrations N] [--first-seed S | --seeds A,B,..] [--white-glove-noise M] [--json]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   uint64_t first = 101;
   double white = -1;
   bool json = false;
+  std::vector<uint64_t> seeds;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] {
@@ -53,12 +54,24 @@ int main(int argc, char** argv) {
     if (a == "--demonstrations") n = std::stoi(next());
     else if (a == "--first-seed") first = std::stoull(next());
     else if (a == "--white-glove-noise") white = std::stod(next());
+    else if (a == "--seeds") {
+      std::string list = next();
+      for (size_t p = 0; p < list.size();) {
+        const size_t q = list.find(',', p);
+        seeds.push_back(std::stoull(list.substr(p, q - p)));
+        p = q == std::string::npos ? list.size() : q + 1;
+      }
+    }
     else if (a == "--json") json = true;
     else {
       std::fprintf(stderr, "usage: recording_report [--demonstrations N] [--first-seed S] [--white-glove-noise M] [--json]\n");
       return 2;
     }
   }
+  if (seeds.empty())
+    for (int i = 0; i < n; ++i) seeds.push_back(first + uint64_t(i));
+  n = int(seeds.size());
+  first = seeds.front();
   try {
     task_robot::SimulatedRobot robot(task_robot::simulatorOptions(task_robot::Perception::kVision, 0.0));
     const sim::Scene first_scene = teaching::teachingScene(0);
@@ -68,7 +81,7 @@ int main(int argc, char** argv) {
     int moves = 0, observed = 0, grasps_right = 0, handlings_right = 0, warnings = 0;
     std::vector<double> pos_mm, yaw_deg;
     for (int i = 0; i < n; ++i) {
-      const uint64_t seed = first + uint64_t(i);
+      const uint64_t seed = seeds[size_t(i)];
       std::mt19937_64 rng(seed);
       int s = 0, t = 0;
       std::vector<sim::DemonstrationMove> script;
@@ -121,10 +134,10 @@ int main(int argc, char** argv) {
                   n, (unsigned long long)first, white >= 0 ? ("white " + std::to_string(white)).c_str() : "tracker", moves,
                   observed, handlings_right, grasps_right, warnings, p50, p95, mx, y50, y95, ymx);
     else
-      std::printf("%d demonstrations (persons %llu-%llu, %s glove): %d of %d moves observed as scripted, handlings "
+      std::printf("%d demonstrations (persons %llu..%llu, %s glove): %d of %d moves observed as scripted, handlings "
                   "right in %d of %d; position median %.2f mm, p95 %.2f, largest %.2f; heading %.2f / %.2f / %.2f deg; "
                   "grasp recognized as the person took it: %d of %d; %d warnings\n",
-                  n, (unsigned long long)first, (unsigned long long)(first + n - 1),
+                  n, (unsigned long long)first, (unsigned long long)seeds.back(),
                   white >= 0 ? ("white " + std::to_string(white) + " m").c_str() : "tracker", observed, moves,
                   handlings_right, n, p50, p95, mx, y50, y95, ymx, grasps_right, moves, warnings);
   } catch (const std::exception& e) {
