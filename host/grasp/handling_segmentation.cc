@@ -28,7 +28,8 @@ double handClosure_m(const link::GloveSample& f) {
 
 std::vector<Handling> segmentHandlings(const GloveRecording& rec, const HandlingOptions& o) {
   if (!(rec.rate_hz() > 0)) throw Error("glove recording: rate_hz must be positive");
-  if (!(o.smoothing_s >= 0 && o.min_hold_s >= 0 && o.min_open_s >= 0 && o.min_contrast_m > 0 && o.close_fraction > 0 &&
+  if (!(o.smoothing_s >= 0 && o.min_hold_s >= 0 && o.min_open_s >= 0 && o.max_release_rise_m > 0 &&
+        o.min_contrast_m > 0 && o.close_fraction > 0 &&
         o.close_fraction < o.open_fraction && o.open_fraction < 1 && o.grasp_window_s > 0))
     throw Error("handling segmentation: options out of range");
   const int n = rec.frames_size();
@@ -50,6 +51,17 @@ std::vector<Handling> segmentHandlings(const GloveRecording& rec, const Handling
   const int min_hold = int(std::lround(o.min_hold_s * rec.rate_hz()));
   const int window = int(std::lround(o.grasp_window_s * rec.rate_hz()));
   const int min_open = int(std::lround(o.min_open_s * rec.rate_hz()));
+  // The back-of-hand sensor's height, smoothed as the closure is.
+  std::vector<double> z(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const int a = std::max(0, i - half), b = std::min(n - 1, i + half);
+    double s = 0;
+    for (int k = a; k <= b; ++k) s += rec.frames(k).sensors(0).z_m();
+    z[size_t(i)] = s / (b - a + 1);
+  }
+  auto releasedInTheAir = [&](const std::pair<int, int>& span) {
+    return z[size_t(span.second)] - z[size_t(span.first)] > o.max_release_rise_m;
+  };
   // Closed intervals [close, open) by hysteresis, then the ones separated by a short opening
   // joined, then the short ones dropped.
   std::vector<std::pair<int, int>> spans;
@@ -61,7 +73,8 @@ std::vector<Handling> segmentHandlings(const GloveRecording& rec, const Handling
       start = i;
     } else if (closed && c[size_t(i)] > open_at) {
       closed = false;
-      if (!spans.empty() && start - spans.back().second < min_open) spans.back().second = i;
+      if (!spans.empty() && (start - spans.back().second < min_open || releasedInTheAir(spans.back())))
+        spans.back().second = i;
       else spans.push_back({start, i});
     }
   }

@@ -6,7 +6,8 @@
 // itself (its 10th and 90th percentiles), so hand size and grasp type need no tuning: the
 // hand counts as closed below 35 % of the way from the low level to the high one and as open
 // again above 65 % (hysteresis against the tracker's noise), and an opening counts as a
-// release only if the hand stays open for a while.
+// release only if the hand stays open for a while and opens about as high as it closed
+// (the objects are moved on one table).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -23,6 +24,10 @@ struct HandlingOptions {
   /// tracker's slow error lifted the closure over the threshold for a moment, or the fingers
   /// shifted their grip (a real release is followed by the hand's retreat, seconds long).
   double min_open_s = 1.0;
+  /// A release puts the object down on the table it was taken from: the hand opens about as
+  /// high as it closed. An opening this much higher (m, back-of-hand sensor, smoothed) is the
+  /// fingers shifting in the air during the carry, not a release.
+  double max_release_rise_m = 0.04;
   double min_contrast_m = 0.008;  ///< levels closer than this: the hand never closed
   double close_fraction = 0.35, open_fraction = 0.65;
   double grasp_window_s = 1.5; ///< how much of the stream before the closure is the grasp

@@ -16,7 +16,7 @@
 #include "host/grasp/hmm_recognizer.h"
 #include "host/robot/camera_setup.h"
 #include "host/robot/object_teaching.h"
-#include "host/robot/sim_process.h"
+#include "host/task_robot/vision_run.h"
 #include "host/task/geometry.h"
 #include "host/teaching/teaching_script.h"
 #include "sim/human_hand/human_hand.h"
@@ -26,19 +26,6 @@ namespace apprentice::teaching {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct WatchingRobot {
-  robot::SimProcess process{options()};
-  link::LinkClient client;
-  link::SimClient sim{process.simUrl()};
-  WatchingRobot() { client.open(process.linkUrl()); }
-  static robot::SimProcessOptions options() {
-    robot::SimProcessOptions o;
-    o.speedup = 0.0;
-    o.extra_args.push_back("--no-ground-truth");
-    return o;
-  }
-};
 
 // A small recognizer: an HMM per grasp type from two emulated users' five trials each.
 grasp::HmmGraspRecognizer recognizer() {
@@ -52,7 +39,7 @@ grasp::HmmGraspRecognizer recognizer() {
 
 TEST(DemonstrationRecording, TheRobotSeesWhatThePersonMovedAndWhereFromGloveAndCameraAlone) {
   const TeachingScript script = loadScript(std::string(APPRENTICE_SOURCE_DIR) + "/examples/teaching/script.json");
-  WatchingRobot r;
+  task_robot::SimulatedRobot r(task_robot::simulatorOptions(task_robot::Perception::kVision, 0.0));
   const sim::Scene scene = robot::withArmOutOfView(script.scene);
   r.sim.loadScene(scene);
   const vision::CalibratedCamera cal = robot::calibrateOnClearedTable(r.sim, scene);
@@ -72,7 +59,7 @@ TEST(DemonstrationRecording, TheRobotSeesWhatThePersonMovedAndWhereFromGloveAndC
 
   RecordOptions opt;
   opt.seed = 3;
-  const RecordedDemonstration rec = recordDemonstration(r.client, r.sim, cal, taught.learned, hmm, script.moves, opt);
+  const RecordedDemonstration rec = recordDemonstration(r.link, r.sim, cal, taught.learned, hmm, script.moves, opt);
   // The whole run refused ground truth.
   EXPECT_THROW(r.sim.getPoses(), Error);
 
