@@ -19,7 +19,9 @@ namespace apprentice::grasp {
 
 struct HandlingOptions {
   double smoothing_s = 0.2;    ///< centred moving average of the closure
-  double min_hold_s = 0.4;     ///< shorter closures are fidgeting, not handling
+  /// Shorter closures are not handlings: fidgeting, or the relaxed hand dipping under the
+  /// threshold at rest (a real hold lasts through the lift, the carry and the lowering).
+  double min_hold_s = 1.0;
   /// A hand that opens and closes again within this long still holds the object: the
   /// tracker's slow error lifted the closure over the threshold for a moment, or the fingers
   /// shifted their grip (a real release is followed by the hand's retreat, seconds long).

@@ -271,6 +271,7 @@ void SimulatedBoard::startDemonstration(std::vector<ScriptedMove> moves, uint64_
   auto next = planDemonstration(std::move(moves), seed, speed, white_glove_noise_m);
   if (white_glove_noise_m) glove_.setNoise(*white_glove_noise_m);
   else glove_.setTrackerNoise(GloveNoise{});
+  glove_.reseed(seed ^ 0x676c6f7665ULL);  // the glove's noise belongs to this demonstration
   if (operator_) operator_->stop();
   operator_on_glove_ = false;
   stopDemonstration();

@@ -23,6 +23,12 @@ void SimGlove::setNoise(double noise_m) {
   tracker_state_.clear();
 }
 
+void SimGlove::reseed(uint64_t seed) {
+  rng_.seed(seed);
+  noise_.reset();
+  if (tracker_) setTrackerNoise(*tracker_);  // its slow errors restart from the new stream
+}
+
 void SimGlove::setTrackerNoise(const GloveNoise& n) {
   for (double v : {n.common_sigma_m, n.sensor_sigma_m, n.position_jitter_m, n.orientation_sigma_rad})
     if (!std::isfinite(v) || v < 0) throw Error("glove: tracker noise parameters must be finite and >= 0");

@@ -30,6 +30,9 @@ class SimGlove final : public hal::Glove {
   /// Throws apprentice::Error if a parameter is negative or not finite, or the correlation
   /// time is not positive.
   void setTrackerNoise(const GloveNoise& noise);
+  /// Restarts the noise's random stream from seed (a demonstration's glove noise then depends
+  /// on the demonstration, not on what the glove did before).
+  void reseed(uint64_t seed);
   /// The white noise std per axis (0 while the tracker model is on).
   double noise_m() const { return noise_m_; }
   /// The tracker model in use, if any.

@@ -6,7 +6,7 @@
 // and heading error against the script, and whether the recognized grasp is the one the
 // person took (their own account). Prints a summary; --json the same as JSON.
 //
-//   recording_report [--demonstrations N] [--first-seed S | --seeds A,B,..] [--white-glove-noise M] [--json]
+//   recording_report [--demonstrations N] [--first-seed S | --seeds A,B,..] [--white-glove-noise M] [--keep DIR] [--json]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   double white = -1;
   bool json = false;
   std::vector<uint64_t> seeds;
+  std::string keep;  // write each recording to KEEP/person<seed>
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] {
@@ -63,6 +64,7 @@ int main(int argc, char** argv) {
       }
     }
     else if (a == "--json") json = true;
+    else if (a == "--keep") keep = next();
     else {
       std::fprintf(stderr, "usage: recording_report [--demonstrations N] [--first-seed S] [--white-glove-noise M] [--json]\n");
       return 2;
@@ -101,6 +103,7 @@ int main(int argc, char** argv) {
       if (white >= 0) ro.white_glove_noise_m = white;
       const teaching::RecordedDemonstration rec = teaching::recordDemonstration(
           robot.link, robot.sim, setup.calibration, setup.models, *recognizer, script, ro);
+      if (!keep.empty()) teaching::writeRecording(keep + "/person" + std::to_string(seed), rec);
       sim::SimRequest status;
       status.set_get_demonstration(true);
       const sim::SimResponse account = robot.sim.request(status);
