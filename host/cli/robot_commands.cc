@@ -259,6 +259,7 @@ robot::PlaceReport visionPlace(link::LinkClient& l, link::SimClient& sim, const 
   const double table_z = scene.has_table() ? scene.table().center_m().z() : 0.0;
   const uint64_t t0 = sim.getTime_us();
   const robot::VisionSetup setup = robot::setUpVision(sim, scene, sources);
+  robot::requireModels(setup, {object});
   robot::SimCamera camera(sim, "scene");
   const robot::VisionPickPlaceResult v =
       robot::pickAndPlaceWithVision(l, camera, setup.calibration, setup.models, obj, target, table_z);
@@ -303,6 +304,7 @@ void addPickPlace(CLI::App& root) {
     std::string seen_text;
     if (vision) {
       const robot::VisionSetup setup = robot::setUpVision(sim, scene, pick_perception->sources);
+      robot::requireModels(setup, {*object});
       r.moveJoints(robot::cameraClearJoints());
       robot::SimCamera camera(sim, "scene");
       std::optional<vision::PerceivedObject> seen;

@@ -41,24 +41,33 @@ void checkVisionSetupSources(const VisionSetupSources& s) {
   if (!s.models_dir.empty()) loadModelsOption(s.models_dir);
 }
 
+void requireModels(const VisionSetup& setup, const std::vector<std::string>& names) {
+  for (const std::string& name : names) {
+    bool found = false;
+    for (const auto& m : setup.models) found = found || m.name == name;
+    if (found) continue;
+    for (const auto& [object, why] : setup.not_learned)
+      if (object == name) throw Error("the scene camera could not learn object '" + name + "': " + why);
+    throw Error("no learned model of object '" + name + "'");
+  }
+}
+
 VisionSetup setUpVision(link::SimClient& sim, const sim::Scene& scene, const VisionSetupSources& sources) {
   checkVisionSetupSources(sources);
   VisionSetup v;
   v.calibration = sources.calibration_path.empty() ? calibrateOnClearedTable(sim, scene)
                                                    : loadCalibrationOption(sources.calibration_path);
   if (sources.models_dir.empty()) {
-    const TaughtObjects taught = teachSceneObjects(sim, withArmOutOfView(scene), v.calibration);
-    if (!taught.not_learned.empty())
-      throw Error("the scene camera could not learn object '" + taught.not_learned.front().first +
-                  "': " + taught.not_learned.front().second);
-    v.models = taught.learned;
+    TaughtObjects taught = teachSceneObjects(sim, withArmOutOfView(scene), v.calibration);
+    v.models = std::move(taught.learned);
+    v.not_learned = std::move(taught.not_learned);
   } else {
     v.models = loadModelsOption(sources.models_dir);
-  }
-  for (const sim::SceneObject& o : scene.objects()) {
-    bool found = false;
-    for (const auto& m : v.models) found = found || m.name == o.name();
-    if (!found) throw Error("--models: " + sources.models_dir + " has no model of object '" + o.name() + "'");
+    for (const sim::SceneObject& o : scene.objects()) {
+      bool found = false;
+      for (const auto& m : v.models) found = found || m.name == o.name();
+      if (!found) v.not_learned.emplace_back(o.name(), "no model of it in " + sources.models_dir);
+    }
   }
   // Calibrating and teaching changed the world: put the scene back as it was asked for.
   if (sources.calibration_path.empty() || sources.models_dir.empty()) sim.loadScene(scene);

@@ -4,6 +4,7 @@
 // table cleared for the chessboard, then each object stood alone where the scene puts it.
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "host/link/sim_client.h"
@@ -25,7 +26,13 @@ Perception parsePerception(const std::string& text);
 struct VisionSetup {
   vision::CalibratedCamera calibration;
   std::vector<vision::TableObject> models;
+  /// Objects of the scene without a model: name, why (too little texture in view, not in
+  /// the models folder).
+  std::vector<std::pair<std::string, std::string>> not_learned;
 };
+
+/// Throws apprentice::Error naming the first of `names` that `setup` has no model of, and why.
+void requireModels(const VisionSetup& setup, const std::vector<std::string>& names);
 
 /// Where the calibration and the models come from: files, or, left empty, made on the
 /// simulator now.
@@ -41,9 +48,10 @@ void checkVisionSetupSources(const VisionSetupSources& sources);
 /// Calibrates the scene camera on `scene`'s cleared table and teaches each object of `scene`
 /// standing where the scene puts it (the arm out of view), unless the sources give the
 /// calibration or the models; when it calibrated or taught, it loads `scene` again at the
-/// end (with both from files it changes nothing in the simulator). Throws apprentice::Error
-/// when the calibration fails, or an object of `scene` cannot be learned or has no model in
-/// the folder (naming it and why).
+/// end (with both from files it changes nothing in the simulator). An object of `scene` that
+/// cannot be learned or has no model in the folder is listed in not_learned (a run that needs
+/// it calls requireModels). Throws apprentice::Error when the calibration fails or the files
+/// cannot be read.
 VisionSetup setUpVision(link::SimClient& sim, const sim::Scene& scene, const VisionSetupSources& sources = {});
 
 }  // namespace apprentice::robot

@@ -20,6 +20,9 @@ robot::SimProcessOptions simulatorOptions(Perception perception, double speedup)
 RunResult runTaskWithVision(link::LinkClient& link, link::SimClient& sim, const task::Scene& scene,
                             const std::vector<task::ObjectOrder>& orders, const VisionSetup& setup,
                             const RunOptions& options) {
+  std::vector<std::string> names;
+  for (const auto& ob : scene.objects) names.push_back(ob.name);
+  robot::requireModels(setup, names);
   robot::SimCamera camera(sim, "scene");
   VisionObserver observer(link, camera, setup.calibration, setup.models);
   RunOptions o = options;

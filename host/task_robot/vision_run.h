@@ -39,7 +39,8 @@ robot::SimProcessOptions simulatorOptions(Perception perception, double speedup)
 
 /// Runs the task (runTask) with the scene camera as observer, on a robot whose simulator may
 /// refuse ground truth; afterwards reveals the ground truth and scores the run with it
-/// (scoreWithGroundTruth). `options.observer` is ignored. Throws what runTask throws.
+/// (scoreWithGroundTruth). `options.observer` is ignored. Throws what runTask throws, and
+/// (requireModels) when an object of the scene has no model, saying why.
 RunResult runTaskWithVision(link::LinkClient& link, link::SimClient& sim, const task::Scene& scene,
                             const std::vector<task::ObjectOrder>& orders, const VisionSetup& setup,
                             const RunOptions& options = {});
