@@ -1,4 +1,4 @@
-// Task runs with the robot's own eyes on apprentice-firmware --no-ground-truth, unpaced: the
+// Task runs with the robot's own eyes on apprentice-firmware --no-ground-truth at 1x: the
 // scene camera calibrated and the objects taught once per test process, then
 // - a two-object task where someone moves an object after the first plan: the camera sees it
 //   off its goal and the run re-plans and recovers, scored with the ground truth revealed
@@ -25,7 +25,12 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-robot::SimProcessOptions noGroundTruth() { return simulatorOptions(Perception::kVision, 0.0); }
+// Paced at real time. Unpaced, or at 2x when the simulation cannot keep up and catches up
+// in bursts, a host starved of CPU on a loaded machine (perception's OpenCV threads beside
+// another test) lets the firmware's 250 ms link watchdog, counted in firmware time, stop a
+// motion ("link silent while moving"); at 1x that needs a quarter second of wall-time
+// starvation.
+robot::SimProcessOptions noGroundTruth() { return simulatorOptions(Perception::kVision, 1.0); }
 
 // Box and block of the robot scene: the box goes where the block stands, the block to a new
 // place, so the order matters.
