@@ -156,12 +156,12 @@ void observeDemonstration(RecordedDemonstration& rec, const vision::CalibratedCa
     } catch (const Error& e) {
       rec.warnings.push_back(what + ": grasp not recognized: " + e.what());
     }
-    // After the release, until the hand reaches out again: the frames in which the hand is
-    // farthest from where it let go, so that it hides the least.
+    // After the release, until the hand closes on the next object: the frames in which the
+    // hand is farthest from where it let go, so that it hides the least (while the person
+    // retreats and rests; the reach for the next object is in the window too, so that a
+    // frame is found even when few were grabbed).
     const uint64_t from = h.open_us;
-    const uint64_t until = k + 1 < handlings.size()
-                               ? rec.glove.frames(int(handlings[k + 1].grasp_start_index)).time_us()
-                               : UINT64_MAX;
+    const uint64_t until = k + 1 < handlings.size() ? handlings[k + 1].close_us : UINT64_MAX;
     const Eigen::Vector3d released = handAt(rec.glove.frames(int(h.open_index)));
     std::vector<std::pair<double, int>> candidates;
     for (size_t i = 1; i < rec.frames.size(); ++i) {

@@ -39,7 +39,7 @@ grasp::HmmGraspRecognizer recognizer() {
 
 TEST(DemonstrationRecording, TheRobotSeesWhatThePersonMovedAndWhereFromGloveAndCameraAlone) {
   const TeachingScript script = loadScript(std::string(APPRENTICE_SOURCE_DIR) + "/examples/teaching/script.json");
-  task_robot::SimulatedRobot r(task_robot::simulatorOptions(task_robot::Perception::kVision, 0.0));
+  task_robot::SimulatedRobot r(task_robot::simulatorOptions(task_robot::Perception::kVision, 1.0));
   const sim::Scene scene = robot::withArmOutOfView(script.scene);
   r.sim.loadScene(scene);
   const vision::CalibratedCamera cal = robot::calibrateOnClearedTable(r.sim, scene);

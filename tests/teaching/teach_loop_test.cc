@@ -1,7 +1,9 @@
 // The teaching loop end to end as a user runs it, on simulators that refuse ground truth:
 // teach eval (the experiment of 5.5.4.2 with two demonstrations, from configurations 1 and 2)
 // learns that the tape comes first from what the robot saw and carries the task out from
-// configuration 4; teach imitate takes a snapshot of a goal as the demonstration.
+// configuration 4; teach imitate takes a snapshot of a goal as the demonstration. The
+// simulators run paced at 1x: the host's perception must not starve the link's heartbeat
+// while the arm moves (the firmware's watchdog counts firmware time).
 #include <cmath>
 #include <filesystem>
 
@@ -23,7 +25,7 @@ namespace fs = std::filesystem;
 using test::runCli;
 
 TEST(TeachLoop, TeachEvalLearnsTheTapeFirstFromItsOwnObservationsAndDoesTheTask) {
-  const auto r = runCli("teach eval --starts 1,2 --speedup 0 --json");
+  const auto r = runCli("teach eval --starts 1,2 --speedup 1 --json");
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   google::protobuf::Struct doc;
   parseJson(r.out, doc, "teach eval output");
@@ -54,9 +56,9 @@ TEST(TeachLoop, TeachImitateTakesAGoalImageAsTheDemonstration) {
   task::Scene goal = task_robot::imitationScene(0, 0);
   goal.objects[0].pose = task::Pose2{-0.44, -0.18, 0.6};
   writeJsonFile(base + "/goal_scene.json", robot::withArmOutOfView(task_robot::simSceneFor(goal)));
-  const auto snap = runCli("camera snap --speedup 0 --scene " + base + "/goal_scene.json --out " + base + "/goal.png");
+  const auto snap = runCli("camera snap --speedup 1 --scene " + base + "/goal_scene.json --out " + base + "/goal.png");
   ASSERT_EQ(snap.status, 0) << snap.err;
-  const auto r = runCli("teach imitate --speedup 0 --json --goal-image " + base + "/goal.png");
+  const auto r = runCli("teach imitate --speedup 1 --json --goal-image " + base + "/goal.png");
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   google::protobuf::Struct doc;
   parseJson(r.out, doc, "teach imitate output");
