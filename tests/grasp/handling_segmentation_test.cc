@@ -26,9 +26,8 @@ sim::Scene scene() {
 }
 
 /// The glove stream of a person's demonstration: 30 Hz, white noise of sigma_m per axis on
-/// every sensor. (The simulated glove's default, white 1.5 cm per axis, defeats this
-/// segmenter: the thesis's 1-2 cm is mostly slow field distortion that the four sensors
-/// share, which the emulator's GloveNoise models and the board's glove does not yet.)
+/// every sensor. (The demonstrating person's glove on the board has a tracker's error
+/// instead, sim/glove/tracker_noise.h; tests/teaching records demonstrations with it.)
 GloveRecording glove(const sim::DemonstratingPerson& person_in, double sigma_m, uint64_t seed) {
   sim::DemonstratingPerson person = person_in;
   std::mt19937_64 rng(seed);
