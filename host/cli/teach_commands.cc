@@ -1,6 +1,7 @@
 // Teaching by demonstration from the command line (thesis 5.2-5.5): teach record (the
 // simulated person shows, the robot watches: glove and scene camera), teach learn (a task from
-// several recorded demonstrations), teach show (its states, sequences and constraints).
+// several recorded demonstrations), teach show (its states, sequences and constraints), teach
+// eval (the experiment of 5.5.4.2) and teach imitate (a goal image as the demonstration).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
