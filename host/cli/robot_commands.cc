@@ -243,11 +243,7 @@ struct PerceptionOptions {
   }
 };
 
-void revealGroundTruth(link::SimClient& sim) {
-  sim::SimRequest reveal;
-  reveal.set_reveal_ground_truth(true);
-  sim.request(reveal);
-}
+using robot::revealGroundTruth;
 
 /// A pick and place with the robot's own eyes (the demo, and place with vision): calibrate the
 /// scene camera and learn the scene's objects (or read them from files), then find the

@@ -18,7 +18,6 @@
 #include "host/cli/robot_connection.h"
 #include "host/cli/synthetic_sources.h"
 #include "host/robot/camera_setup.h"
-#include "host/robot/object_teaching.h"
 #include "host/robot/vision_setup.h"
 #include "host/task/geometry.h"
 #include "host/task/task_model.h"
@@ -95,8 +94,10 @@ void addRecord(CLI::App* teach) {
     if (fs::exists(a->out)) throw Error(a->out + " exists: give a new folder for the recording");
     const teaching::TeachingScript script = teaching::loadScript(a->script);
     if (a->white_glove_noise_m >= 0) a->options.white_glove_noise_m = a->white_glove_noise_m;
-    const std::vector<vision::TableObject> given_models =
-        a->models.empty() ? std::vector<vision::TableObject>{} : vision::loadTableObjects(a->models);
+    const robot::VisionSetupSources sources{a->calibration, a->models};
+    robot::checkVisionSetupSources(sources);  // before a simulator starts
+    if (!a->con.link_url.empty() && (a->calibration.empty() || a->models.empty()))
+      throw Error("teach record with --link needs --calibration and --models");
     a->con.no_ground_truth = true;
     link::LinkClient& link = a->con.open();
     link::SimClient sim = a->con.sim("the simulator's camera and person");
@@ -104,16 +105,10 @@ void addRecord(CLI::App* teach) {
     sim.loadScene(scene);
     teaching::checkDemonstration(sim, script.moves, a->options);  // before calibrating and teaching
     auto recognizer = teachingGraspRecognizer(a->grasp_model);
-    const vision::CalibratedCamera cal = a->con.calibration(sim, a->calibration, scene);
-    std::vector<vision::TableObject> models = given_models;
-    if (models.empty()) {
-      std::fprintf(stderr, "teaching the scene's objects first (no --models given)\n");
-      models = robot::teachSceneObjects(sim, scene, cal).learned;
-      if (models.empty()) throw Error("teach record: no object of the scene could be learned");
-    }
-    sim.loadScene(scene);
+    const robot::VisionSetup setup = robot::setUpVision(sim, scene, sources);
+    if (setup.models.empty()) throw Error("teach record: no object of the scene could be learned");
     const teaching::RecordedDemonstration rec =
-        teaching::recordDemonstration(link, sim, cal, models, *recognizer, script.moves, a->options);
+        teaching::recordDemonstration(link, sim, setup.calibration, setup.models, *recognizer, script.moves, a->options);
     teaching::writeRecording(a->out, rec);
     const teaching::RecordingReport report = teaching::recordingReport(rec, a->out);
     printReport(report, a->con.json, recordText(report));

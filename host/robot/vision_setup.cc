@@ -74,4 +74,10 @@ VisionSetup setUpVision(link::SimClient& sim, const sim::Scene& scene, const Vis
   return v;
 }
 
+void revealGroundTruth(link::SimClient& sim) {
+  sim::SimRequest reveal;
+  reveal.set_reveal_ground_truth(true);
+  sim.request(reveal);
+}
+
 }  // namespace apprentice::robot

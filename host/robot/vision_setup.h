@@ -54,4 +54,8 @@ void checkVisionSetupSources(const VisionSetupSources& sources);
 /// cannot be read.
 VisionSetup setUpVision(link::SimClient& sim, const sim::Scene& scene, const VisionSetupSources& sources = {});
 
+/// The run is over: a simulator started with --no-ground-truth serves its ground truth from
+/// now on, for scoring the run (nothing the robot decides may come after it).
+void revealGroundTruth(link::SimClient& sim);
+
 }  // namespace apprentice::robot

@@ -29,9 +29,7 @@ RunResult runTaskWithVision(link::LinkClient& link, link::SimClient& sim, const 
   o.observer = &observer;
   RunResult r = runTask(link, sim, scene, orders, o);
   // The run is over: only now is the simulator asked where things really are.
-  sim::SimRequest reveal;
-  reveal.set_reveal_ground_truth(true);
-  sim.request(reveal);
+  robot::revealGroundTruth(sim);
   scoreWithGroundTruth(r, scene, sim.getPoses(), options.tolerance);
   return r;
 }

@@ -97,6 +97,8 @@ RecordedDemonstration recordDemonstration(link::LinkClient& link, link::SimClien
     grab();  // the table before the person begins
     const sim::SimResponse started = sim.request(demonstrationRequest(moves, o, false));
     rec.start_us = started.demonstration().start_us();
+    // Whether the person is done (and since when), as a person says "that's it": the only
+    // part of the person's account the robot reads; grasps and releases come from the glove.
     sim::SimRequest status_req;
     status_req.set_get_demonstration(true);
     for (;;) {

@@ -6,6 +6,7 @@
 #include "common/error.h"
 #include "host/robot/camera_setup.h"
 #include "host/robot/pick_place.h"
+#include "host/robot/vision_setup.h"
 #include "host/task/geometry.h"
 #include "host/task/task_planning.h"
 #include "host/task_robot/imitation_experiment.h"
@@ -111,6 +112,8 @@ TeachingExperimentResult runTeachingExperiment(link::LinkClient& link, link::Sim
     RecordOptions ro = o.record;
     ro.seed = o.first_seed + i;
     d.recording = recordDemonstration(link, sim, calibration, models, recognizer, d.script, ro);
+    // Scoring only: the person's own account of the grasps they took, reported beside the
+    // recognized ones; the robot's observations never read it.
     sim::SimRequest status;
     status.set_get_demonstration(true);
     const sim::SimResponse account = sim.request(status);
@@ -152,9 +155,7 @@ TeachingExperimentResult runTeachingExperiment(link::LinkClient& link, link::Sim
   res.run = execute(scene, orders);
 
   // Scoring only: where the objects really are, against configuration goal.
-  sim::SimRequest reveal;
-  reveal.set_reveal_ground_truth(true);
-  sim.request(reveal);
+  robot::revealGroundTruth(sim);
   const task::Scene truth_scene = task_robot::imitationScene(o.run_start, o.goal);
   const auto truth = task_robot::observeObjects(truth_scene, sim.getPoses());
   const task_robot::GoalTolerance tol;

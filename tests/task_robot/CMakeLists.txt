@@ -12,7 +12,7 @@ endif()
 # With the robot's own eyes (apprentice-firmware --no-ground-truth): a disturbance recovered by
 # camera, F1, one imitation task with vision.
 apprentice_test(task_robot_vision_tests SOURCES vision_run_test.cc
-  LIBS apprentice_task_robot apprentice_report_output LABELS sim)
+  LIBS apprentice_task_robot apprentice_report_output LABELS sim LOCKS robot_with_camera)
 target_compile_definitions(task_robot_vision_tests PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
 if(TARGET apprentice-firmware)
   add_dependencies(task_robot_vision_tests apprentice-firmware)

@@ -2,7 +2,7 @@
 # demonstration on apprentice-firmware with ground truth refused, observed by glove and camera.
 apprentice_test(teaching_tests SOURCES teaching_script_test.cc LIBS apprentice_teaching)
 apprentice_test(teaching_record_tests SOURCES demonstration_recording_test.cc
-  LIBS apprentice_teaching apprentice_synthetic_sources LABELS sim)
+  LIBS apprentice_teaching apprentice_synthetic_sources LABELS sim LOCKS robot_with_camera)
 target_compile_definitions(teaching_record_tests PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
 if(TARGET apprentice-firmware)
   add_dependencies(teaching_record_tests apprentice-firmware)
@@ -17,6 +17,6 @@ if(TARGET apprentice-firmware)
 endif()
 
 # teach eval and teach imitate through the command line (minutes: simulators, cameras, runs).
-apprentice_test(teaching_loop_tests SOURCES teach_loop_test.cc LIBS apprentice_teaching LABELS sim)
+apprentice_test(teaching_loop_tests SOURCES teach_loop_test.cc LIBS apprentice_teaching LABELS sim LOCKS robot_with_camera)
 target_compile_definitions(teaching_loop_tests PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
 add_dependencies(teaching_loop_tests apprentice apprentice-firmware)
