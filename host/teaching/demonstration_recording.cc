@@ -81,20 +81,29 @@ RecordedDemonstration recordDemonstration(link::LinkClient& link, link::SimClien
   if (!(o.frame_interval_s > 0) || !(o.timeout_s > 0) || o.frames_per_release < 1)
     throw Error("recording: frame interval and timeout must be > 0, frames per release >= 1");
   checkDemonstration(sim, moves, o);
-  robot::SimCamera camera(sim, "scene");
   RecordedDemonstration rec;
   rec.glove.set_rate_hz(30.0);
   rec.glove.set_user("demonstration (seed " + std::to_string(o.seed) + ")");
   std::vector<link::GloveSample> samples;
   {
     link::GloveStream glove(link, 10);
-    auto grab = [&] {
-      SeenFrame f;
-      camera.grab(f.image);
-      f.time_us = camera.lastTime_us();
-      rec.frames.push_back(std::move(f));
+    // The board grabs the scene camera's frames at fixed instants of firmware time (the first
+    // at its next tick, so before the person begins); the host takes them as they come.
+    sim::SimRequest stream_req;
+    stream_req.mutable_stream_frames()->set_camera("scene");
+    stream_req.mutable_stream_frames()->set_interval_s(o.frame_interval_s);
+    stream_req.mutable_stream_frames()->set_max_queued(256);  // the most a board keeps
+    sim.request(stream_req);
+    sim::SimRequest take_req;
+    take_req.set_take_frames(0);
+    auto take = [&] {
+      for (;;) {
+        const sim::SimResponse r = sim.request(take_req, 30.0);
+        for (const sim::CameraFrame& f : r.frames()) rec.frames.push_back(SeenFrame{f.time_us(), robot::imageFromFrame(f)});
+        rec.frames_dropped = r.frame_stream().dropped();
+        if (r.frame_stream().queued() == 0) return;
+      }
     };
-    grab();  // the table before the person begins
     const sim::SimResponse started = sim.request(demonstrationRequest(moves, o, false));
     rec.start_us = started.demonstration().start_us();
     // Whether the person is done (and since when), as a person says "that's it": the only
@@ -102,19 +111,30 @@ RecordedDemonstration recordDemonstration(link::LinkClient& link, link::SimClien
     sim::SimRequest status_req;
     status_req.set_get_demonstration(true);
     for (;;) {
-      grab();
-      const sim::DemonstrationStatus st = sim.request(status_req).demonstration();
+      take();
+      const sim::SimResponse r = sim.request(status_req);
+      const sim::DemonstrationStatus& st = r.demonstration();
       if (st.stopped()) throw Error("the demonstration was stopped before it was done (a scene load, an operator?)");
       if (st.done()) {
         rec.end_us = st.end_us();
         break;
       }
-      if ((rec.frames.back().time_us - rec.start_us) * 1e-6 > o.timeout_s)
+      if ((r.time_us() - rec.start_us) * 1e-6 > o.timeout_s)
         throw Error("the demonstration took longer than " + seconds(o.timeout_s) + " of firmware time");
-      const uint64_t next = rec.frames.back().time_us + uint64_t(o.frame_interval_s * 1e6);
-      while (sim.getTime_us() < next) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    grab();  // the table as the person left it
+    // The table as the person left it: the stream's first frame after the end.
+    const auto frames_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (rec.frames.empty() || rec.frames.back().time_us < rec.end_us) {
+      if (std::chrono::steady_clock::now() > frames_deadline)
+        throw Error("the camera's frame stream stopped before the end of the demonstration");
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      take();
+    }
+    stream_req.mutable_stream_frames()->set_interval_s(0);
+    sim.request(stream_req);
+    take();
+    while (rec.frames.size() >= 2 && rec.frames[rec.frames.size() - 2].time_us >= rec.end_us) rec.frames.pop_back();
     // The glove stream lags the simulator a little: wait for the samples up to the end.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     for (;;) {
@@ -139,6 +159,9 @@ void observeDemonstration(RecordedDemonstration& rec, const vision::CalibratedCa
   if (rec.glove.frames_size() == 0) throw Error("recording: no glove samples");
   rec.handlings.clear();
   rec.warnings.clear();
+  if (rec.frames_dropped > 0)
+    rec.warnings.push_back(std::to_string(rec.frames_dropped) +
+                           " camera frames were dropped: the host did not take them as fast as the board grabbed them");
   auto perceive = [&](int i) { return vision::perceiveTableObjects(calibration, rec.frames[size_t(i)].image, models); };
   rec.initial = perceive(0);
   std::map<std::string, vision::PerceivedObject> state;
@@ -270,6 +293,7 @@ RecordingReport recordingReport(const RecordedDemonstration& rec, const std::str
   r.set_out(dir);
   r.set_glove_samples(uint32_t(rec.glove.frames_size()));
   r.set_frames_grabbed(uint32_t(rec.frames.size()));
+  r.set_frames_dropped(rec.frames_dropped);
   r.set_duration_s(double(rec.end_us - rec.start_us) * 1e-6);
   const task::Demonstration d = observations(rec);
   *r.mutable_initial() = d.initial();

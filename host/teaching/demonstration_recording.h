@@ -59,7 +59,10 @@ struct ObservedHandlingResult {
 
 struct RecordedDemonstration {
   grasp::GloveRecording glove;       ///< 30 Hz, the whole demonstration
-  std::vector<SeenFrame> frames;     ///< frames[0] before the person began
+  /// Grabbed by the board every RecordOptions::frame_interval_s of firmware time, frames[0]
+  /// before the person began, the last one after they were done.
+  std::vector<SeenFrame> frames;
+  uint32_t frames_dropped = 0;       ///< grabbed by the board but lost (the host fell behind)
   std::vector<vision::PerceivedObject> initial;  ///< seen in frames[0]
   std::vector<ObservedHandlingResult> handlings;
   std::vector<std::string> warnings;

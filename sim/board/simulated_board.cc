@@ -12,6 +12,7 @@
 #include "sim/link/sim_endpoint_server.h"
 #include "sim/person/hand_parts.h"
 #include "sim/robot/pose_conversions.h"
+#include "wire/frame.h"
 
 namespace apprentice::sim {
 
@@ -99,6 +100,14 @@ void SimulatedBoard::tick() {
   firmware_->tick();
   moveHeldObject();
   world_.step();
+  if (has_cameras_ && frames_.due(clock_.micros())) {
+    try {
+      frames_.add(cameras_.grab(frames_.camera(), world_, clock_.micros(), personParts()));
+    } catch (const std::exception&) {  // the camera left with a scene load: the stream ends
+      sim::FrameStream stop;
+      frames_.configure(stop, {}, clock_.micros());
+    }
+  }
 }
 
 void SimulatedBoard::run(SimEndpointServer* endpoint, const volatile sig_atomic_t* stop, double duration_s) {
@@ -191,6 +200,21 @@ void SimulatedBoard::serve(const SimRequest& req, SimResponse& resp) {
     case SimRequest::kGetCameras:
       for (const CameraSpec& c : cameras().truth(world_)) *resp.add_cameras() = c;
       break;
+    case SimRequest::kStreamFrames: {
+      std::vector<std::string> names;
+      for (const CameraSpec& c : cameras().cameras()) names.push_back(c.name());
+      frames_.configure(req.stream_frames(), names, clock_.micros());
+      *resp.mutable_frame_stream() = frames_.status();
+      break;
+    }
+    case SimRequest::kTakeFrames:
+      // What fits in one answer, with room for the status and the poses.
+      frames_.take(req.take_frames(), wire::kMaxSimMessageSize - 64 * 1024, *resp.mutable_frames());
+      *resp.mutable_frame_stream() = frames_.status();
+      break;
+    case SimRequest::kMoveObject:
+      moveObject(req.move_object().name(), req.move_object().pose());
+      break;
     case SimRequest::BODY_NOT_SET:
       throw Error("sim request " + std::to_string(req.id()) + ": no body");
     default:
@@ -210,11 +234,41 @@ void SimulatedBoard::loadScene(const Scene& scene) {
   SimCameras cameras = cameras_;
   cameras.loadScene(valid);
   stopDemonstration();  // the person planned on the old world's objects
+  if (frames_.status().active()) frames_.configure(sim::FrameStream(), {}, clock_.micros());  // queued frames stay
   world_.loadScene(valid);
   cameras_ = std::move(cameras);
   clock_.worldRestarted(before);
   firmware_->holdCurrentPosition();
   pacer_.reset();
+}
+
+void SimulatedBoard::moveObject(const std::string& name, const Pose3& pose) {
+  if (held_move_ >= 0 && person_ && person_->move(static_cast<size_t>(held_move_)).object == name)
+    throw Error("move_object: the demonstrating person holds \"" + name + "\"");
+  // The world as it is now with the object at its new pose must be one a scene load accepts.
+  Scene now = world_.scene();
+  const std::vector<ObjectPose> poses = world_.objectPoses();
+  bool found = false;
+  for (SceneObject& o : *now.mutable_objects()) {
+    for (const ObjectPose& p : poses)
+      if (p.name() == o.name()) *o.mutable_pose() = p.pose();
+    if (o.name() == name) {
+      *o.mutable_pose() = pose;
+      found = true;
+    }
+  }
+  if (!found) throw Error("move_object: no object named \"" + name + "\" in the scene");
+  Scene checked;
+  try {
+    checked = validateScene(now);
+  } catch (const Error& e) {
+    throw Error(std::string("move_object: ") + e.what());
+  }
+  Pose3 valid;
+  for (const SceneObject& o : checked.objects())
+    if (o.name() == name) valid = o.pose();
+  const double zero[3] = {0, 0, 0};
+  world_.setObjectPose(name, rigidPoseOf(isometryOf(valid)), zero, zero);
 }
 
 void SimulatedBoard::startOperator(std::vector<Eigen::Vector3d> path_m, const TeleoperatorOptions& options,

@@ -32,6 +32,7 @@
 #include "firmware/core/firmware.h"
 #include "hal/hal.h"
 #include "proto/sim.pb.h"
+#include "sim/board/frame_stream.h"
 #include "sim/board/pacer.h"
 #include "sim/board/sim_cameras.h"
 #include "sim/board/sim_nv_store.h"
@@ -102,7 +103,7 @@ class SimulatedBoard {
   SimResponse handle(const SimRequest& request);
 
   /// Replaces the world by scene; firmware time goes on and the firmware holds the arm where
-  /// it now is. Throws apprentice::Error on a bad scene (the old world stays).
+  /// it now is. A demonstration and a frame stream stop (frames queued stay to be taken). Throws apprentice::Error on a bad scene (the old world stays).
   void loadScene(const Scene& scene);
   /// Starts the simulated operator (thesis ch. 2) on the glove from where the hand is now,
   /// replacing any running one; the glove's noise becomes options.glove_noise_m. Throws
@@ -131,6 +132,14 @@ class SimulatedBoard {
   DemonstrationStatus demonstrationStatus() const;
   /// The demonstration started last, for in-process observers; nullptr before the first.
   const DemonstratingPerson* activeDemonstration() const { return person_.get(); }
+  /// Someone moves an object: it stands at rest at `pose` from the next step on (see
+  /// SimRequest.move_object). Throws apprentice::Error, changing nothing, for an unknown object,
+  /// a bad pose, an object the demonstrating person holds, or a pose that puts it into the
+  /// table or another object. The robot's links are not checked: a caller that puts an object
+  /// into the arm gets the contact forces that follow.
+  void moveObject(const std::string& name, const Pose3& pose);
+  /// The frame stream (the board grabs its frames at fixed instants of firmware time).
+  FrameStreamQueue& frameStream() { return frames_; }
   /// The person's solids the cameras see now: the demonstrating hand and forearm while a
   /// demonstration plays on the glove, none otherwise.
   std::vector<VisualPart> personParts() const;
@@ -173,6 +182,7 @@ class SimulatedBoard {
   SimWorld world_;
   SimCameras cameras_;
   bool has_cameras_ = true;
+  FrameStreamQueue frames_;
   bool ground_truth_ = true;
   uint32_t ground_truth_refused_ = 0;
   MonotonicClock clock_;

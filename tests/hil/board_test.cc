@@ -4,6 +4,8 @@
 // firmware storage.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "common/error.h"
 #include "tests/hil/sim_harness.h"
 #include "tests/sim/test_objects.h"
@@ -250,6 +252,131 @@ TEST(SimBoard, GroundTruthIsRefusedUntilRevealed) {
   EXPECT_TRUE(r.ok());
   ASSERT_EQ(r.poses_size(), 1);
   EXPECT_EQ(r.poses(0).name(), "cube");
+}
+
+sim::SimRequest streamRequest(const std::string& camera, double interval_s, uint32_t max_queued = 0) {
+  sim::SimRequest r;
+  r.mutable_stream_frames()->set_camera(camera);
+  r.mutable_stream_frames()->set_interval_s(interval_s);
+  r.mutable_stream_frames()->set_max_queued(max_queued);
+  return r;
+}
+
+sim::SimResponse takeFrames(sim::SimulatedBoard& board, uint32_t n) {
+  sim::SimRequest r;
+  r.set_take_frames(n);
+  return board.handle(r);
+}
+
+TEST(SimBoard, StreamsFramesAtFixedInstantsOfFirmwareTime) {
+  sim::BoardOptions o = boardOptions(sceneWithCube());
+  o.ground_truth = false;  // a perception run streams frames too
+  SimHarness h(o);
+  h.run(2);
+  sim::SimResponse r = h.board.handle(streamRequest("scene", 0.01, 3));
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_TRUE(r.frame_stream().active());
+  EXPECT_EQ(r.frame_stream().next_us(), 2000u);
+  // The first frame at the next tick, then on the grid start + k x 10 ms; the fourth finds the
+  // queue full and is dropped, counted.
+  h.run(35);
+  r = takeFrames(h.board, 2);
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_EQ(r.poses_size(), 0);
+  ASSERT_EQ(r.frames_size(), 2);
+  EXPECT_EQ(r.frames(0).time_us(), 3000u);
+  EXPECT_EQ(r.frames(1).time_us(), 12000u);
+  EXPECT_EQ(r.frames(0).camera(), "scene");
+  EXPECT_EQ(r.frames(0).data().size(), size_t(640 * 480 * 3));
+  EXPECT_EQ(r.frame_stream().grabbed(), 4u);
+  EXPECT_EQ(r.frame_stream().dropped(), 1u);
+  EXPECT_EQ(r.frame_stream().queued(), 1u);
+  EXPECT_EQ(r.frame_stream().next_us(), 42000u);
+  // Bad requests change nothing.
+  for (const sim::SimRequest& bad : {streamRequest("ceiling", 0.01), streamRequest("scene", -1),
+                                     streamRequest("scene", 1e-4), streamRequest("scene", 0.01, 1000)}) {
+    r = h.board.handle(bad);
+    EXPECT_FALSE(r.ok());
+    EXPECT_NE(r.error().find("stream_frames"), std::string::npos) << r.error();
+  }
+  r = takeFrames(h.board, 0);
+  ASSERT_EQ(r.frames_size(), 1);
+  EXPECT_EQ(r.frames(0).time_us(), 22000u);
+  EXPECT_EQ(r.frame_stream().grabbed(), 4u);
+  EXPECT_TRUE(r.frame_stream().active());
+  // Stopped, the frames already grabbed stay to be taken and no more come.
+  h.run(10);  // 42 ms: one more
+  r = h.board.handle(streamRequest("", 0));
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_FALSE(r.frame_stream().active());
+  h.run(30);
+  r = takeFrames(h.board, 0);
+  ASSERT_EQ(r.frames_size(), 1);
+  EXPECT_EQ(r.frames(0).time_us(), 42000u);
+  EXPECT_EQ(r.frame_stream().grabbed(), 5u);
+  EXPECT_EQ(takeFrames(h.board, 0).frames_size(), 0);
+  // One answer carries what fits in a sim message (four 640 x 480 frames).
+  ASSERT_TRUE(h.board.handle(streamRequest("wrist", 0.001, 10)).ok());
+  h.run(6);
+  r = takeFrames(h.board, 0);
+  EXPECT_EQ(r.frames_size(), 4);
+  EXPECT_EQ(r.frames(0).camera(), "wrist");
+  EXPECT_EQ(r.frame_stream().grabbed(), 6u);
+  // A scene load stops the stream.
+  sim::SimRequest load;
+  *load.mutable_load_scene() = sceneWithCube();
+  ASSERT_TRUE(h.board.handle(load).ok());
+  h.run(5);
+  r = takeFrames(h.board, 0);
+  EXPECT_EQ(r.frames_size(), 2);
+  EXPECT_FALSE(r.frame_stream().active());
+  EXPECT_EQ(r.frame_stream().grabbed(), 6u);
+}
+
+TEST(SimBoard, MovesAnObjectAsSomeoneWouldOrRefusesWithTheReason) {
+  sim::Scene scene = sceneWithCube();
+  *scene.add_objects() = sim::testing::restingObject("block", sim::SceneObject::SHAPE_BOX, -0.3, 0.2, 0.06, 0.04, 0.03, 0.1);
+  sim::BoardOptions o = boardOptions(scene);
+  o.ground_truth = false;  // moving tells nothing, so it is served
+  SimHarness h(o);
+  h.run(20);
+  auto move = [&](const std::string& name, double x, double y, double z, double yaw_deg) {
+    sim::SimRequest r;
+    r.mutable_move_object()->set_name(name);
+    sim::Pose3* p = r.mutable_move_object()->mutable_pose();
+    p->mutable_position_m()->set_x(x);
+    p->mutable_position_m()->set_y(y);
+    p->mutable_position_m()->set_z(z);
+    const double half = yaw_deg * M_PI / 360.0;
+    p->set_qw(std::cos(half));
+    p->set_qz(std::sin(half));
+    return h.board.handle(r);
+  };
+  sim::SimResponse r = move("cube", -0.45, -0.1, 0.0201, 30.0);
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_EQ(r.poses_size(), 0);
+  h.run(300);
+  sim::RigidPose cube = h.world.objectPose("cube");
+  EXPECT_NEAR(cube.position_m[0], -0.45, 1e-3);
+  EXPECT_NEAR(cube.position_m[1], -0.1, 1e-3);
+  EXPECT_NEAR(cube.position_m[2], 0.02, 1e-3);
+  EXPECT_NEAR(std::atan2(cube.rotation[1][0], cube.rotation[0][0]) * 180.0 / M_PI, 30.0, 0.5);
+  // Refused with the reason, nothing moves: unknown, into the table, into the block, not a
+  // unit quaternion.
+  const std::vector<std::pair<sim::SimResponse, std::string>> refused = {
+      {move("ball", -0.5, 0, 0.02, 0), "ball"},
+      {move("cube", -0.5, 0, 0.0, 0), "cube"},
+      {move("block", -0.45, -0.1, 0.0201, 0), "block"},
+      {move("cube", NAN, 0, 0.02, 0), "cube"}};
+  for (const auto& [resp, name] : refused) {
+    EXPECT_FALSE(resp.ok());
+    EXPECT_NE(resp.error().find("move_object"), std::string::npos) << resp.error();
+    EXPECT_NE(resp.error().find(name), std::string::npos) << resp.error();
+  }
+  h.run(50);
+  cube = h.world.objectPose("cube");
+  EXPECT_NEAR(cube.position_m[0], -0.45, 1e-3);
+  EXPECT_NEAR(h.world.objectPose("block").position_m[0], -0.3, 1e-3);
 }
 
 TEST(SimBoard, OneBoardAtATimeHoldsTheStaticFirmware) {

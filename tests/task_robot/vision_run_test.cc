@@ -71,12 +71,19 @@ TEST_F(VisionRun, RecoversByCameraFromAnObjectMovedMidTaskWithGroundTruthRefused
   opt.after_execution = [&](int plan_index) {
     ++calls;
     if (plan_index != 0) return;
-    // Someone moves the block 5 cm off its goal after the first plan was executed (the
-    // world reloaded with the objects at their goals and the block pushed along y).
-    task::Scene moved = scene;
-    for (auto& o : moved.objects) o.pose = *o.target;
-    moved.objects[1].pose.y_m += 0.05;
-    robot.sim.loadScene(simSceneFor(moved));
+    // Someone pushes the block 5 cm along y off its goal after the first plan was executed
+    // (the sim endpoint's move_object: the arm and the box stay where they are).
+    const sim::Scene world = simSceneFor(scene);
+    const task::Pose2& goal = *scene.objects[1].target;
+    sim::SimRequest push;
+    push.mutable_move_object()->set_name("block");
+    sim::Pose3* p = push.mutable_move_object()->mutable_pose();
+    p->mutable_position_m()->set_x(goal.x_m);
+    p->mutable_position_m()->set_y(goal.y_m + 0.05);
+    p->mutable_position_m()->set_z(world.objects(1).pose().position_m().z());
+    p->set_qw(std::cos(goal.theta_rad / 2));
+    p->set_qz(std::sin(goal.theta_rad / 2));
+    robot.sim.request(push);
   };
   const RunResult r = runTaskWithVision(robot.link, robot.sim, scene, {}, *setup_, opt);
   std::string listing;
