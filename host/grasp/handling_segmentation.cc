@@ -59,27 +59,43 @@ std::vector<Handling> segmentHandlings(const GloveRecording& rec, const Handling
     for (int k = a; k <= b; ++k) s += rec.frames(k).sensors(0).z_m();
     z[size_t(i)] = s / (b - a + 1);
   }
-  auto releasedInTheAir = [&](const std::pair<int, int>& span) {
-    return z[size_t(span.second)] - z[size_t(span.first)] > o.max_release_rise_m;
+  // A closed interval: closed at `close` (the closure fell under the close level), opened at
+  // `open` (it rose over the open level); the hand began to open at `opening`, where the
+  // closure last left the closed band before `open` (the height there is the release's: a
+  // hand that opens slowly has often begun its retreat by the time it counts as open).
+  struct Span {
+    int close, opening, open;
   };
-  // Closed intervals [close, open) by hysteresis, then the ones separated by a short opening
-  // joined, then the short ones dropped.
-  std::vector<std::pair<int, int>> spans;
+  // An opening in the air: a hold (a closure shorter than min_hold holds nothing, such as the
+  // relaxed hand at rest, and carries nothing) that began to open well above where it closed.
+  auto releasedInTheAir = [&](const Span& s) {
+    return s.opening - s.close >= min_hold && z[size_t(s.opening)] - z[size_t(s.close)] > o.max_release_rise_m;
+  };
+  // Closed intervals by hysteresis, the ones separated by a short opening or an opening in the
+  // air joined, then the short ones dropped.
+  std::vector<Span> spans;
   bool closed = false;
-  int start = 0;
+  int start = 0, opening = 0;
   for (int i = 0; i < n; ++i) {
     if (!closed && c[size_t(i)] < close_at) {
       closed = true;
-      start = i;
-    } else if (closed && c[size_t(i)] > open_at) {
-      closed = false;
-      if (!spans.empty() && (start - spans.back().second < min_open || releasedInTheAir(spans.back())))
-        spans.back().second = i;
-      else spans.push_back({start, i});
+      start = opening = i;
+    } else if (closed) {
+      if (c[size_t(i)] < close_at) opening = i;
+      if (c[size_t(i)] > open_at) {
+        closed = false;
+        if (!spans.empty() && (start - spans.back().open < min_open || releasedInTheAir(spans.back()))) {
+          spans.back().opening = opening;
+          spans.back().open = i;
+        } else {
+          spans.push_back({start, opening, i});
+        }
+      }
     }
   }
   size_t last_open = 0;
-  for (const auto& [a, b] : spans) {
+  for (const Span& s : spans) {
+    const int a = s.close, b = s.open;
     if (b - a < min_hold) continue;
     Handling h;
     h.close_index = size_t(a);

@@ -26,9 +26,13 @@ struct HandlingOptions {
   /// tracker's slow error lifted the closure over the threshold for a moment, or the fingers
   /// shifted their grip (a real release is followed by the hand's retreat, seconds long).
   double min_open_s = 1.0;
-  /// A release puts the object down on the table it was taken from: the hand opens about as
-  /// high as it closed. An opening this much higher (m, back-of-hand sensor, smoothed) is the
-  /// fingers shifting in the air during the carry, not a release.
+  /// A release puts the object down on the table it was taken from: the hand begins to open
+  /// about as high as it closed. A hold (at least min_hold long) that begins to open this much
+  /// higher (m, back-of-hand sensor, smoothed; measured where the closure last left the closed
+  /// band, since a slowly opening hand has often begun its retreat by the time it counts as
+  /// open) is the fingers shifting in the air during the carry, not a release. A shorter
+  /// closure holds nothing (the relaxed hand at rest), so the rule does not join it to the
+  /// next hold.
   double max_release_rise_m = 0.04;
   double min_contrast_m = 0.008;  ///< levels closer than this: the hand never closed
   double close_fraction = 0.35, open_fraction = 0.65;

@@ -3,6 +3,7 @@
 // match the person's own account, and a stream in which the hand never closes gives none.
 #include "host/grasp/handling_segmentation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -85,6 +86,77 @@ TEST(HandlingSegmentation, FindsEveryGraspAndReleaseOfADemonstration) {
       }
     }
   }
+}
+
+/// A glove stream from keyframes of the hand's closure (mean fingertip distance from the back
+/// of the hand) and the back of the hand's height, linear between them, 30 Hz, 1 mm noise.
+struct HandKey {
+  double t_s, closure_m, z_m;
+};
+GloveRecording handStream(const std::vector<HandKey>& keys, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.001);
+  GloveRecording r;
+  r.set_rate_hz(30);
+  size_t k = 0;
+  for (int i = 0; i / 30.0 <= keys.back().t_s; ++i) {
+    const double t = i / 30.0;
+    while (k + 2 < keys.size() && keys[k + 1].t_s <= t) ++k;
+    const HandKey& a = keys[k];
+    const HandKey& b = keys[k + 1];
+    const double u = std::clamp((t - a.t_s) / (b.t_s - a.t_s), 0.0, 1.0);
+    const double c = a.closure_m + u * (b.closure_m - a.closure_m), z = a.z_m + u * (b.z_m - a.z_m);
+    link::GloveSample* f = r.add_frames();
+    f->set_time_us(uint64_t(std::llround(t * 1e6)));
+    const double tips[4][3] = {{0, 0, 0}, {c, 0, 0}, {0, c, 0}, {0, 0, -c}};
+    for (const auto& d : tips) {
+      link::Pose* q = f->add_sensors();
+      q->set_x_m(-0.6 + d[0] + noise(rng));
+      q->set_y_m(d[1] + noise(rng));
+      q->set_z_m(z + d[2] + noise(rng));
+      q->set_qw(1);
+    }
+  }
+  return r;
+}
+
+TEST(HandlingSegmentation, AHandRestingOrOpeningSlowlyDoesNotJoinTwoHandlings) {
+  constexpr double kOpen = 0.145, kClosed = 0.120;
+  const GloveRecording rec = handStream(
+      {{0.0, kOpen, 0.15},
+       // The first object: closed at 10 cm, carried, released where it closed.
+       {1.0, kOpen, 0.10}, {1.4, kClosed, 0.10}, {2.0, kClosed, 0.25}, {3.0, kClosed, 0.25},
+       {3.6, kClosed, 0.10}, {4.0, kOpen, 0.10},
+       // The relaxed hand at rest, low, a second after the release: it curls for half a
+       // second and opens as it lifts.
+       {5.0, kOpen, 0.07}, {5.2, kClosed, 0.07}, {5.7, kClosed, 0.07}, {6.1, kOpen, 0.16},
+       // The second object: closed at 12 cm; the hand opens slowly, just short of the open
+       // level while it begins its retreat, and counts as open only at 18 cm.
+       {6.8, kOpen, 0.12}, {7.2, kClosed, 0.12}, {7.8, kClosed, 0.26}, {8.8, kClosed, 0.26},
+       {9.4, kClosed, 0.12}, {9.7, 0.135, 0.12}, {10.4, 0.135, 0.18}, {10.6, kOpen, 0.19},
+       // The third object, after two seconds open.
+       {12.6, kOpen, 0.11}, {13.0, kClosed, 0.11}, {13.6, kClosed, 0.25}, {14.6, kClosed, 0.25},
+       {15.2, kClosed, 0.11}, {15.6, kOpen, 0.11}, {17.0, kOpen, 0.20}},
+      7);
+  const std::vector<Handling> h = segmentHandlings(rec);
+  ASSERT_EQ(h.size(), 3u);
+  const double closed[3] = {1.4, 7.2, 13.0}, opened[3] = {3.6, 9.4, 15.2};
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(h[i].close_us * 1e-6, closed[i], 0.4) << i;
+    EXPECT_GT(h[i].open_us * 1e-6, opened[i]) << i;
+    EXPECT_LT(h[i].open_us * 1e-6, opened[i] + 1.4) << i;
+  }
+  // A hold whose fingers shift high in the air for longer than min_open, then close again
+  // and carry on: one handling.
+  const GloveRecording shift = handStream(
+      {{0.0, kOpen, 0.15}, {1.0, kOpen, 0.10}, {1.4, kClosed, 0.10}, {2.0, kClosed, 0.25}, {2.6, kClosed, 0.25},
+       {2.8, kOpen, 0.25}, {4.0, kOpen, 0.25}, {4.2, kClosed, 0.25}, {5.0, kClosed, 0.25}, {5.6, kClosed, 0.10},
+       {6.0, kOpen, 0.10}, {7.0, kOpen, 0.20}},
+      8);
+  const std::vector<Handling> one = segmentHandlings(shift);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_NEAR(one[0].close_us * 1e-6, 1.4, 0.4);
+  EXPECT_GT(one[0].open_us * 1e-6, 5.6);
 }
 
 TEST(HandlingSegmentation, AHandThatNeverClosesHandlesNothing) {

@@ -4,7 +4,8 @@
 // gives where the targets allow), recorded with ground truth refused. For every scripted move:
 // whether the robot observed the same object in the same place in the sequence, its position
 // and heading error against the script, and whether the recognized grasp is the one the
-// person took (their own account). Prints a summary; --json the same as JSON.
+// person took (their own account). Prints a summary; --json the same as JSON. --keep writes
+// each recording folder and, beside its files, person.json: the person's own account (times).
 //
 //   recording_report [--demonstrations N] [--first-seed S | --seeds A,B,..] [--white-glove-noise M] [--keep DIR] [--json]
 #include <algorithm>
@@ -14,6 +15,8 @@
 #include <random>
 #include <string>
 #include <vector>
+
+#include <google/protobuf/util/json_util.h>
 
 #include "common/error.h"
 #include "host/cli/synthetic_sources.h"
@@ -107,6 +110,17 @@ int main(int argc, char** argv) {
       sim::SimRequest status;
       status.set_get_demonstration(true);
       const sim::SimResponse account = robot.sim.request(status);
+      if (!keep.empty()) {  // the person's own account beside the recording, for analysis
+        std::string js;
+        google::protobuf::util::JsonPrintOptions jo;
+        jo.add_whitespace = true;
+        (void)google::protobuf::util::MessageToJsonString(account.demonstration(), &js, jo);
+        std::FILE* f = std::fopen((keep + "/person" + std::to_string(seed) + "/person.json").c_str(), "w");
+        if (f) {
+          std::fputs(js.c_str(), f);
+          std::fclose(f);
+        }
+      }
       const task::Demonstration obs = teaching::observations(rec);
       handlings_right += rec.handlings.size() == script.size();
       warnings += int(rec.warnings.size());
