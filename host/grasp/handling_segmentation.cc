@@ -28,7 +28,7 @@ double handClosure_m(const link::GloveSample& f) {
 
 std::vector<Handling> segmentHandlings(const GloveRecording& rec, const HandlingOptions& o) {
   if (!(rec.rate_hz() > 0)) throw Error("glove recording: rate_hz must be positive");
-  if (!(o.smoothing_s >= 0 && o.min_hold_s >= 0 && o.min_open_s >= 0 && o.max_release_rise_m > 0 &&
+  if (!(o.smoothing_s >= 0 && o.min_hold_s >= 0 && o.min_open_s >= 0 && o.max_release_rise_m > 0 && o.min_lift_m >= 0 &&
         o.min_contrast_m > 0 && o.close_fraction > 0 &&
         o.close_fraction < o.open_fraction && o.open_fraction < 1 && o.grasp_window_s > 0))
     throw Error("handling segmentation: options out of range");
@@ -66,13 +66,20 @@ std::vector<Handling> segmentHandlings(const GloveRecording& rec, const Handling
   struct Span {
     int close, opening, open;
   };
-  // An opening in the air: a hold (a closure shorter than min_hold holds nothing, such as the
-  // relaxed hand at rest, and carries nothing) that began to open well above where it closed.
+  // A hold carries an object: it lasts at least min_hold and the hand rises or sinks by at
+  // least min_lift_m while closed. The relaxed hand curling at rest does neither (it opens as
+  // it lifts off).
+  auto isHold = [&](const Span& s) {
+    if (s.opening - s.close < min_hold) return false;
+    const auto [lo_z, hi_z] = std::minmax_element(z.begin() + s.close, z.begin() + s.opening + 1);
+    return *hi_z - *lo_z >= o.min_lift_m;
+  };
+  // An opening in the air: a hold that began to open well above where it closed.
   auto releasedInTheAir = [&](const Span& s) {
-    return s.opening - s.close >= min_hold && z[size_t(s.opening)] - z[size_t(s.close)] > o.max_release_rise_m;
+    return isHold(s) && z[size_t(s.opening)] - z[size_t(s.close)] > o.max_release_rise_m;
   };
   // Closed intervals by hysteresis, the ones separated by a short opening or an opening in the
-  // air joined, then the short ones dropped.
+  // air joined, then the ones that are not holds dropped.
   std::vector<Span> spans;
   bool closed = false;
   int start = 0, opening = 0;
@@ -96,7 +103,7 @@ std::vector<Handling> segmentHandlings(const GloveRecording& rec, const Handling
   size_t last_open = 0;
   for (const Span& s : spans) {
     const int a = s.close, b = s.open;
-    if (b - a < min_hold) continue;
+    if (b - a < min_hold || !isHold(s)) continue;
     Handling h;
     h.close_index = size_t(a);
     h.open_index = size_t(b);

@@ -30,10 +30,14 @@ struct HandlingOptions {
   /// about as high as it closed. A hold (at least min_hold long) that begins to open this much
   /// higher (m, back-of-hand sensor, smoothed; measured where the closure last left the closed
   /// band, since a slowly opening hand has often begun its retreat by the time it counts as
-  /// open) is the fingers shifting in the air during the carry, not a release. A shorter
-  /// closure holds nothing (the relaxed hand at rest), so the rule does not join it to the
-  /// next hold.
+  /// open) is the fingers shifting in the air during the carry, not a release. A closure that
+  /// is not a hold (see min_lift_m) holds nothing, so the rule does not join it to the next.
   double max_release_rise_m = 0.04;
+  /// A hold carries its object: the hand rises or sinks at least this much while closed (m,
+  /// back-of-hand sensor, smoothed). Closures that do not are not handlings: the relaxed hand
+  /// at rest curls for a second or so and opens as it lifts off. (Development persons: holds
+  /// 8.7 to 19 cm, rest closures at most 4.9 cm.)
+  double min_lift_m = 0.06;
   double min_contrast_m = 0.008;  ///< levels closer than this: the hand never closed
   double close_fraction = 0.35, open_fraction = 0.65;
   double grasp_window_s = 1.5; ///< how much of the stream before the closure is the grasp

@@ -146,6 +146,18 @@ TEST(HandlingSegmentation, AHandRestingOrOpeningSlowlyDoesNotJoinTwoHandlings) {
     EXPECT_GT(h[i].open_us * 1e-6, opened[i]) << i;
     EXPECT_LT(h[i].open_us * 1e-6, opened[i] + 1.4) << i;
   }
+  // The hand at rest curled for longer than min_hold, between two holds: it neither lifts
+  // nor lowers while closed, so it holds nothing.
+  const GloveRecording rest = handStream(
+      {{0.0, kOpen, 0.15}, {1.0, kOpen, 0.10}, {1.4, kClosed, 0.10}, {2.0, kClosed, 0.25}, {3.0, kClosed, 0.25},
+       {3.6, kClosed, 0.10}, {4.0, kOpen, 0.10}, {5.0, kOpen, 0.05}, {5.2, kClosed, 0.05}, {6.6, kClosed, 0.06},
+       {7.0, kOpen, 0.16}, {8.0, kOpen, 0.11}, {8.4, kClosed, 0.11}, {9.0, kClosed, 0.25}, {10.0, kClosed, 0.25},
+       {10.6, kClosed, 0.11}, {11.0, kOpen, 0.11}, {12.0, kOpen, 0.20}},
+      9);
+  const std::vector<Handling> two = segmentHandlings(rest);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_NEAR(two[0].open_us * 1e-6, 3.8, 0.4);
+  EXPECT_NEAR(two[1].close_us * 1e-6, 8.4, 0.4);
   // A hold whose fingers shift high in the air for longer than min_open, then close again
   // and carry on: one handling.
   const GloveRecording shift = handStream(
