@@ -5,6 +5,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "host/robot/arm_kinematics.h"
+#include "host/robot/demo.h"
 #include "host/robot/pick_place.h"
 #include "host/robot/sim_camera.h"
 
@@ -48,25 +50,50 @@ Eigen::Isometry3d heldPose(int k, int n, double distance_m) {
   return X;
 }
 
-/// Whether the board's white plate is the largest bright region of the image and lies clear
-/// of the image border: what a person checks in the live image before keeping a view.
-bool plateInView(const cv::Mat& bgr) {
-  cv::Mat gray, bright, labels, stats, centroids;
-  cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
-  cv::threshold(gray, bright, 215, 255, cv::THRESH_BINARY);
+/// Whether the largest region brighter than `level` is big (a fiftieth of the image) and lies
+/// clear of the image border.
+bool largestBrightRegionClear(const cv::Mat& gray, double level) {
+  cv::Mat bright, labels, stats, centroids;
+  cv::threshold(gray, bright, level, 255, cv::THRESH_BINARY);
   const int n = cv::connectedComponentsWithStats(bright, labels, stats, centroids);
   int best = 0;
   for (int i = 1; i < n; ++i)
     if (best == 0 || stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = i;
-  if (best == 0 || size_t(stats.at<int>(best, cv::CC_STAT_AREA)) < bgr.total() / 50) return false;
+  if (best == 0 || size_t(stats.at<int>(best, cv::CC_STAT_AREA)) < gray.total() / 50) return false;
   const int x = stats.at<int>(best, cv::CC_STAT_LEFT), y = stats.at<int>(best, cv::CC_STAT_TOP);
   const int w = stats.at<int>(best, cv::CC_STAT_WIDTH), h = stats.at<int>(best, cv::CC_STAT_HEIGHT);
-  return x > 2 && y > 2 && x + w < bgr.cols - 2 && y + h < bgr.rows - 2;
+  return x > 2 && y > 2 && x + w < gray.cols - 2 && y + h < gray.rows - 2;
+}
+
+/// Whether the board's white plate is the largest bright region of the image and lies clear
+/// of the image border: what a person checks in the live image before keeping a view. A plate
+/// turned away from the ceiling's light (held up before a camera that looks up) is grey, not
+/// white: then the brightest there is counts as bright.
+bool plateInView(const cv::Mat& bgr) {
+  cv::Mat gray, smooth;
+  cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+  if (largestBrightRegionClear(gray, 215)) return true;
+  cv::GaussianBlur(gray, smooth, cv::Size(5, 5), 0);
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(smooth, &lo, &hi);
+  return hi < 215 && largestBrightRegionClear(gray, 0.88 * hi);
+}
+
+/// The board lying flat on the table: its origin corner at (x, y), turned by theta about z,
+/// its print 2 mm (the target's thickness) above the table top.
+Eigen::Isometry3d lyingBoardPose(const CameraSetupOptions& o) {
+  constexpr double kPlate_m = 0.002;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(o.board_x_m, o.board_y_m, kPlate_m);
+  X.linear() = Eigen::AngleAxisd(o.board_theta_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return X;
 }
 
 }  // namespace
 
 Joints cameraClearJoints() { return {M_PI, -1.571, 1.571, -1.571, -1.571, 0.0}; }
+
+Joints wristFacingUpJoints() { return {0.0, -1.571, 1.571, 1.571, -1.571, 0.0}; }
 
 sim::Scene withArmOutOfView(sim::Scene scene) {
   if (scene.initial_joints_rad_size() == 0)
@@ -119,10 +146,7 @@ CameraSetupResult calibrateSimulatedCamera(link::SimClient& sim, const std::stri
   result.camera.name = camera_name;
   if (camera_name == "wrist") return result;
 
-  Eigen::Isometry3d base_from_board = Eigen::Isometry3d::Identity();
-  constexpr double kPlate_m = 0.002;  // the target's thickness: its print lies this high
-  base_from_board.translation() = Eigen::Vector3d(o.board_x_m, o.board_y_m, kPlate_m);
-  base_from_board.linear() = Eigen::AngleAxisd(o.board_theta_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Isometry3d base_from_board = lyingBoardPose(o);
   sim::CalibrationTarget flat = targetOf(o.board);
   setPose(*flat.mutable_pose(), targetFromBoardPose(o.board, base_from_board));
   show(sim, flat);
@@ -138,7 +162,114 @@ CameraSetupResult calibrateSimulatedCamera(link::SimClient& sim, const std::stri
   return result;
 }
 
-CalibrationError compareWithTruth(const vision::CalibratedCamera& c, const sim::CameraSpec& t) {
+std::vector<Eigen::Isometry3d> handEyeFlangePoses(const Eigen::Vector3d& centre, const CameraSetupOptions& o) {
+  if (o.hand_eye_views < 4 || o.hand_eye_views > 40)
+    throw Error("hand-eye calibration: 4 to 40 views (" + std::to_string(o.hand_eye_views) + " asked)");
+  if (!(o.hand_eye_distance_m >= 0.2 && o.hand_eye_distance_m <= 0.8))
+    throw Error("hand-eye calibration: the distance to the board must be 0.2 to 0.8 m");
+  if (!(o.hand_eye_max_tilt_deg >= 10 && o.hand_eye_max_tilt_deg <= 45))
+    throw Error("hand-eye calibration: the largest tilt must be 10 to 45 deg");
+  if (!centre.allFinite()) throw Error("hand-eye calibration: the board's place must be finite");
+  // The views turn from the tool pointing straight down with the jaws as at home.
+  const Eigen::Matrix3d R_home = toolDown(flangePose(homeJoints()).linear().col(1));
+  const double max_tilt = o.hand_eye_max_tilt_deg * M_PI / 180;
+  std::vector<Eigen::Isometry3d> poses;
+  const int n = o.hand_eye_views;
+  for (int k = 0; k < n; ++k) {
+    // Round the board in order (short moves between neighbours), alternately tilted far and
+    // less far, and turned about the tool axis back and forth.
+    const double tilt = k == 0 ? 0.0 : max_tilt * (k % 2 ? 1.0 : 0.6);
+    const double azimuth = k == 0 ? 0.0 : 2 * M_PI * (k - 1) / (n - 1);
+    const double roll = k == 0 ? 0.0 : (40.0 * M_PI / 180) * std::sin(2.4 * k + 0.5);
+    const Eigen::Vector3d from_board(std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth),
+                                     std::cos(tilt));
+    const Eigen::Matrix3d tilt_R =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d(0, 0, 1), from_board).toRotationMatrix();
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = tilt_R * R_home * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X.translation() = centre + o.hand_eye_distance_m * from_board;
+    poses.push_back(X);
+  }
+  return poses;
+}
+
+HandEyeSetupResult calibrateWristOnFlange(link::LinkClient& link, link::SimClient& sim,
+                                          const vision::CalibratedCamera& intrinsics, const CameraSetupOptions& o) {
+  vision::checkChessboardSpec(o.board);
+  const Eigen::Isometry3d base_from_board = lyingBoardPose(o);
+  const Eigen::Isometry3d target_pose = targetFromBoardPose(o.board, base_from_board);
+  const std::vector<Eigen::Isometry3d> plan = handEyeFlangePoses(target_pose.translation(), o);
+  Robot robot(link);
+  SimCamera camera(sim, "wrist");
+  HandEyeSetupResult result;
+  std::vector<cv::Mat> images;
+  std::vector<Eigen::Isometry3d> base_from_flange;
+  sim::CalibrationTarget flat = targetOf(o.board);
+  setPose(*flat.mutable_pose(), target_pose);
+  show(sim, flat);
+  robot.moveJoints(homeJoints());
+  robot.openGripper();  // the open jaws stand at the sides of the wrist camera's view
+  try {
+    for (size_t k = 0; k < plan.size(); ++k) {
+      try {
+        robot.moveTool(tcpOfFlange(plan[k]));
+      } catch (const Error& e) {
+        throw Error("hand-eye view " + std::to_string(k + 1) + " of " + std::to_string(plan.size()) +
+                    " looking at the board at (" + std::to_string(o.board_x_m) + ", " + std::to_string(o.board_y_m) +
+                    "): " + e.what());
+      }
+      // The joints of a still arm and the frame taken then belong together.
+      const link::Telemetry still = waitStill(link);
+      base_from_flange.push_back(flangePose(jointsOf(still)));
+      cv::Mat frame;
+      camera.grab(frame);
+      images.push_back(frame);
+      ++result.poses;
+    }
+  } catch (...) {
+    show(sim, sim::CalibrationTarget{});
+    throw;
+  }
+  show(sim, sim::CalibrationTarget{});
+  robot.moveTool(tcpOfFlange(plan.front()));
+  robot.moveJoints(homeJoints());
+  try {
+    result.hand_eye = vision::calibrateHandEye(intrinsics, images, base_from_flange, o.board);
+  } catch (const Error& e) {
+    throw Error(std::string("camera 'wrist': ") + e.what());
+  }
+  result.camera = intrinsics;
+  result.camera.flange_from_camera = result.hand_eye.flange_from_camera;
+  return result;
+}
+
+CameraSetupResult calibrateWristCamera(link::LinkClient& link, link::SimClient& sim, const CameraSetupOptions& o) {
+  handEyeFlangePoses(targetFromBoardPose(o.board, lyingBoardPose(o)).translation(), o);  // the options, first
+  Robot(link).moveJoints(wristFacingUpJoints());
+  CameraSetupResult r = calibrateSimulatedCamera(sim, "wrist", o);
+  const HandEyeSetupResult he = calibrateWristOnFlange(link, sim, r.camera, o);
+  r.camera = he.camera;
+  r.hand_eye = he.hand_eye;
+  r.hand_eye_poses = he.poses;
+  return r;
+}
+
+std::optional<sim::CameraSpec> trueCamera(link::SimClient& sim, const std::string& name) {
+  sim::SimRequest truth;
+  truth.set_get_cameras(true);
+  sim::SimResponse t;
+  try {
+    t = sim.request(truth);
+  } catch (const Error&) {
+    return std::nullopt;  // a simulator that refuses ground truth
+  }
+  for (const sim::CameraSpec& c : t.cameras())
+    if (c.name() == name) return c;
+  return std::nullopt;
+}
+
+CalibrationError compareWithTruth(const vision::CalibratedCamera& c, const sim::CameraSpec& t,
+                                  const std::optional<Eigen::Isometry3d>& base_from_flange_now) {
   CalibrationError e;
   e.fx_ratio = std::abs(c.fx_px - t.fx()) / t.fx();
   e.fy_ratio = std::abs(c.fy_px - t.fy()) / t.fy();
@@ -148,6 +279,12 @@ CalibrationError compareWithTruth(const vision::CalibratedCamera& c, const sim::
     const Eigen::Quaterniond q(t.pose().qw(), t.pose().qx(), t.pose().qy(), t.pose().qz());
     e.position_m = (c.base_from_camera->translation() - p).norm();
     e.rotation_deg = Eigen::AngleAxisd(q.toRotationMatrix().transpose() * c.base_from_camera->linear()).angle() * 180 / M_PI;
+  }
+  if (c.flange_from_camera && base_from_flange_now) {
+    const Eigen::Isometry3d truth = base_from_flange_now->inverse() * toIsometry(t.pose());
+    e.flange_position_m = (c.flange_from_camera->translation() - truth.translation()).norm();
+    e.flange_rotation_deg =
+        Eigen::AngleAxisd(truth.linear().transpose() * c.flange_from_camera->linear()).angle() * 180 / M_PI;
   }
   return e;
 }

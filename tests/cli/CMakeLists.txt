@@ -7,3 +7,9 @@ add_dependencies(cli_tests apprentice apprentice-firmware)
 apprentice_test(cli_report_tests SOURCES report_keys_test.cc LIBS apprentice_report_output)
 target_compile_definitions(cli_report_tests PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
 add_dependencies(cli_report_tests apprentice)
+
+# camera calibrate --camera wrist on the simulated robot (the arm moves the camera: the lock of
+# the tests that run the robot with a camera).
+apprentice_test(camera_cli_tests SOURCES camera_cli_test.cc LIBS apprentice_common apprentice_proto_host
+  LABELS sim LOCKS robot_with_camera)
+add_dependencies(camera_cli_tests apprentice apprentice-firmware)
