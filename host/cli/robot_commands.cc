@@ -215,34 +215,6 @@ std::string placeText(const robot::PlaceResult& r, const std::string& object) {
   return buf;
 }
 
-// --perception, --calibration and --models of pick and place.
-struct PerceptionOptions {
-  std::string perception = "vision";
-  robot::VisionSetupSources sources;
-
-  void add(CLI::App* c) {
-    c->add_option("--perception", perception,
-                  "vision: the scene camera finds the object (the simulator started here refuses ground truth "
-                  "until the end, then it scores); ground-truth: the simulator's object poses")
-        ->capture_default_str();
-    c->add_option("--calibration", sources.calibration_path,
-                  "vision: the scene camera's calibration (camera calibrate); default: calibrate on the cleared table");
-    c->add_option("--models", sources.models_dir,
-                  "vision: folder of object models (teach objects); default: teach the scene's objects first");
-  }
-  /// Checks before a simulator starts; returns whether the run is with vision.
-  bool check(const Connection& con) const {
-    const bool vision = robot::parsePerception(perception) == robot::Perception::kVision;
-    if (!vision && (!sources.calibration_path.empty() || !sources.models_dir.empty()))
-      throw Error("--calibration and --models are for --perception vision");
-    robot::checkVisionSetupSources(sources);
-    if (vision && !con.link_url.empty() && (sources.calibration_path.empty() || sources.models_dir.empty()))
-      throw Error("--perception vision with --link needs --calibration and --models: teaching here would "
-                  "replace the world of that simulator");
-    return vision;
-  }
-};
-
 using robot::revealGroundTruth;
 
 /// A pick and place with the robot's own eyes (the demo, and place with vision): calibrate the
@@ -250,15 +222,22 @@ using robot::revealGroundTruth;
 /// object, pick, place and check it by camera; ground truth only to score.
 robot::PlaceReport visionPlace(link::LinkClient& l, link::SimClient& sim, const sim::Scene& scene,
                                const std::string& object, const robot::TablePose& target,
-                               const robot::VisionSetupSources& sources, std::string& text) {
+                               const robot::VisionSetupSources& sources, const WristRefineOptions& wrist,
+                               std::string& text) {
   const sim::SceneObject& obj = robot::findObject(scene, object);
   const double table_z = scene.has_table() ? scene.table().center_m().z() : 0.0;
   const uint64_t t0 = sim.getTime_us();
   const robot::VisionSetup setup = robot::setUpVision(sim, scene, sources);
   robot::requireModels(setup, {object});
-  robot::SimCamera camera(sim, "scene");
+  robot::SimCamera camera(sim, "scene"), wrist_camera(sim, "wrist");
+  robot::VisionPickPlaceOptions options;
+  if (wrist.refine) {
+    options.wrist = robot::WristCamera{};
+    options.wrist->camera = &wrist_camera;
+    options.wrist->calibration = robot::setUpWristCamera(l, sim, scene, wrist.calibration_path);
+  }
   const robot::VisionPickPlaceResult v =
-      robot::pickAndPlaceWithVision(l, camera, setup.calibration, setup.models, obj, target, table_z);
+      robot::pickAndPlaceWithVision(l, camera, setup.calibration, setup.models, obj, target, table_z, options);
   const uint64_t t1 = sim.getTime_us();
   // The run is over: only now is the simulator asked where things really are.
   revealGroundTruth(sim);
@@ -266,15 +245,42 @@ robot::PlaceReport visionPlace(link::LinkClient& l, link::SimClient& sim, const 
   r.sim_time_s = (t1 - t0) * 1e-6;
   robot::PlaceReport o = placeReport(r, object, target);
   o.set_perception("vision");
-  o.set_perceived_error_m(std::hypot(v.perceived_pick.x_m - obj.pose().position_m().x(),
-                                     v.perceived_pick.y_m - obj.pose().position_m().y()));
+  // Where the object stood when the robot looked: the scene's start pose.
+  const robot::TablePose start{obj.pose().position_m().x(), obj.pose().position_m().y(),
+                               robot::yawOf(robot::toIsometry(obj.pose()))};
+  auto position_error = [&](double x, double y) { return std::hypot(x - start.x_m, y - start.y_m); };
+  auto heading_error = [&](double theta_rad) { return robot::headingError_deg(obj, theta_rad, start.theta_rad); };
+  const bool wrist_took = v.wrist_seen && v.wrist_used > 0;
+  const double pick_x = wrist_took ? v.perceived_wrist.x_m : v.perceived_pick.x_m;
+  const double pick_y = wrist_took ? v.perceived_wrist.y_m : v.perceived_pick.y_m;
+  const double pick_theta = wrist_took ? v.perceived_wrist.theta_deg * M_PI / 180 : v.perceived_pick.theta_rad;
+  o.set_perceived_error_m(position_error(pick_x, pick_y));
+  o.set_perceived_heading_error_deg(heading_error(pick_theta));
+  o.set_wrist_refine(wrist.refine);
+  if (wrist.refine) {
+    o.set_scene_perceived_error_m(position_error(v.perceived_pick.x_m, v.perceived_pick.y_m));
+    o.set_scene_perceived_heading_error_deg(heading_error(v.perceived_pick.theta_rad));
+    if (v.wrist_seen) {
+      o.set_wrist_perceived_error_m(position_error(v.perceived_wrist.x_m, v.perceived_wrist.y_m));
+      o.set_wrist_perceived_heading_error_deg(heading_error(v.perceived_wrist.theta_deg * M_PI / 180));
+    }
+    o.set_wrist_used(uint32_t(v.wrist_used));
+  }
   o.set_attempts(uint32_t(v.attempts));
   for (double a : {v.perceived_final.x_m, v.perceived_final.y_m, v.perceived_final.theta_rad * 180 / M_PI})
     o.add_perceived_final(a);
-  char line[200];
+  char line[300];
   std::snprintf(line, sizeof(line), " (vision: seen %.1f mm from where it stood, %d pick(s))",
                 o.perceived_error_m() * 1000, v.attempts);
   text = placeText(r, object) + line;
+  if (wrist.refine) {
+    std::snprintf(line, sizeof(line), "\nscene camera %.2f mm, %.2f deg; wrist camera %s; %d pick(s) took its pose",
+                  o.scene_perceived_error_m() * 1000, o.scene_perceived_heading_error_deg(),
+                  v.wrist_seen ? (std::to_string(o.wrist_perceived_error_m() * 1000).substr(0, 4) + " mm").c_str()
+                               : "did not see it",
+                  v.wrist_used);
+    text += line;
+  }
   return o;
 }
 
@@ -284,11 +290,14 @@ void addPickPlace(CLI::App& root) {
   auto con = std::make_shared<Connection>();
   auto object = std::make_shared<std::string>();
   auto pick_perception = std::make_shared<PerceptionOptions>();
+  auto pick_wrist = std::make_shared<WristRefineOptions>();
   con->addOptions(c);
   c->add_option("--object", *object, "object name in the scene")->required();
-  pick_perception->add(c);
+  pick_perception->addOptions(c);
+  pick_wrist->addOptions(c);
   c->callback([=] {
-    const bool vision = pick_perception->check(*con);
+    const bool vision = pick_perception->check(con->link_url) == robot::Perception::kVision;
+    pick_wrist->check(vision);
     con->no_ground_truth = vision;
     auto& l = con->open();
     auto sim = con->sim();
@@ -301,6 +310,10 @@ void addPickPlace(CLI::App& root) {
     if (vision) {
       const robot::VisionSetup setup = robot::setUpVision(sim, scene, pick_perception->sources);
       robot::requireModels(setup, {*object});
+      robot::SimCamera wrist_camera(sim, "wrist");
+      robot::WristCamera wrist;
+      wrist.camera = &wrist_camera;
+      if (pick_wrist->refine) wrist.calibration = robot::setUpWristCamera(l, sim, scene, pick_wrist->calibration_path);
       r.moveJoints(robot::cameraClearJoints());
       robot::SimCamera camera(sim, "scene");
       std::optional<vision::PerceivedObject> seen;
@@ -309,8 +322,13 @@ void addPickPlace(CLI::App& root) {
       if (!seen) throw Error("the scene camera does not see '" + *object + "' on the table");
       r.moveJoints(robot::homeJoints());
       const double table_z = scene.has_table() ? scene.table().center_m().z() : 0.0;
-      pp.pick(obj, robot::standingPose({seen->x_m, seen->y_m, seen->theta_deg * M_PI / 180}, table_z,
-                                       obj.size_m().z()));
+      robot::TablePose at{seen->x_m, seen->y_m, seen->theta_deg * M_PI / 180};
+      if (pick_wrist->refine) {
+        const robot::WristLook w =
+            robot::lookWithWristCamera(l, wrist, setup.models, *object, at, table_z + obj.size_m().z());
+        if (w.used) at = {w.object.x_m, w.object.y_m, w.object.theta_deg * M_PI / 180};
+      }
+      pp.pick(obj, robot::standingPose(at, table_z, obj.size_m().z()));
       // Picked: only now is the simulator asked where the object really is.
       revealGroundTruth(sim);
       char line[160];
@@ -336,15 +354,18 @@ void addPickPlace(CLI::App& root) {
   auto obj2 = std::make_shared<std::string>();
   auto x = std::make_shared<double>(NAN), y = std::make_shared<double>(NAN), th = std::make_shared<double>(0.0);
   auto place_perception = std::make_shared<PerceptionOptions>();
+  auto place_wrist = std::make_shared<WristRefineOptions>();
   con2->addOptions(pl);
   pl->add_option("--object", *obj2, "object name in the scene")->required();
   pl->add_option("--x", *x, "target x of the object's centre (m, base frame)")->required();
   pl->add_option("--y", *y, "target y (m)")->required();
   pl->add_option("--theta-deg", *th, "target yaw about the vertical (deg)");
-  place_perception->add(pl);
+  place_perception->addOptions(pl);
+  place_wrist->addOptions(pl);
   pl->callback([=] {
     const auto target = parseTarget(*x, *y, *th);
-    const bool vision = place_perception->check(*con2);
+    const bool vision = place_perception->check(con2->link_url) == robot::Perception::kVision;
+    place_wrist->check(vision);
     con2->no_ground_truth = vision;
     auto& l = con2->open();
     auto sim = con2->sim();
@@ -354,7 +375,7 @@ void addPickPlace(CLI::App& root) {
     robot::PlaceReport o;
     std::string text;
     if (vision) {
-      o = visionPlace(l, sim, scene, *obj2, target, place_perception->sources, text);
+      o = visionPlace(l, sim, scene, *obj2, target, place_perception->sources, *place_wrist, text);
     } else {
       const auto r = robot::pickAndPlace(l, sim, scene, *obj2, target);
       o = placeReport(r, *obj2, target);
@@ -437,6 +458,7 @@ void addDemo(CLI::App& root) {
   auto object = std::make_shared<std::string>("box");
   auto x = std::make_shared<double>(-0.40), y = std::make_shared<double>(0.10), th = std::make_shared<double>(30.0);
   auto perception = std::make_shared<std::string>("vision");
+  auto wrist = std::make_shared<WristRefineOptions>();
   con->addOptions(c);
   c->add_option("--object", *object, "object to move")->capture_default_str();
   c->add_option("--x", *x, "target x (m)")->capture_default_str();
@@ -447,9 +469,11 @@ void addDemo(CLI::App& root) {
                 "ground-truth: the simulator's object poses")
       ->check(CLI::IsMember({"vision", "ground-truth"}))
       ->capture_default_str();
+  wrist->addOptions(c);
   c->callback([=] {
     const auto target = parseTarget(*x, *y, *th);
     const bool vision = *perception == "vision";
+    wrist->check(vision);
     con->no_ground_truth = vision;
     auto& l = con->open();
     auto sim = con->sim();
@@ -459,7 +483,7 @@ void addDemo(CLI::App& root) {
     robot::PlaceReport o;
     std::string text;
     if (vision) {
-      o = visionPlace(l, sim, scene, *object, target, {}, text);
+      o = visionPlace(l, sim, scene, *object, target, {}, *wrist, text);
     } else {
       const auto r = robot::pickAndPlace(l, sim, scene, *object, target);
       o = placeReport(r, *object, target);

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "host/cli/registry.h"
+#include "host/cli/robot_connection.h"
 #include "host/cli/report_output.h"
 #include "common/error.h"
 #include "common/files.h"
@@ -32,71 +33,8 @@ namespace {
 
 namespace tr = apprentice::task_robot;
 
-// Where the robot is: a simulator started here, or a firmware given by --link and --sim.
-struct RobotConnection {
-  std::string link_url, sim_url;
-  double speedup = 1.0;
-  /// The simulator started here refuses ground truth until the run reveals it (vision).
-  bool no_ground_truth = false;
-  std::unique_ptr<robot::SimProcess> process;
-  std::unique_ptr<link::LinkClient> client;
-  std::unique_ptr<link::SimClient> sim;
-
-  void addOptions(CLI::App* c) {
-    c->add_option("--link", link_url, "firmware link URL; without it a simulated robot is started");
-    c->add_option("--sim", sim_url, "sim-only endpoint URL of that firmware (scenes, cameras, ground truth "
-                                    "to score)");
-    c->add_option("--speedup", speedup, "embedded simulator: sim time per wall time (0 = unpaced)")
-        ->capture_default_str();
-  }
-  void check() const {
-    if (!std::isfinite(speedup) || speedup < 0) throw Error("--speedup must be >= 0");
-    if (!link_url.empty() && sim_url.empty())
-      throw Error("--link needs --sim URL too: the task run reads the scene camera and scores with ground truth");
-    if (link_url.empty() && !sim_url.empty()) throw Error("--sim needs --link URL of the same firmware");
-  }
-  /// True when this started the simulator (so the scene may be loaded into it).
-  bool open() {
-    check();
-    const bool own = link_url.empty();
-    if (own) {
-      const robot::SimProcessOptions o =
-          tr::simulatorOptions(no_ground_truth ? tr::Perception::kVision : tr::Perception::kGroundTruth, speedup);
-      process = std::make_unique<robot::SimProcess>(o);
-      link_url = process->linkUrl();
-      sim_url = process->simUrl();
-    }
-    client = std::make_unique<link::LinkClient>();
-    client->open(link_url);
-    sim = std::make_unique<link::SimClient>(sim_url);
-    return own;
-  }
-};
-
-// --perception, --calibration and --models of the commands that run with the robot's eyes.
-struct PerceptionArgs {
-  std::string perception = "vision";
-  tr::VisionSetupSources sources;
-
-  void addOptions(CLI::App* c) {
-    c->add_option("--perception", perception,
-                  "vision: the scene camera finds the objects (the simulator started here refuses ground truth "
-                  "until the run is over, then it scores the run); ground-truth: the simulator's object poses")
-        ->capture_default_str();
-    c->add_option("--calibration", sources.calibration_path,
-                  "vision: the scene camera's calibration (camera calibrate); default: calibrate on the cleared table");
-    c->add_option("--models", sources.models_dir,
-                  "vision: folder of object models (teach objects); default: teach the scene's objects first");
-  }
-  /// Checks the options before a simulator starts; returns the perception.
-  tr::Perception check() const {
-    const tr::Perception p = tr::parsePerception(perception);
-    if (p == tr::Perception::kGroundTruth && (!sources.calibration_path.empty() || !sources.models_dir.empty()))
-      throw Error("--calibration and --models are for --perception vision");
-    tr::checkVisionSetupSources(sources);
-    return p;
-  }
-};
+// What the sim endpoint of a robot given by --link is needed for.
+constexpr const char* kSimNeededFor = "the task run reads the scene camera and scores with ground truth";
 
 std::string fmt(const char* f, double a) {
   char b[64];
@@ -142,8 +80,8 @@ struct RunArgs {
   std::vector<std::string> advice;
   int max_replans = 2;
   bool json = false;
-  RobotConnection con;
-  PerceptionArgs perception;
+  Connection con;
+  PerceptionOptions perception;
 };
 
 void addRun(CLI::App* task) {
@@ -156,16 +94,12 @@ void addRun(CLI::App* task) {
   c->add_option("--advice", a->advice, "human advice, e.g. \"tape first\" (repeatable)");
   c->add_option("--max-replans", a->max_replans, "re-plans allowed after the first plan")->capture_default_str();
   c->add_flag("--json", a->json, "print the result as JSON");
-  a->con.addOptions(c);
+  a->con.addOptions(c, true, false);
   a->perception.addOptions(c);
   c->callback([a] {
     tr::checkMaxReplans(a->max_replans);
-    const tr::Perception perception = a->perception.check();
-    a->con.check();
-    if (perception == tr::Perception::kVision && !a->con.link_url.empty() &&
-        (a->perception.sources.calibration_path.empty() || a->perception.sources.models_dir.empty()))
-      throw Error("--perception vision with --link needs --calibration and --models: teaching here would "
-                  "replace the world of that simulator");
+    const tr::Perception perception = a->perception.check(a->con.link_url);
+    a->con.checkLinkAndSim(kSimNeededFor);
     task::Scene scene = a->scene.empty() ? task::sceneFromSpec(tr::robotSceneSpec(), "default robot scene")
                                          : task::loadScene(a->scene);
     google::protobuf::Struct doc;
@@ -177,18 +111,19 @@ void addRun(CLI::App* task) {
     }
     const sim::Scene world = tr::simSceneFor(scene);  // validates the jaws fit before starting
     a->con.no_ground_truth = perception == tr::Perception::kVision;
-    const bool own = a->con.open();
-    if (own) a->con.sim->loadScene(world);
+    const bool own = a->con.openWithSim(kSimNeededFor);
+    link::SimClient& sim = *a->con.sim_client;
+    if (own) sim.loadScene(world);
     tr::RunOptions opt;
     opt.max_replans = a->max_replans;
     const auto t0 = std::chrono::steady_clock::now();
     tr::RunResult r;
     if (perception == tr::Perception::kVision) {
       // The objects are taught standing where the scene puts them at the start.
-      const tr::VisionSetup setup = tr::setUpVision(*a->con.sim, world, a->perception.sources);
-      r = tr::runTaskWithVision(*a->con.client, *a->con.sim, scene, orders, setup, opt);
+      const tr::VisionSetup setup = tr::setUpVision(sim, world, a->perception.sources);
+      r = tr::runTaskWithVision(*a->con.client, sim, scene, orders, setup, opt);
     } else {
-      r = tr::runTask(*a->con.client, *a->con.sim, scene, orders, opt);
+      r = tr::runTask(*a->con.client, sim, scene, orders, opt);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     tr::TaskRunReport report = tr::runReport(r);
@@ -223,22 +158,22 @@ std::string imitationText(const tr::ImitationReport& r) {
 void addEval(CLI::App* task) {
   auto* c = task->add_subcommand("eval-robot", "the imitation experiment of section 5.5.2 (Table 5.2): six "
                                                "configurations of three objects, each reconfigured into the others");
-  auto con = std::make_shared<RobotConnection>();
+  auto con = std::make_shared<Connection>();
   auto json_output = std::make_shared<bool>(false);
   auto tasks = std::make_shared<std::string>();
   auto options = std::make_shared<tr::ImitationOptions>();
-  con->addOptions(c);
+  con->addOptions(c, true, false);
   c->add_option("--tasks", *tasks, "only these SOURCE-TARGET pairs (1-based), e.g. 1-2,5-3; default all 30");
   c->add_option("--max-replans", options->max_replans, "re-plans allowed per task")->capture_default_str();
   c->add_flag("--json", *json_output, "print the result as JSON");
-  auto perception = std::make_shared<PerceptionArgs>();
+  auto perception = std::make_shared<PerceptionOptions>();
   perception->addOptions(c);
   c->callback([=] {
     if (!tasks->empty()) options->tasks = tr::parseTaskPairs(*tasks);
     options->perception = perception->check();
     options->vision_sources = perception->sources;
     tr::validateImitationOptions(*options);  // before a simulator starts
-    con->check();
+    con->checkLinkAndSim(kSimNeededFor);
     auto progress = [](const tr::ExperimentTask& t) {
       std::cerr << "task " << t.source + 1 << " -> " << t.target + 1 << ": " << tr::outcomeName(t.result.outcome)
                 << (t.result.replans ? " (" + std::to_string(t.result.replans) + " re-plans)" : "")
@@ -253,8 +188,8 @@ void addEval(CLI::App* task) {
       r = tr::runVisionImitationEvaluation(tr::simulatorOptions(tr::Perception::kVision, con->speedup), *options,
                                            progress);
     } else {
-      con->open();
-      r = tr::runImitationEvaluation(*con->client, *con->sim, *options, progress);
+      con->openWithSim(kSimNeededFor);
+      r = tr::runImitationEvaluation(*con->client, *con->sim_client, *options, progress);
     }
     printReport(r, *json_output, imitationText(r));
   });

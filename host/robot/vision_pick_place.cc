@@ -19,14 +19,13 @@ std::optional<TablePose> look(Robot& robot, vision::Camera& camera, const vision
   return std::nullopt;
 }
 
-/// Heading difference modulo the object's symmetry (a half turn for a box, any for a cylinder).
+}  // namespace
+
 double headingError_deg(const sim::SceneObject& o, double a_rad, double b_rad) {
   if (o.shape() == sim::SceneObject::SHAPE_CYLINDER) return 0.0;
   const double d = std::remainder(a_rad - b_rad, M_PI);
   return std::abs(d) * 180 / M_PI;
 }
-
-}  // namespace
 
 VisionPickPlaceResult pickAndPlaceWithVision(link::LinkClient& link, vision::Camera& camera,
                                              const vision::CalibratedCamera& cal,
@@ -42,7 +41,20 @@ VisionPickPlaceResult pickAndPlaceWithVision(link::LinkClient& link, vision::Cam
   PickPlace pp(robot, o.motion);
   while (r.attempts < o.max_attempts) {
     robot.moveJoints(homeJoints());
-    const Eigen::Isometry3d at = standingPose(*seen, table_z_m, object.size_m().z());
+    TablePose pick_at = *seen;
+    if (o.wrist) {
+      const WristLook w = lookWithWristCamera(link, *o.wrist, objects, object.name(), *seen,
+                                              table_z_m + object.size_m().z());
+      if (r.attempts == 0) {
+        r.wrist_seen = w.seen;
+        r.perceived_wrist = w.object;
+      }
+      if (w.used) {
+        pick_at = {w.object.x_m, w.object.y_m, w.object.theta_deg * M_PI / 180};
+        ++r.wrist_used;
+      }
+    }
+    const Eigen::Isometry3d at = standingPose(pick_at, table_z_m, object.size_m().z());
     const Eigen::Isometry3d tcp = pp.pick(object, at);
     ++r.attempts;
     // The object is taken to sit in the hand as it stood when seen.

@@ -74,6 +74,34 @@ VisionSetup setUpVision(link::SimClient& sim, const sim::Scene& scene, const Vis
   return v;
 }
 
+namespace {
+vision::CalibratedCamera loadWristCalibration(const std::string& path) {
+  vision::CalibratedCamera c;
+  try {
+    c = vision::loadCalibration(path);
+  } catch (const Error& e) {
+    throw Error(std::string("--wrist-calibration: ") + e.what());
+  }
+  if (!c.flange_from_camera)
+    throw Error("--wrist-calibration: " + path +
+                " has no camera pose on the flange (calibrate it with camera calibrate --camera wrist)");
+  return c;
+}
+}  // namespace
+
+void checkWristCalibrationFile(const std::string& path) {
+  if (!path.empty()) loadWristCalibration(path);
+}
+
+vision::CalibratedCamera setUpWristCamera(link::LinkClient& link, link::SimClient& sim, const sim::Scene& scene,
+                                          const std::string& path) {
+  if (!path.empty()) return loadWristCalibration(path);
+  sim.loadScene(withoutObjects(withArmOutOfView(scene)));
+  vision::CalibratedCamera c = calibrateWristCamera(link, sim).camera;
+  sim.loadScene(scene);
+  return c;
+}
+
 void revealGroundTruth(link::SimClient& sim) {
   sim::SimRequest reveal;
   reveal.set_reveal_ground_truth(true);

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "host/link/link_client.h"
 #include "host/link/sim_client.h"
 #include "host/vision/camera_calibration.h"
 #include "host/vision/table_object.h"
@@ -53,6 +54,16 @@ void checkVisionSetupSources(const VisionSetupSources& sources);
 /// it calls requireModels). Throws apprentice::Error when the calibration fails or the files
 /// cannot be read.
 VisionSetup setUpVision(link::SimClient& sim, const sim::Scene& scene, const VisionSetupSources& sources = {});
+
+/// The wrist camera's calibration (intrinsics and its place on the flange): the file at
+/// `path` (camera calibrate --camera wrist), or, left empty, made now on `scene`'s table
+/// cleared of its objects (calibrateWristCamera: the board lying where camera calibrate lays
+/// it), `scene` loaded again afterwards. Throws apprentice::Error naming --wrist-calibration
+/// when the file cannot be read or has no pose on the flange, and what calibrating throws.
+vision::CalibratedCamera setUpWristCamera(link::LinkClient& link, link::SimClient& sim, const sim::Scene& scene,
+                                          const std::string& path);
+/// Checks a --wrist-calibration file before a simulator starts (nothing for an empty path).
+void checkWristCalibrationFile(const std::string& path);
 
 /// The run is over: a simulator started with --no-ground-truth serves its ground truth from
 /// now on, for scoring the run (nothing the robot decides may come after it).
