@@ -1,6 +1,7 @@
 // camera calibrate --camera wrist as a user runs it on the simulated robot: the intrinsics and,
 // by hand-eye calibration with the board lying on the table, the camera's place on the flange,
-// checked against the simulator's true camera; bad input is one line and writes nothing.
+// checked against the simulator's true camera; bad input is one line and writes nothing. And
+// the wrist camera's second look before a grasp (demo --wrist-refine).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -64,6 +65,42 @@ TEST(CameraCli, BadWristCalibrationInputIsOneLineAndWritesNothing) {
     EXPECT_EQ(r.out, "") << c.args;
     std::ifstream none(out);
     EXPECT_FALSE(none.good()) << c.args << ": a failed calibration wrote a file";
+  }
+}
+
+TEST(CameraCli, TheDemoRefinedByTheWristCameraSeesTheBoxWhereItStands) {
+  const auto r = runCli("demo --speedup 0 --wrist-refine --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  google::protobuf::Struct s;
+  apprentice::parseJson(r.out, s, "demo output");
+  const auto& f = s.fields();
+  EXPECT_TRUE(f.at("success").bool_value());
+  EXPECT_TRUE(f.at("wrist_refine").bool_value());
+  // The wrist camera found the box (learned by the scene camera) and the pick took its pose:
+  // a wrong flange pose or calibration would put it centimetres off, and it would not be used.
+  ASSERT_TRUE(f.count("wrist_perceived_error_m")) << r.out;
+  EXPECT_LT(f.at("wrist_perceived_error_m").number_value(), 0.002);
+  EXPECT_LT(f.at("wrist_perceived_heading_error_deg").number_value(), 1.0);
+  EXPECT_EQ(f.at("wrist_used").number_value(), 1);
+  EXPECT_EQ(f.at("perceived_error_m").number_value(), f.at("wrist_perceived_error_m").number_value());
+  EXPECT_LT(f.at("scene_perceived_error_m").number_value(), 0.002);
+}
+
+TEST(CameraCli, BadWristRefineOptionsAreRefusedBeforeARobotStarts) {
+  const struct {
+    std::string args, names;
+  } cases[] = {
+      {"demo --perception ground-truth --wrist-refine", "--wrist-refine is for --perception vision"},
+      {"place --object box --x -0.4 --y 0 --wrist-calibration /nonexistent/wrist.json", "--wrist-refine"},
+      {"pick --object box --wrist-refine --wrist-calibration /nonexistent/wrist.json", "--wrist-calibration"},
+  };
+  for (const auto& c : cases) {
+    const auto r = runCli(c.args);
+    EXPECT_NE(r.status, 0) << c.args;
+    EXPECT_EQ(r.err.rfind("apprentice: error: ", 0), 0u) << c.args << ": " << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(r.out, "") << c.args;
   }
 }
 

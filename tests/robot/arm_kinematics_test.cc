@@ -26,6 +26,21 @@ TEST(ArmKinematics, HomeTcpIsWhereTheSimulatorsModelPutsIt) {
   EXPECT_TRUE(flangeOfTcp(tcp).isApprox(flangePose(homeJoints()), 1e-12));
 }
 
+TEST(ArmKinematics, AgreesWithTheSimulatorsDenavitHartenbergNumbers) {
+  // The chain of sim/robot/ur5_parameters.h at a spread of postures: the host's copy of the
+  // numbers must be the simulator's.
+  for (int k = 0; k < 20; ++k) {
+    Joints q;
+    for (int i = 0; i < 6; ++i) q[size_t(i)] = std::sin(1.3 * k + 0.7 * i) * 2.5;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    for (int i = 0; i < 6; ++i)
+      T = T * Eigen::AngleAxisd(q[size_t(i)], Eigen::Vector3d::UnitZ()) *
+          Eigen::Translation3d(0, 0, sim::ur5::kDhD_m[i]) * Eigen::Translation3d(sim::ur5::kDhA_m[i], 0, 0) *
+          Eigen::AngleAxisd(sim::ur5::kDhAlpha_rad[i], Eigen::Vector3d::UnitX());
+    EXPECT_TRUE(flangePose(q).isApprox(T, 1e-12)) << k;
+  }
+}
+
 TEST(ArmKinematics, EachJointTurnsTheFlangeAboutItsOwnAxis) {
   // Turning the base joint turns the flange about the base z axis, by the same angle.
   Joints q = homeJoints();
