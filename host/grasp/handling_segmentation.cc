@@ -62,21 +62,24 @@ std::vector<Handling> segmentHandlings(const GloveRecording& rec, const Handling
   // A closed interval: closed at `close` (the closure fell under the close level), opened at
   // `open` (it rose over the open level); the hand began to open at `opening`, where the
   // closure last left the closed band before `open` (the height there is the release's: a
-  // hand that opens slowly has often begun its retreat by the time it counts as open).
+  // hand that opens slowly has often begun its retreat by the time it counts as open). An
+  // interval joined from several closures keeps where the latest one closed (`last_close`).
   struct Span {
-    int close, opening, open;
+    int close, last_close, opening, open;
   };
-  // A hold carries an object: it lasts at least min_hold and the hand rises or sinks by at
-  // least min_lift_m while closed. The relaxed hand curling at rest does neither (it opens as
-  // it lifts off).
-  auto isHold = [&](const Span& s) {
-    if (s.opening - s.close < min_hold) return false;
+  auto lifted = [&](const Span& s) {
     const auto [lo_z, hi_z] = std::minmax_element(z.begin() + s.close, z.begin() + s.opening + 1);
     return *hi_z - *lo_z >= o.min_lift_m;
   };
-  // An opening in the air: a hold that began to open well above where it closed.
+  // A hold carries an object: it lasts at least min_hold and the hand rises or sinks by at
+  // least min_lift_m while closed. A closure as long that does neither held nothing (the
+  // relaxed hand curled at rest, which opens as it lifts off): whatever closes next is a new
+  // handling, however soon.
+  auto isHold = [&](const Span& s) { return s.opening - s.close >= min_hold && lifted(s); };
+  auto heldNothing = [&](const Span& s) { return s.opening - s.close >= min_hold && !lifted(s); };
+  // An opening in the air: a hold that began to open well above where it last closed.
   auto releasedInTheAir = [&](const Span& s) {
-    return isHold(s) && z[size_t(s.opening)] - z[size_t(s.close)] > o.max_release_rise_m;
+    return isHold(s) && z[size_t(s.opening)] - z[size_t(s.last_close)] > o.max_release_rise_m;
   };
   // Closed intervals by hysteresis, the ones separated by a short opening or an opening in the
   // air joined, then the ones that are not holds dropped.
@@ -91,11 +94,13 @@ std::vector<Handling> segmentHandlings(const GloveRecording& rec, const Handling
       if (c[size_t(i)] < close_at) opening = i;
       if (c[size_t(i)] > open_at) {
         closed = false;
-        if (!spans.empty() && (start - spans.back().open < min_open || releasedInTheAir(spans.back()))) {
+        if (!spans.empty() && !heldNothing(spans.back()) &&
+            (start - spans.back().open < min_open || releasedInTheAir(spans.back()))) {
+          spans.back().last_close = start;
           spans.back().opening = opening;
           spans.back().open = i;
         } else {
-          spans.push_back({start, opening, i});
+          spans.push_back({start, start, opening, i});
         }
       }
     }

@@ -158,6 +158,20 @@ TEST(HandlingSegmentation, AHandRestingOrOpeningSlowlyDoesNotJoinTwoHandlings) {
   ASSERT_EQ(two.size(), 2u);
   EXPECT_NEAR(two[0].open_us * 1e-6, 3.8, 0.4);
   EXPECT_NEAR(two[1].close_us * 1e-6, 8.4, 0.4);
+  // The same, the hand closing on the next object soon after it lifted off (0.9 s open): the
+  // handling begins where the hand closed on the object, and ends where it let go of it.
+  const GloveRecording soon = handStream(
+      {{0.0, kOpen, 0.15}, {1.0, kOpen, 0.10}, {1.4, kClosed, 0.10}, {2.0, kClosed, 0.25}, {3.0, kClosed, 0.25},
+       {3.6, kClosed, 0.10}, {4.0, kOpen, 0.10}, {5.0, kOpen, 0.05}, {5.2, kClosed, 0.05}, {6.6, kClosed, 0.06},
+       {6.8, kOpen, 0.10}, {7.5, kOpen, 0.09}, {7.7, kClosed, 0.09}, {8.3, kClosed, 0.25}, {9.3, kClosed, 0.25},
+       {9.9, kClosed, 0.10}, {10.3, kOpen, 0.10}, {11.3, kOpen, 0.11}, {11.7, kClosed, 0.11}, {12.3, kClosed, 0.25},
+       {13.3, kClosed, 0.25}, {13.9, kClosed, 0.11}, {14.3, kOpen, 0.11}, {15.0, kOpen, 0.20}},
+      10);
+  const std::vector<Handling> three = segmentHandlings(soon);
+  ASSERT_EQ(three.size(), 3u);
+  EXPECT_NEAR(three[1].close_us * 1e-6, 7.7, 0.4);
+  EXPECT_NEAR(three[1].open_us * 1e-6, 10.1, 0.4);
+  EXPECT_NEAR(three[2].close_us * 1e-6, 11.7, 0.4);
   // A hold whose fingers shift high in the air for longer than min_open, then close again
   // and carry on: one handling.
   const GloveRecording shift = handStream(
