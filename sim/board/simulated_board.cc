@@ -212,6 +212,9 @@ void SimulatedBoard::serve(const SimRequest& req, SimResponse& resp) {
       frames_.take(req.take_frames(), wire::kMaxSimMessageSize - 64 * 1024, *resp.mutable_frames());
       *resp.mutable_frame_stream() = frames_.status();
       break;
+    case SimRequest::kLiveGlove:
+      *resp.mutable_live_glove() = liveGlove(req.live_glove());
+      break;
     case SimRequest::kMoveObject:
       moveObject(req.move_object().name(), req.move_object().pose());
       break;
@@ -240,6 +243,24 @@ void SimulatedBoard::loadScene(const Scene& scene) {
   clock_.worldRestarted(before);
   firmware_->holdCurrentPosition();
   pacer_.reset();
+}
+
+LiveGloveStatus SimulatedBoard::liveGlove(const LiveGlove& poses) {
+  if (live_on_glove_) {
+    live_->take(poses);
+  } else if (poses.poses_size() > 0) {
+    auto next = std::make_shared<LiveHand>(glove_.lastTruePoses());
+    next->take(poses);  // throws on a bad pose: the glove plays on as before
+    if (operator_) operator_->stop();
+    operator_on_glove_ = false;
+    stopDemonstration();
+    glove_.load(std::make_unique<LiveHandMotion>(next));
+    live_ = std::move(next);
+    live_on_glove_ = true;
+  }
+  LiveGloveStatus s = live_ ? live_->status() : LiveGloveStatus();
+  s.set_active(live_on_glove_);
+  return s;
 }
 
 void SimulatedBoard::moveObject(const std::string& name, const Pose3& pose) {
@@ -286,6 +307,7 @@ void SimulatedBoard::startOperator(std::vector<Eigen::Vector3d> path_m, const Te
       Eigen::Vector3d(hand.position_m[0], hand.position_m[1], hand.position_m[2]));
   if (operator_) operator_->stop();
   stopDemonstration();
+  live_on_glove_ = false;
   glove_.setNoise(options.glove_noise_m);
   glove_.load(std::make_unique<SharedOperatorMotion>(next));
   operator_ = std::move(next);
@@ -294,8 +316,9 @@ void SimulatedBoard::startOperator(std::vector<Eigen::Vector3d> path_m, const Te
 }
 
 void SimulatedBoard::stopOperator() {
-  // The hand rests where it is, whether the operator was playing or not.
+  // The hand rests where it is, whether the operator (or a live hand) was playing or not.
   stopDemonstration();
+  live_on_glove_ = false;
   if (operator_ && operator_on_glove_) operator_->stop();
   else glove_.load(std::make_unique<RestingHand>(glove_.lastTruePoses()));
 }
@@ -307,6 +330,7 @@ void SimulatedBoard::playGlove(const grasp::GloveRecording& recording) {
     glove_.load(std::make_unique<KeyframeHandMotion>(keyframesFromRecording(recording)));
   if (operator_) operator_->stop();  // the glove no longer plays the operator
   operator_on_glove_ = false;
+  live_on_glove_ = false;
   stopDemonstration();
 }
 
@@ -328,6 +352,7 @@ void SimulatedBoard::startDemonstration(std::vector<ScriptedMove> moves, uint64_
   glove_.reseed(seed ^ 0x676c6f7665ULL);  // the glove's noise belongs to this demonstration
   if (operator_) operator_->stop();
   operator_on_glove_ = false;
+  live_on_glove_ = false;
   stopDemonstration();
   glove_.load(std::make_unique<SharedPersonMotion>(next));
   person_ = std::move(next);

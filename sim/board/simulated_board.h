@@ -3,8 +3,8 @@
 // firmware's monotonic clock, the HAL devices the board has (optional slots: arm, parallel
 // jaw, glove), the flash store, the firmware itself, the pacer that runs the lockstep loop at
 // a multiple of wall time, the cameras, and the sim endpoint's requests (scenes, ground
-// truth, camera frames, the simulated operator, the demonstrating person, glove playback and
-// noise). The link to the host is the caller's: a TCP
+// truth, camera frames and the frame stream, the simulated operator, the demonstrating person,
+// glove playback, live hand poses and noise, objects moved by someone). The link to the host is the caller's: a TCP
 // socket or pty in apprentice-firmware, an in-memory byte link in tests.
 //
 //                       +------------------- SimulatedBoard --------------------+
@@ -12,7 +12,8 @@
 //                        |                              arm + jaw (SimWorld)    |
 //   host --sim endpoint--+-> handle(SimRequest)         glove (SimGlove)        |
 //                        |     scenes, poses, operator    <- Teleoperator,      |
-//                        |     glove playback, noise         recordings         |
+//                        |     glove playback, noise         recordings,        |
+//                        |     live hand poses               LiveHand           |
 //                        |     demonstration     <- DemonstratingPerson     |
 //                        |     camera frames  <--------  cameras (SimCameras):  |
 //                        |                                scene, wrist          |
@@ -36,6 +37,7 @@
 #include "sim/board/pacer.h"
 #include "sim/board/sim_cameras.h"
 #include "sim/board/sim_nv_store.h"
+#include "sim/glove/live_hand.h"
 #include "sim/glove/sim_glove.h"
 #include "sim/operator/teleoperator.h"
 #include "sim/person/demonstrating_person.h"
@@ -138,6 +140,10 @@ class SimulatedBoard {
   /// table or another object. The robot's links are not checked: a caller that puts an object
   /// into the arm gets the contact forces that follow.
   void moveObject(const std::string& name, const Pose3& pose);
+  /// Hands poses from outside to the glove (SimRequest.live_glove): the first call starts the
+  /// live hand where the glove's hand is now, replacing any operator, demonstration or
+  /// playback. Throws apprentice::Error on a bad pose, taking none (and changing nothing).
+  LiveGloveStatus liveGlove(const LiveGlove& poses);
   /// The frame stream (the board grabs its frames at fixed instants of firmware time).
   FrameStreamQueue& frameStream() { return frames_; }
   /// The person's solids the cameras see now: the demonstrating hand and forearm while a
@@ -200,6 +206,8 @@ class SimulatedBoard {
   std::shared_ptr<Teleoperator> operator_;
   bool operator_on_glove_ = false;  // the glove plays operator_ (not a recording or a resting hand)
   uint64_t operator_start_us_ = 0;
+  std::shared_ptr<LiveHand> live_;
+  bool live_on_glove_ = false;    // the glove plays live_
   std::shared_ptr<DemonstratingPerson> person_;
   bool person_on_glove_ = false;  // the glove plays person_
   uint64_t person_start_us_ = 0;

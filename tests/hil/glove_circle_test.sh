@@ -1,0 +1,29 @@
+#!/bin/sh
+# The Python example of docs/sim.md against apprentice-firmware: scripts/glove_circle.py
+# streams a circle into the live glove for two seconds; its closing status must show the live
+# hand active, every pose sent taken, none stale, the last one played.
+#   glove_circle_test.sh FIRMWARE SCRIPT
+set -eu
+fw=$1
+script=$2
+out=$(mktemp -d)
+"$fw" --link tcp://127.0.0.1:0 --sim tcp://127.0.0.1:0 >"$out/stdout" 2>"$out/stderr" &
+pid=$!
+trap 'kill "$pid" 2>/dev/null || true; rm -rf "$out"' EXIT
+i=0
+until grep -q "^link " "$out/stdout"; do
+  i=$((i + 1))
+  if [ "$i" -gt 300 ]; then echo "apprentice-firmware did not start:"; cat "$out/stderr"; exit 1; fi
+  sleep 0.1
+done
+sim=$(sed -n 's/^sim //p' "$out/stderr")
+/usr/bin/python3 "$script" --sim "$sim" --seconds 2 --rate 25 >"$out/status.json"
+cat "$out/status.json"
+/usr/bin/python3 - "$out/status.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["active"], s
+assert s["sent"] >= 2 and s["received"] == s["sent"], s
+assert s["stale"] == 0, s
+assert s["latest_time_us"] == s["last_sent_time_us"] > 0, s
+PY
