@@ -7,7 +7,8 @@ PACKAGES="build-essential cmake pkg-config ninja-build
   libopencv-dev opencv-doc
   protobuf-compiler libprotobuf-dev nanopb libnanopb-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
-  libcli11-dev binutils python3 python3-protobuf"
+  libcli11-dev binutils python3 python3-protobuf
+  xvfb xauth xdotool imagemagick"
 missing=""
 for p in $PACKAGES; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

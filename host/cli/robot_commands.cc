@@ -67,6 +67,8 @@ void addSim(CLI::App& root) {
   c->add_option("--sim", *sim, "sim-only endpoint, tcp://HOST:PORT")->capture_default_str();
   c->add_option("--scene", *scene, "scene file (JSON Scene)");
   c->add_option("--speedup", *speedup, "sim time per wall time (0 = unpaced)")->capture_default_str();
+  auto viewer = std::make_shared<bool>(false);
+  c->add_flag("--viewer", *viewer, "show the live simulation in Simbody's visualizer (needs a display)");
   c->callback([=] {
     std::vector<std::string> args = {robot::firmwareExecutable(), "--link", *link, "--sim", *sim,
                                      "--speedup", std::to_string(*speedup)};
@@ -74,6 +76,7 @@ void addSim(CLI::App& root) {
       args.push_back("--scene");
       args.push_back(*scene);
     }
+    if (*viewer) args.push_back("--viewer");
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

@@ -3,7 +3,9 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <utility>
 
 #include "common/error.h"
@@ -73,6 +75,7 @@ SimulatedBoard::SimulatedBoard(hal::ByteLink& link, const BoardOptions& o)
       pacer_(o.speedup) {
   world_.loadScene(o.scene);
   cameras_.loadScene(world_.scene());
+  if (o.viewer) viewer_ = std::make_unique<SimViewer>(std::string("apprentice-firmware: ") + kBoardName);
   if (o.static_firmware) {
     if (g_static_firmware_in_use) throw Error("the static firmware storage is in use by another board");
     firmware_ = &fw::constructBoardFirmware(hal_, o.firmware);
@@ -108,6 +111,76 @@ void SimulatedBoard::tick() {
       frames_.configure(stop, {}, clock_.micros());
     }
   }
+  if (viewer_ && clock_.micros() >= next_view_us_) {
+    viewer_->show(viewerFrame());
+    next_view_us_ = clock_.micros() + 33333;  // 30 frames a second of firmware time
+  }
+}
+
+ViewerFrame SimulatedBoard::viewerFrame() const {
+  ViewerFrame f;
+  auto solid = [&](const VisualPart& part, double r, double g, double b) {
+    ViewerSolid s;
+    s.part = part;
+    s.rgb[0] = r, s.rgb[1] = g, s.rgb[2] = b;
+    f.solids.push_back(s);
+  };
+  const Scene& scene = world_.scene();
+  VisualPart table;
+  table.size_m[0] = scene.table().size_m().x();
+  table.size_m[1] = scene.table().size_m().y();
+  table.size_m[2] = scene.table().size_m().z();
+  Eigen::Isometry3d top = Eigen::Isometry3d::Identity();
+  top.translation() = Eigen::Vector3d(scene.table().center_m().x(), scene.table().center_m().y(),
+                                      scene.table().center_m().z() - table.size_m[2] / 2);
+  table.pose = rigidPoseOf(top);
+  solid(table, 0.80, 0.72, 0.60);
+  const std::vector<ObjectPose> poses = world_.objectPoses();
+  for (const SceneObject& o : scene.objects()) {
+    VisualPart part;
+    part.shape = o.shape() == SceneObject::SHAPE_CYLINDER ? VisualPart::Shape::kCylinder : VisualPart::Shape::kBox;
+    part.size_m[0] = o.size_m().x();
+    part.size_m[1] = o.shape() == SceneObject::SHAPE_CYLINDER ? o.size_m().x() : o.size_m().y();
+    part.size_m[2] = o.size_m().z();
+    for (const ObjectPose& p : poses)
+      if (p.name() == o.name()) part.pose = rigidPoseOf(isometryOf(p.pose()));
+    unsigned rgb = 0x3c78d8;  // textured or uncoloured objects: blue
+    if (o.color().size() == 7) rgb = unsigned(std::strtoul(o.color().c_str() + 1, nullptr, 16));
+    solid(part, ((rgb >> 16) & 255) / 255.0, ((rgb >> 8) & 255) / 255.0, (rgb & 255) / 255.0);
+  }
+  for (const VisualPart& p : world_.robotParts()) solid(p, 1.0, 0.5, 0.0);  // the arm in orange
+  for (const VisualPart& p : personParts()) solid(p, 0.95, 0.80, 0.70);
+  const char* motion = "idle";
+  switch (firmware_->motion()) {
+    case apprentice_link_MotionState_MOTION_TELEOP: motion = "teleoperation"; break;
+    case apprentice_link_MotionState_MOTION_IDLE: motion = "idle"; break;
+    default: motion = "moving"; break;
+  }
+  char text[160];
+  std::snprintf(text, sizeof(text), "firmware time %.2f s, arm %s", static_cast<double>(clock_.micros()) * 1e-6, motion);
+  f.text = text;
+  const fw::VirtualFixture& fixture = firmware_->fixture();
+  if (firmware_->motion() == apprentice_link_MotionState_MOTION_TELEOP && fixture.loaded()) {
+    // The learned lines through the tool, the active state's thick and red.
+    const RigidPose tcp = world_.toolPose();
+    for (int i = 0; i < fixture.states(); ++i) {
+      const float* d = fixture.model().states[i].direction;
+      ViewerLine l;
+      for (int k = 0; k < 3; ++k) {
+        l.from_m[k] = tcp.position_m[k] - 0.15 * d[k];
+        l.to_m[k] = tcp.position_m[k] + 0.15 * d[k];
+      }
+      if (i == fixture.state()) {
+        l.rgb[0] = 0.9, l.rgb[1] = 0.1, l.rgb[2] = 0.1;
+        l.thickness_px = 5;
+      }
+      f.lines.push_back(l);
+    }
+    std::snprintf(text + std::strlen(text), sizeof(text) - std::strlen(text), "; fixture state %d of %d, k = %.2f",
+                  fixture.state() + 1, fixture.states(), static_cast<double>(fixture.fixturingFactor()));
+    f.text = text;
+  }
+  return f;
 }
 
 void SimulatedBoard::run(SimEndpointServer* endpoint, const volatile sig_atomic_t* stop, double duration_s) {

@@ -43,6 +43,7 @@
 #include "sim/person/demonstrating_person.h"
 #include "sim/robot/sim_arm.h"
 #include "sim/robot/sim_world.h"
+#include "sim/viewer/sim_viewer.h"
 
 namespace apprentice::sim {
 
@@ -77,6 +78,10 @@ struct BoardOptions {
   /// Constructs the firmware in the one static storage of a board (its RAM shows in .bss, as
   /// on a microcontroller; one such board per process at a time). Otherwise on the heap.
   bool static_firmware = false;
+  /// Shows the live simulation in Simbody's visualizer (needs a display): the table, the
+  /// objects, the arm and gripper, the person's hand, and during teleoperation the fixture's
+  /// learned lines through the tool with the active state and its k.
+  bool viewer = false;
 };
 
 class SimulatedBoard {
@@ -146,6 +151,8 @@ class SimulatedBoard {
   LiveGloveStatus liveGlove(const LiveGlove& poses);
   /// The frame stream (the board grabs its frames at fixed instants of firmware time).
   FrameStreamQueue& frameStream() { return frames_; }
+  /// What the viewer shows now (also without a viewer, for tests).
+  ViewerFrame viewerFrame() const;
   /// The person's solids the cameras see now: the demonstrating hand and forearm while a
   /// demonstration plays on the glove, none otherwise.
   std::vector<VisualPart> personParts() const;
@@ -189,6 +196,8 @@ class SimulatedBoard {
   SimCameras cameras_;
   bool has_cameras_ = true;
   FrameStreamQueue frames_;
+  std::unique_ptr<SimViewer> viewer_;
+  uint64_t next_view_us_ = 0;
   bool ground_truth_ = true;
   uint32_t ground_truth_refused_ = 0;
   MonotonicClock clock_;

@@ -5,3 +5,11 @@ target_link_libraries(apprentice-firmware PRIVATE apprentice_sim_board apprentic
   apprentice_common CLI11::CLI11)
 apprentice_warnings(apprentice-firmware)
 set_target_properties(apprentice-firmware PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# Simbody's visualizer helper, looked for beside the executable under the name a Simbody built
+# without NDEBUG (Debian's) asks for.
+find_program(SIMBODY_VISUALIZER simbody-visualizer PATHS /usr/lib/x86_64-linux-gnu/simbody/libexec
+  /usr/lib/simbody/libexec /usr/libexec/simbody NO_DEFAULT_PATH)
+if(SIMBODY_VISUALIZER)
+  add_custom_command(TARGET apprentice-firmware POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E create_symlink ${SIMBODY_VISUALIZER} ${CMAKE_BINARY_DIR}/bin/simbody-visualizer_d)
+endif()

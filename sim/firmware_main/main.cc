@@ -4,7 +4,7 @@
 // with the sim-only endpoint for scenes, ground truth and the simulated person.
 //
 //   apprentice-firmware --link tcp://127.0.0.1:0 [--sim tcp://127.0.0.1:0] [--scene S.json]
-//                       [--speedup 1] [--store nv.bin] [--duration-s 0]
+//                       [--speedup 1] [--store nv.bin] [--duration-s 0] [--viewer]
 // Prints "sim URL" on stderr and then, when ready to serve, the one line "link URL" on stdout.
 #include <signal.h>
 
@@ -60,6 +60,8 @@ int run(int argc, char** argv) {
   bool no_ground_truth = false;
   app.add_flag("--no-ground-truth", no_ground_truth,
                "refuse ground-truth requests on the sim endpoint until reveal_ground_truth (perception runs)");
+  app.add_flag("--viewer", options.viewer,
+               "show the live simulation in Simbody's visualizer (needs a display; headless by default)");
   app.add_option("--glove-seed", options.glove_seed, "seed of the glove's sensor noise")->capture_default_str();
   app.add_option("--schema-hash", schema_hash_text,
                  "for tests: act as a firmware built from a schema with this hash (hex)");

@@ -263,24 +263,7 @@ TEST(Firmware, ParametersSetGetPersist) {
 // Uploads image in chunks; returns the ack of the final chunk.
 apprentice_link_CommandAck upload(Harness& h, const std::vector<uint8_t>& image, uint32_t crc,
                                   uint32_t kind = 1, size_t chunk = 200) {
-  apprentice_link_CommandAck last{};
-  for (size_t off = 0; off < image.size(); off += chunk) {
-    apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
-    e.which_body = apprentice_link_Envelope_model_chunk_tag;
-    auto& c = e.body.model_chunk;
-    c.kind = kind;
-    c.total_size = static_cast<uint32_t>(image.size());
-    c.total_crc32 = crc;
-    c.offset = static_cast<uint32_t>(off);
-    c.data.size = static_cast<pb_size_t>(std::min(chunk, image.size() - off));
-    memcpy(c.data.bytes, image.data() + off, c.data.size);
-    const uint32_t seq = h.send(e);
-    h.tick();
-    if (!h.ackFor(seq)) ADD_FAILURE() << "no ack for chunk at " << off;
-    else last = *h.ackFor(seq);
-    if (last.result != apprentice_link_Result_RESULT_OK) break;
-  }
-  return last;
+  return testing::uploadModel(h, image, crc, kind, chunk);
 }
 
 TEST(Firmware, ModelUploadIsCheckedBeforeItIsStored) {

@@ -10,3 +10,9 @@ add_dependencies(hil_process_tests apprentice-firmware)
 add_test(NAME hil_glove_circle_example
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/glove_circle_test.sh $<TARGET_FILE:apprentice-firmware>
           ${APPRENTICE_ROOT}/scripts/glove_circle.py)
+
+# apprentice-firmware --viewer in Simbody's visualizer under Xvfb, checked by a screenshot.
+add_test(NAME hil_viewer_under_xvfb
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.sh $<TARGET_FILE:apprentice-firmware>
+          ${APPRENTICE_ROOT}/sim/robot/scenes/tabletop.json ${CMAKE_CURRENT_BINARY_DIR}/viewer.png)
+set_tests_properties(hil_viewer_under_xvfb PROPERTIES TIMEOUT 300)

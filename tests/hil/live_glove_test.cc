@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tests/firmware/fixture_models.h"
 #include "tests/hil/sim_harness.h"
+#include "wire/crc32.h"
 
 namespace apprentice::hil {
 namespace {
@@ -121,6 +123,45 @@ TEST(LiveGlove, DrivesTheArmInTeleoperation) {
   const sim::SimResponse r = h.board.handle(status);
   EXPECT_EQ(r.live_glove().received(), 401u);
   EXPECT_EQ(r.live_glove().stale(), 0u);
+}
+
+// What the viewer draws (apprentice-firmware --viewer; the window itself is tested under Xvfb
+// by hil_viewer_under_xvfb): the table, the objects, the arm; in teleoperation with a fixture
+// its lines through the tool, the active one marked, and the state with its k in the text.
+TEST(LiveGlove, TheViewerShowsTheWorldAndTheFixtureAtWork) {
+  SimHarness h;
+  h.hello();
+  sim::ViewerFrame f = h.board.viewerFrame();
+  const size_t robot = h.world.robotParts().size();
+  EXPECT_EQ(f.solids.size(), 1 + robot);  // the default scene: the table, no objects
+  EXPECT_TRUE(f.lines.empty());
+  EXPECT_NE(f.text.find("arm idle"), std::string::npos) << f.text;
+  const auto m = fw::testing::encodeModel(*fw::testing::lineStatesModel({{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}));
+  ASSERT_EQ(fw::testing::uploadModel(h, m, wire::crc32(m.data(), m.size())).result, apprentice_link_Result_RESULT_OK);
+  sim::SimRequest noise;
+  noise.set_glove_noise_m(0.0005);
+  ASSERT_TRUE(h.board.handle(noise).ok());
+  const Eigen::Vector3d start(-0.45, 0.0, 0.30);
+  ASSERT_TRUE(h.board.handle(livePose(0, start)).ok());
+  h.run(300);
+  apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+  e.which_body = apprentice_link_Envelope_teleop_tag;
+  e.body.teleop.enable = true;
+  e.body.teleop.use_fixture = true;
+  const uint32_t seq = h.send(e);
+  h.tick();
+  ASSERT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_OK);
+  for (int i = 1; i <= 3000; ++i) {  // the hand moves along y at 5 cm/s
+    if (i % 20 == 0) ASSERT_TRUE(h.board.handle(livePose(uint64_t(i) * 1000, start + Eigen::Vector3d(0, 0.05 * i * 1e-3, 0))).ok());
+    h.tick();
+  }
+  f = h.board.viewerFrame();
+  ASSERT_EQ(f.lines.size(), 3u);
+  EXPECT_EQ(f.lines[1].thickness_px, 5);  // the y line is the active state
+  EXPECT_EQ(f.lines[0].thickness_px, 2);
+  const sim::RigidPose tcp = h.world.toolPose();
+  EXPECT_NEAR((f.lines[1].from_m[1] + f.lines[1].to_m[1]) / 2, tcp.position_m[1], 1e-9);
+  EXPECT_NE(f.text.find("teleoperation; fixture state 2 of 3, k = "), std::string::npos) << f.text;
 }
 
 }  // namespace
