@@ -17,6 +17,7 @@
 
 namespace {
 
+using apprentice::test::expectRefusedInOneLine;
 using apprentice::test::runCli;
 
 TEST(CameraCli, WristCalibrationFindsTheCamerasPlaceOnTheFlange) {
@@ -57,12 +58,7 @@ TEST(CameraCli, BadWristCalibrationInputIsOneLineAndWritesNothing) {
       {"camera calibrate --camera wrist --speedup 0 --board-at 1.5,1.5,0 --out " + out, "hand-eye view 1"},
   };
   for (const auto& c : cases) {
-    const auto r = runCli(c.args);
-    EXPECT_NE(r.status, 0) << c.args;
-    EXPECT_EQ(r.err.rfind("apprentice: error: ", 0), 0u) << c.args << ": " << r.err;
-    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << c.args << ": " << r.err;
-    EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << ": " << r.err;
-    EXPECT_EQ(r.out, "") << c.args;
+    expectRefusedInOneLine(c.args, c.names);
     std::ifstream none(out);
     EXPECT_FALSE(none.good()) << c.args << ": a failed calibration wrote a file";
   }
@@ -94,14 +90,7 @@ TEST(CameraCli, BadWristRefineOptionsAreRefusedBeforeARobotStarts) {
       {"place --object box --x -0.4 --y 0 --wrist-calibration /nonexistent/wrist.json", "--wrist-refine"},
       {"pick --object box --wrist-refine --wrist-calibration /nonexistent/wrist.json", "--wrist-calibration"},
   };
-  for (const auto& c : cases) {
-    const auto r = runCli(c.args);
-    EXPECT_NE(r.status, 0) << c.args;
-    EXPECT_EQ(r.err.rfind("apprentice: error: ", 0), 0u) << c.args << ": " << r.err;
-    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << c.args << ": " << r.err;
-    EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << ": " << r.err;
-    EXPECT_EQ(r.out, "") << c.args;
-  }
+  for (const auto& c : cases) expectRefusedInOneLine(c.args, c.names);
 }
 
 }  // namespace

@@ -20,17 +20,14 @@
 
 namespace {
 
+using apprentice::test::expectRefusedInOneLine;
 using apprentice::test::runCli;
 
 TEST(Cli, BadArgumentsGiveOneLineAndNonZeroExit) {
   for (const std::string args : {"move --joints 1,2,3", "move --joints a,b,c,d,e,f", "move --pose 1,2",
                                  "grip --force 500 close", "telemetry --rate 7",
                                  "place --object nothing --x 0 --y 0 --link tcp://127.0.0.1:1"}) {
-    const auto r = runCli(args);
-    EXPECT_NE(r.status, 0) << args << ": " << r.err;
-    EXPECT_EQ(r.err.rfind("apprentice: error: ", 0), 0u) << args << ": " << r.err;
-    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << args << ": " << r.err;
-    EXPECT_EQ(r.out, "") << args;
+    expectRefusedInOneLine(args);
   }
 }
 
@@ -49,14 +46,7 @@ TEST(Cli, BadPerceptionOptionsAreRefusedBeforeARobotStarts) {
       {"task eval-robot --link tcp://127.0.0.1:1 --sim tcp://127.0.0.1:2", "--perception ground-truth"},
       {"place --object box --x -0.4 --y 0 --link tcp://127.0.0.1:1", "--calibration and --models"},
   };
-  for (const auto& c : cases) {
-    const auto r = runCli(c.args);
-    EXPECT_NE(r.status, 0) << c.args;
-    EXPECT_EQ(r.err.rfind("apprentice: error: ", 0), 0u) << c.args << ": " << r.err;
-    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << c.args << ": " << r.err;
-    EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << ": " << r.err;
-    EXPECT_EQ(r.out, "") << c.args;
-  }
+  for (const auto& c : cases) expectRefusedInOneLine(c.args, c.names);
 }
 
 TEST(Cli, BadLinkUrlNamesIt) {
@@ -103,7 +93,7 @@ TEST(Cli, CameraSnapWritesTheSimulatedCamerasFrames) {
     }
     std::remove(out.c_str());
   }
-  for (const std::string args : {"camera snap --camera ceiling --out " + dir + ".png",
+  for (const std::string& args : {"camera snap --camera ceiling --out " + dir + ".png",
                                  "camera snap --source /nonexistent/video.avi --out " + dir + ".png",
                                  "camera snap --out " + dir + ".unknown-extension"}) {
     const auto r = runCli(args);
@@ -131,7 +121,7 @@ TEST(Cli, CameraCalibrateRecoversTheSimulatedSceneCamera) {
   std::ifstream file(out);
   EXPECT_TRUE(file.good());
   std::remove(out.c_str());
-  for (const std::string args : {"camera calibrate --board 8x6 --out " + out, "camera calibrate --board 9 --out " + out,
+  for (const std::string& args : {"camera calibrate --board 8x6 --out " + out, "camera calibrate --board 9 --out " + out,
                                  "camera calibrate --views 1 --speedup 0 --out " + out,
                                  "camera calibrate --board-at 1,2 --out " + out,
                                  "camera calibrate --images /nonexistent/folder --out " + out}) {

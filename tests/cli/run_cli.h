@@ -35,4 +35,15 @@ inline CliResult runCli(const std::string& args) {
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(base + ".out"), slurp(base + ".err")};
 }
 
+/// Runs args and expects them refused the way every command refuses bad input: a non-zero exit,
+/// nothing on stdout, one line on stderr that starts "apprentice: error: " and names `names`.
+inline void expectRefusedInOneLine(const std::string& args, const std::string& names = "") {
+  const CliResult r = runCli(args);
+  EXPECT_NE(r.status, 0) << args << ": " << r.err;
+  EXPECT_EQ(r.err.rfind("apprentice: error: ", 0), 0u) << args << ": " << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << args << ": " << r.err;
+  EXPECT_NE(r.err.find(names), std::string::npos) << args << ": '" << names << "' not in " << r.err;
+  EXPECT_EQ(r.out, "") << args;
+}
+
 }  // namespace apprentice::test
