@@ -1,7 +1,9 @@
 // `apprentice grasp recognize --link` end to end: apprentice-firmware (paced, speedup 2) plays
-// emulated grasps on its simulated glove (sim endpoint play_glove, glove noise 0 since the
-// emulated recordings carry their own tracker noise), and the CLI, run as a process, finds
-// each grasp in the glove stream by still-hand segmentation and recognizes it.
+// emulated grasps on its simulated glove (sim endpoint play_glove) with white sensor noise of
+// 5 mm per axis on top of the tracker noise the emulated recordings carry, and the CLI, run as
+// a process, finds each grasp in the glove stream by still-hand segmentation and recognizes it.
+// One trial of every grasp type, taken as they come (not the ones the model gets right): the
+// test asserts the rate.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -78,21 +80,16 @@ TEST(GraspLinkTest, RecognizeFindsAndRecognizesGraspsPlayedOnTheSimulatedGlove) 
   link::SimClient sim(proc.simUrl());
   {
     sim::SimRequest q;
-    q.set_glove_noise_m(0.0);  // the emulated recordings carry their own sensor noise
+    q.set_glove_noise_m(0.005);  // a noisy glove, beside the recordings' own tracker noise
     sim.request(q);
   }
 
-  int runs = 0;
-  for (const std::string g : {"large_diameter", "three_finger_thumb", "platform"}) {
-    // The user's next grasp of this type that the model gets right from the file: the test is
-    // that the link path gives the same answer, from a grasp it has to find in the stream.
-    GloveRecording grasp;
-    bool found = false;
-    for (int n = 8; n < 16 && !found; ++n) {
-      grasp = sim::synthesizeRecordings(1, {g}, n, 1).at(0);
-      found = model.grasps()[static_cast<size_t>(model.classify(grasp))] == g;
-    }
-    ASSERT_TRUE(found) << "no trial of " << g << " recognized from its file";
+  int runs = 0, right = 0, right_from_file = 0;
+  std::string listing;
+  for (const std::string& g : graspTypeNames()) {
+    // The user's trial 8 of this type, unseen in training, whatever the model makes of it.
+    const GloveRecording grasp = sim::synthesizeRecordings(1, {g}, 8, 1).at(0);
+    right_from_file += model.grasps()[static_cast<size_t>(model.classify(grasp))] == g;
 
     play(sim, restAt(grasp.frames(0)));
     const std::string err = dir + "/" + g + ".err", saved = dir + "/" + g + ".pb";
@@ -119,20 +116,28 @@ TEST(GraspLinkTest, RecognizeFindsAndRecognizesGraspsPlayedOnTheSimulatedGlove) 
 
     google::protobuf::Struct s;
     parseJson(out, s, "grasp recognize output");
-    EXPECT_EQ(s.fields().at("grasp").string_value(), g) << out;
+    const std::string got_grasp = s.fields().at("grasp").string_value();
+    right += got_grasp == g;
+    listing += g + " -> " + got_grasp + "\n";
     EXPECT_EQ(s.fields().at("method").string_value(), "hmm");
     EXPECT_EQ(s.fields().at("scores").struct_value().fields().size(), 10u);
     EXPECT_FALSE(s.fields().at("robot_grasp").string_value().empty());
-    // The segmented grasp is the played one: as many frames, within a few at either end.
+    // The segmented grasp is the played one, give or take its ends: the glove's noise holds off
+    // the still-hand detection (measured: 1 to 14 frames more than the 32 to 41 played).
     const double frames = s.fields().at("frames").number_value();
-    EXPECT_GE(frames, grasp.frames_size() - 4) << g;
-    EXPECT_LE(frames, grasp.frames_size() + 4) << g;
+    EXPECT_GE(frames, 0.75 * grasp.frames_size()) << g;
+    EXPECT_LE(frames, 1.5 * grasp.frames_size()) << g;
     GloveRecording got;
     readProtoFile(saved, got);
     EXPECT_EQ(got.frames_size(), static_cast<int>(frames));
     ++runs;
   }
-  EXPECT_EQ(runs, 3);
+  std::printf("grasp recognize --link, noisy glove: %d of %d right (from the files: %d)\n%s", right, runs,
+              right_from_file, listing.c_str());
+  EXPECT_EQ(runs, 10);
+  // Single user, the thesis's figure for the HMM is 94 %: over the link with the noisy glove
+  // at least 8 of the 10.
+  EXPECT_GE(right, 8) << listing;
   {
     sim::SimRequest q;
     *q.mutable_play_glove() = GloveRecording();  // back to the built-in motion
