@@ -277,11 +277,10 @@ robot::PlaceReport visionPlace(link::LinkClient& l, link::SimClient& sim, const 
                 o.perceived_error_m() * 1000, v.attempts);
   text = placeText(r, object) + line;
   if (wrist.refine) {
+    char seen[64] = "did not see it";
+    if (v.wrist_seen) std::snprintf(seen, sizeof(seen), "%.2f mm", o.wrist_perceived_error_m() * 1000);
     std::snprintf(line, sizeof(line), "\nscene camera %.2f mm, %.2f deg; wrist camera %s; %d pick(s) took its pose",
-                  o.scene_perceived_error_m() * 1000, o.scene_perceived_heading_error_deg(),
-                  v.wrist_seen ? (std::to_string(o.wrist_perceived_error_m() * 1000).substr(0, 4) + " mm").c_str()
-                               : "did not see it",
-                  v.wrist_used);
+                  o.scene_perceived_error_m() * 1000, o.scene_perceived_heading_error_deg(), seen, v.wrist_used);
     text += line;
   }
   return o;

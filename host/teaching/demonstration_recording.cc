@@ -94,6 +94,18 @@ RecordedDemonstration recordDemonstration(link::LinkClient& link, link::SimClien
     stream_req.mutable_stream_frames()->set_interval_s(o.frame_interval_s);
     stream_req.mutable_stream_frames()->set_max_queued(256);  // the most a board keeps
     sim.request(stream_req);
+    // However the recording ends, the board stops grabbing (frames it still holds are left).
+    struct StopStream {
+      link::SimClient& sim;
+      ~StopStream() {
+        sim::SimRequest stop;
+        stop.mutable_stream_frames()->set_interval_s(0);
+        try {
+          sim.request(stop);
+        } catch (const std::exception&) {  // the simulator is gone: nothing grabs any more
+        }
+      }
+    } stop_stream{sim};
     sim::SimRequest take_req;
     take_req.set_take_frames(0);
     auto take = [&] {
@@ -131,9 +143,7 @@ RecordedDemonstration recordDemonstration(link::LinkClient& link, link::SimClien
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
       take();
     }
-    stream_req.mutable_stream_frames()->set_interval_s(0);
-    sim.request(stream_req);
-    take();
+    // Later frames that came in the same answer: the recording ends with the first after the end.
     while (rec.frames.size() >= 2 && rec.frames[rec.frames.size() - 2].time_us >= rec.end_us) rec.frames.pop_back();
     // The glove stream lags the simulator a little: wait for the samples up to the end.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);

@@ -14,7 +14,7 @@ void FrameStreamQueue::configure(const sim::FrameStream& r, const std::vector<st
   if (r.max_queued() > kMaxQueue)
     throw Error("stream_frames: max_queued must be at most " + std::to_string(kMaxQueue));
   if (interval == 0) {
-    active_ = false;
+    stop();
     return;
   }
   if (std::find(cameras.begin(), cameras.end(), r.camera()) == cameras.end())

@@ -34,8 +34,8 @@ class FrameStreamQueue {
   /// queued).
   void take(uint32_t max_frames, size_t max_bytes, google::protobuf::RepeatedPtrField<CameraFrame>& out);
   FrameStreamStatus status() const;
-  /// Forgets the stream and its frames (a new world).
-  void clear() { *this = FrameStreamQueue(); }
+  /// Stops grabbing (as configure() with interval 0); queued frames stay to be taken.
+  void stop() { active_ = false; }
 
  private:
   bool active_ = false;

@@ -106,9 +106,8 @@ void SimulatedBoard::tick() {
   if (has_cameras_ && frames_.due(clock_.micros())) {
     try {
       frames_.add(cameras_.grab(frames_.camera(), world_, clock_.micros(), personParts()));
-    } catch (const std::exception&) {  // the camera left with a scene load: the stream ends
-      sim::FrameStream stop;
-      frames_.configure(stop, {}, clock_.micros());
+    } catch (const std::exception&) {  // the camera cannot render: the stream ends
+      frames_.stop();
     }
   }
   if (viewer_ && clock_.micros() >= next_view_us_) {
@@ -310,7 +309,7 @@ void SimulatedBoard::loadScene(const Scene& scene) {
   SimCameras cameras = cameras_;
   cameras.loadScene(valid);
   stopDemonstration();  // the person planned on the old world's objects
-  if (frames_.status().active()) frames_.configure(sim::FrameStream(), {}, clock_.micros());  // queued frames stay
+  frames_.stop();  // queued frames stay
   world_.loadScene(valid);
   cameras_ = std::move(cameras);
   clock_.worldRestarted(before);

@@ -149,8 +149,6 @@ class SimulatedBoard {
   /// live hand where the glove's hand is now, replacing any operator, demonstration or
   /// playback. Throws apprentice::Error on a bad pose, taking none (and changing nothing).
   LiveGloveStatus liveGlove(const LiveGlove& poses);
-  /// The frame stream (the board grabs its frames at fixed instants of firmware time).
-  FrameStreamQueue& frameStream() { return frames_; }
   /// What the viewer shows now (also without a viewer, for tests).
   ViewerFrame viewerFrame() const;
   /// The person's solids the cameras see now: the demonstrating hand and forearm while a

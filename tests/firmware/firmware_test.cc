@@ -312,17 +312,6 @@ TEST(Firmware, ModelUploadIsCheckedBeforeItIsStored) {
   EXPECT_EQ(again->fixture().states(), 2);
 }
 
-/// Sends Teleop enable (with the uploaded fixture when use_fixture) and returns its ack.
-const apprentice_link_CommandAck* startTeleop(Harness& h, bool use_fixture) {
-  apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
-  e.which_body = apprentice_link_Envelope_teleop_tag;
-  e.body.teleop.enable = true;
-  e.body.teleop.use_fixture = use_fixture;
-  const uint32_t seq = h.send(e);
-  h.tick();
-  return h.ackFor(seq);
-}
-
 /// One glove sample now, with the back-of-hand sensor at p (identity orientation).
 void pushHand(Harness& h, const Eigen::Vector3d& p) {
   hal::GloveReading r{};

@@ -73,6 +73,19 @@ inline apprentice_link_Envelope cartesianMoveEnvelope(const Eigen::Isometry3d& T
   return e;
 }
 
+/// Sends Teleop enable (with the uploaded fixture when use_fixture) and returns its ack (nullptr
+/// when none came within the tick), on any harness with send(), tick() and ackFor().
+template <class Harness>
+const apprentice_link_CommandAck* startTeleop(Harness& h, bool use_fixture) {
+  apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+  e.which_body = apprentice_link_Envelope_teleop_tag;
+  e.body.teleop.enable = true;
+  e.body.teleop.use_fixture = use_fixture;
+  const uint32_t seq = h.send(e);
+  h.tick();
+  return h.ackFor(seq);
+}
+
 /// Runs tick() until pred holds or max_ticks pass; returns whether it held.
 template <typename Tick>
 bool runUntil(const std::function<bool()>& pred, int max_ticks, Tick&& tick) {

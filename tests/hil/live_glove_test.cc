@@ -85,13 +85,9 @@ TEST(LiveGlove, DrivesTheArmInTeleoperation) {
   constexpr double kRadius = 0.05, kPeriod_s = 4.0;
   ASSERT_TRUE(h.board.handle(livePose(0, centre + Eigen::Vector3d(kRadius, 0, 0))).ok());
   h.run(500);  // the hand holds still before teleoperation starts
-  apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
-  e.which_body = apprentice_link_Envelope_teleop_tag;
-  e.body.teleop.enable = true;
-  const uint32_t seq = h.send(e);
-  h.tick();
-  ASSERT_NE(h.ackFor(seq), nullptr);
-  ASSERT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_OK) << h.ackFor(seq)->detail;
+  const apprentice_link_CommandAck* ack = fw::testing::startTeleop(h, false);
+  ASSERT_NE(ack, nullptr);
+  ASSERT_EQ(ack->result, apprentice_link_Result_RESULT_OK) << ack->detail;
   const Eigen::Vector3d tool0 = h.fw->toolPose().translation();
   // The sender's hand goes round the circle twice, a pose every 20 ms of its own clock.
   double worst_radial = 0, lo_x = 1, hi_x = -1, lo_y = 1, hi_y = -1, worst_z = 0;
@@ -144,15 +140,13 @@ TEST(LiveGlove, TheViewerShowsTheWorldAndTheFixtureAtWork) {
   const Eigen::Vector3d start(-0.45, 0.0, 0.30);
   ASSERT_TRUE(h.board.handle(livePose(0, start)).ok());
   h.run(300);
-  apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
-  e.which_body = apprentice_link_Envelope_teleop_tag;
-  e.body.teleop.enable = true;
-  e.body.teleop.use_fixture = true;
-  const uint32_t seq = h.send(e);
-  h.tick();
-  ASSERT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_OK);
+  const apprentice_link_CommandAck* ack = fw::testing::startTeleop(h, true);
+  ASSERT_NE(ack, nullptr);
+  ASSERT_EQ(ack->result, apprentice_link_Result_RESULT_OK) << ack->detail;
   for (int i = 1; i <= 3000; ++i) {  // the hand moves along y at 5 cm/s
-    if (i % 20 == 0) ASSERT_TRUE(h.board.handle(livePose(uint64_t(i) * 1000, start + Eigen::Vector3d(0, 0.05 * i * 1e-3, 0))).ok());
+    if (i % 20 == 0) {
+      ASSERT_TRUE(h.board.handle(livePose(uint64_t(i) * 1000, start + Eigen::Vector3d(0, 0.05 * i * 1e-3, 0))).ok());
+    }
     h.tick();
   }
   f = h.board.viewerFrame();
