@@ -295,7 +295,7 @@ void Firmware::taskGlove(void* p) {
   auto& f = *static_cast<Firmware*>(p);
   hal::GloveReading g;
   if (!f.hal_.devices.glove || f.hal_.devices.glove->read(g) != hal::Status::kOk) return;
-  if (f.motion_.state() == apprentice_link_MotionState_MOTION_TELEOP) f.teleop_.onGlove(g);
+  f.teleop_.onGlove(g, f.motion_.state() == apprentice_link_MotionState_MOTION_TELEOP);
   if (f.session_.handshaken() && f.glove_stream_) f.sendGlove(g);
 }
 

@@ -22,6 +22,9 @@ const ParamInfo kInfo[] = {
     {"telemetry_hz", 100.0f, 0.0f, 1000.0f},
     {"teleop.filter_alpha", 0.5f, 0.05f, 1.0f},
     {"fixture.per_sample", 1.0f, 0.0f, 1.0f},
+    {"teleop.filter", 1.0f, 0.0f, 1.0f},
+    {"teleop.hand_accel_m_s2", 1.0f, 0.05f, 20.0f},
+    {"teleop.hand_noise_m", 0.0f, 0.0f, 0.05f},
 };
 static_assert(sizeof(kInfo) / sizeof(kInfo[0]) == static_cast<size_t>(Param::kCount),
               "one ParamInfo per Param");

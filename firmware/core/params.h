@@ -22,6 +22,9 @@ enum class Param : uint8_t {
   kTelemetryHz,          ///< default telemetry rate after handshake
   kTeleopFilterAlpha,    ///< gain of the hand tracker that gives the teleop velocity (1 = raw)
   kFixturePerSample,     ///< 1: fixture state estimate at every glove sample; 0: per dead-zone step
+  kTeleopFilter,         ///< the hand filter: 0 the alpha-beta tracker, 1 the Kalman filter
+  kTeleopHandAccel_m_s2, ///< the Kalman filter's hand acceleration std (process noise)
+  kTeleopHandNoise_m,    ///< the glove's noise std for the Kalman filter; 0: estimated on line
   kCount
 };
 

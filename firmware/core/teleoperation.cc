@@ -32,25 +32,48 @@ CommandResult Teleoperation::start(const apprentice_link_Teleop& t, const Vector
   return accepted();
 }
 
-void Teleoperation::onGlove(const hal::GloveReading& g) {
+void Teleoperation::onGlove(const hal::GloveReading& g, bool teleoperating) {
   const hal::SensorPose& hand = g.sensor[static_cast<int>(hal::GloveSensor::kBackOfHand)];
   const Eigen::Vector3d h(hand.position_m[0], hand.position_m[1], hand.position_m[2]);
   if (!h.allFinite()) return;
-  if (hand_valid_ && g.time_us > hand_prev_us_) {
-    // Hand motion mapped to robot motion: the operator's desired tool velocity.
+  // The hand filter runs on every sample, so it has settled (and knows the glove's noise)
+  // when teleoperation starts; a gap in the samples starts it again.
+  const bool continuous =
+      filter_valid_ && g.time_us > hand_prev_us_ && g.time_us - hand_prev_us_ <= kGloveSilence_us;
+  const bool kalman = params_.get(Param::kTeleopFilter) >= 0.5f;
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // the hand's, as the filter has it
+  if (continuous) {
     const double dt = (g.time_us - hand_prev_us_) * 1e-6;
-    Eigen::Vector3d v = hand_tracker_.update(h, dt, params_.get(Param::kTeleopFilterAlpha)) * scale_;
-    const double speed = v.norm();
-    if (speed > max_speed_m_s_) v *= max_speed_m_s_ / speed;
-    v_user_ = v;
-    v_user_us_ = g.time_us;
-    if (use_fixture_) observeHand(h);
+    if (kalman) {
+      HandKalman::Settings ks;
+      ks.accel_m_s2 = params_.get(Param::kTeleopHandAccel_m_s2);
+      ks.noise_m = params_.get(Param::kTeleopHandNoise_m);
+      velocity = hand_kalman_.update(h, dt, ks);
+    } else {
+      velocity = hand_tracker_.update(h, dt, params_.get(Param::kTeleopFilterAlpha));
+    }
   } else {
-    hand_stored_m_ = h;
     hand_tracker_.reset(h);
+    const float known = params_.get(Param::kTeleopHandNoise_m);
+    hand_kalman_.reset(h, known > 0.0f ? known : 0.001);
   }
+  filter_valid_ = true;
   hand_prev_us_ = g.time_us;
-  hand_valid_ = true;
+  if (!teleoperating) return;
+  // The fixture watches the hand as the filter sees it (the raw samples with the tracker).
+  const Eigen::Vector3d seen = kalman ? hand_kalman_.position_m() : h;
+  if (!hand_valid_ || !continuous) {
+    hand_stored_m_ = seen;
+    hand_valid_ = true;
+    return;
+  }
+  // Hand motion mapped to robot motion: the operator's desired tool velocity.
+  Eigen::Vector3d v = velocity * scale_;
+  const double speed = v.norm();
+  if (speed > max_speed_m_s_) v *= max_speed_m_s_ / speed;
+  v_user_ = v;
+  v_user_us_ = g.time_us;
+  if (use_fixture_) observeHand(seen);
 }
 
 void Teleoperation::observeHand(const Eigen::Vector3d& h) {

@@ -42,7 +42,7 @@ struct TeleopTest : testing::ArmOnFakeHal {
         g.time_us = now_us;
         for (int k = 0; k < 3; ++k) g.sensor[0].position_m[k] = hand[k];
         g.sensor[0].quaternion[0] = 1.0;
-        teleop.onGlove(g);
+        teleop.onGlove(g, true);
         next_sample += 33333;
       }
       now_us += 1000;

@@ -11,6 +11,7 @@
 
 #include <Eigen/Dense>
 
+#include "firmware/core/hand_kalman.h"
 #include "firmware/core/hand_tracker.h"
 #include "firmware/core/params.h"
 #include "wire/crc32.h"
@@ -35,6 +36,19 @@ inline std::vector<Eigen::Vector3d> obstacleDetour() {
 inline double& filterAlpha() {
   static double alpha = fw::paramInfo(fw::Param::kTeleopFilterAlpha).default_value;
   return alpha;
+}
+
+/// The firmware's hand filter for the runs (teleop.filter: 0 the alpha-beta tracker, 1 the
+/// Kalman filter) and the Kalman filter's settings (teleop.hand_accel_m_s2,
+/// teleop.hand_noise_m), their defaults unless a report overrides them.
+inline int& filterMode() {
+  static int mode = static_cast<int>(fw::paramInfo(fw::Param::kTeleopFilter).default_value);
+  return mode;
+}
+inline fw::HandKalman::Settings& kalmanSettings() {
+  static fw::HandKalman::Settings s{fw::paramInfo(fw::Param::kTeleopHandAccel_m_s2).default_value,
+                                    fw::paramInfo(fw::Param::kTeleopHandNoise_m).default_value};
+  return s;
 }
 
 /// The fixture's state update for the runs: the host reference's in the kinematic loop, the
@@ -203,6 +217,9 @@ inline RunResult teleoperatedRun(const std::vector<Eigen::Vector3d>& path,
                                  const sim::TeleoperatorOptions& options = {}) {
   ClosedLoop c;
   c.setParam("teleop.filter_alpha", static_cast<float>(filterAlpha()));
+  c.setParam("teleop.filter", static_cast<float>(filterMode()));
+  c.setParam("teleop.hand_accel_m_s2", static_cast<float>(kalmanSettings().accel_m_s2));
+  c.setParam("teleop.hand_noise_m", static_cast<float>(kalmanSettings().noise_m));
   c.setParam("fixture.per_sample", stateUpdate() == fixture::StateUpdate::kPerSample ? 1.0f : 0.0f);
   c.h.board.glove().setNoise(options.glove_noise_m);
   c.moveTo(path.front());
@@ -216,7 +233,7 @@ inline RunResult teleoperatedRun(const std::vector<Eigen::Vector3d>& path,
 }
 
 /// The same run without the arm, for fast sweeps: the glove at 30 Hz with its white noise,
-/// the firmware's mapping (fw::HandTracker at filterAlpha(), capped at 0.3 m/s), the
+/// the firmware's mapping (its hand filter, filterMode(), capped at 0.3 m/s), the
 /// host reference fixture (dead zone on the hand, as the firmware does), and an end effector
 /// that integrates the output velocity exactly.
 inline RunResult kinematicRun(const std::vector<Eigen::Vector3d>& path,
@@ -232,6 +249,7 @@ inline RunResult kinematicRun(const std::vector<Eigen::Vector3d>& path,
   RunResult r;
   double sum2 = 0;
   fw::HandTracker tracker;
+  fw::HandKalman kalman;
   const double dt = 1.0 / hal::kGloveRateHz;
   for (int i = 0; !op.done() && i * dt < op.timeout_s() + 1.0; ++i) {
     const double t = i * dt;
@@ -239,12 +257,23 @@ inline RunResult kinematicRun(const std::vector<Eigen::Vector3d>& path,
     op.poseAt(t, s);
     Eigen::Vector3d h(s[0].position_m[0], s[0].position_m[1], s[0].position_m[2]);
     for (int k = 0; k < 3; ++k) h[k] += options.glove_noise_m * n01(rng);
-    if (i == 0) tracker.reset(h);
+    if (i == 0) {
+      // As on the board, the hand filter has watched the resting hand for a second before
+      // the operator starts (while the tool moved to the path's start).
+      tracker.reset(h);
+      kalman.reset(h);
+      for (int j = 0; j < hal::kGloveRateHz; ++j) {
+        Eigen::Vector3d rest = op.hand_m();
+        for (int k = 0; k < 3; ++k) rest[k] += options.glove_noise_m * n01(rng);
+        tracker.update(rest, dt, filterAlpha());
+        kalman.update(rest, dt, kalmanSettings());
+      }
+    }
     if (i > 0) {
-      Eigen::Vector3d v = tracker.update(h, dt, filterAlpha());
+      Eigen::Vector3d v = filterMode() == 1 ? kalman.update(h, dt, kalmanSettings()) : tracker.update(h, dt, filterAlpha());
       if (v.norm() > 0.3) v *= 0.3 / v.norm();
       if (vf) {
-        vf->observe({h, t});
+        vf->observe({filterMode() == 1 ? kalman.position_m() : h, t});
         v = vf->outputVelocity(v);
       }
       ee += v * dt;

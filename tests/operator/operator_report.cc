@@ -5,7 +5,7 @@
 //                   [--gain X] [--lookahead X] [--drift X] [--drift-time X] [--tremor X]
 //                   [--glove-noise X] [--prediction X] [--end-gain X] [--no-obstacle]
 //                   [--trace SEED] [--line] [--kinematic] [--exact-directions] [--phases]
-//                   [--alpha X] [--adaptation X] [--adaptation-floor X] [--settle X]
+//                   [--alpha X] [--filter 0|1] [--accel X] [--hand-noise X] [--adaptation X] [--adaptation-floor X] [--settle X]
 //                   [--model-per-seed] [--svm-c X] [--hmm-floor X] [--dead-zone-update]
 //
 // --line: a straight 0.6 m +y path instead of the narrow workspace (model still trained on
@@ -13,10 +13,14 @@
 // --exact-directions: the trained states' directions snapped to the axes (a diagnosis);
 // --push: only the fixture's effect on a steady sideways hand push (no operator);
 // --alpha: the firmware's teleop.filter_alpha (hand tracker gain; 1 = raw differences);
+// --filter: the firmware's teleop.filter (0 the alpha-beta tracker, 1 the Kalman filter);
+// --accel / --hand-noise: the Kalman filter's teleop.hand_accel_m_s2 and teleop.hand_noise_m
+// (0: the noise estimated on line);
 // --adaptation / --adaptation-floor / --settle: the operator's crossover adaptation (time
 // constant, 0 = off; floor; time left out after each turn);
 // --model-per-seed: a model per seed from demonstrations seed*1000+1..N (as fixture eval);
 // --svm-c / --hmm-floor: the training's SVM C and Baum-Welch probability floor;
+// --train-glove-noise: the demonstrations' glove noise when not --glove-noise's;
 // --dead-zone-update: the fixture's estimate only at dead-zone steps (fixture.per_sample 0)
 // instead of at every glove sample;
 // --phases: squared deviation split into corners (1 s after each turn), end (within 4 cm of
@@ -95,6 +99,7 @@ int main(int argc, char** argv) {
   bool per_seed = false;
   bool line = false, show_phases = false, kinematic = false, exact = false, push = false;
   sim::TeleoperatorOptions o;
+  double train_noise = -1;
   fixture::FixtureTrainingOptions topt;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -109,12 +114,16 @@ int main(int argc, char** argv) {
     else if (a == "--drift-time") o.drift_time_s = arg(i, argc, argv);
     else if (a == "--tremor") o.tremor_m = arg(i, argc, argv);
     else if (a == "--glove-noise") o.glove_noise_m = arg(i, argc, argv);
+    else if (a == "--train-glove-noise") train_noise = arg(i, argc, argv);
     else if (a == "--no-obstacle") obstacle = false;
     else if (a == "--prediction") o.prediction = arg(i, argc, argv);
     else if (a == "--end-gain") o.end_gain_per_s = arg(i, argc, argv);
     else if (a == "--adaptation") o.adaptation_time_s = arg(i, argc, argv);
     else if (a == "--adaptation-floor") o.adaptation_floor = arg(i, argc, argv);
     else if (a == "--alpha") op_test::filterAlpha() = arg(i, argc, argv);
+    else if (a == "--filter") op_test::filterMode() = static_cast<int>(arg(i, argc, argv));
+    else if (a == "--accel") op_test::kalmanSettings().accel_m_s2 = arg(i, argc, argv);
+    else if (a == "--hand-noise") op_test::kalmanSettings().noise_m = arg(i, argc, argv);
     else if (a == "--settle") o.adaptation_settle_s = arg(i, argc, argv);
     else if (a == "--model-per-seed") per_seed = true;
     else if (a == "--svm-c") topt.svm.c = arg(i, argc, argv);
@@ -139,9 +148,11 @@ int main(int argc, char** argv) {
     o.validate();
     const auto narrow = fixture::narrowWorkspaceWaypoints();
     auto runner = kinematic ? op_test::kinematicRun : op_test::teleoperatedRun;
+    sim::TeleoperatorOptions demo_options = o;
+    if (train_noise >= 0) demo_options.glove_noise_m = train_noise;
     std::vector<fixture::Demonstration> demo;
     for (int d = 0; d < demos; ++d) {
-      const auto r = runner(narrow, narrow, 1000 + d, nullptr, o);
+      const auto r = runner(narrow, narrow, 1000 + d, nullptr, demo_options);
       std::printf("demo %d: done %d rms %.4f m max %.4f m duration %.2f s faults %u\n", d, r.done,
                   r.rms_deviation_m, r.max_deviation_m, r.duration_s, r.faults);
       demo.push_back(op_test::demonstration(r));
