@@ -16,12 +16,14 @@
 #include "host/cli/registry.h"
 #include "host/cli/report_output.h"
 #include "common/error.h"
+#include "common/files.h"
 #include "host/common/report_values.h"
 #include "host/fixture/fixture_model.h"
 #include "host/fixture/fixture_training.h"
 #include "host/fixture/scenario.h"
 #include "host/fixture_robot/fixture_evaluation.h"
 #include "host/fixture_robot/fixture_experiment.h"
+#include "host/fixture_robot/operator_family.h"
 #include "host/fixture_robot/run_figures.h"
 #include "host/fixture_robot/teleop_session.h"
 #include "proto/fixture_report.pb.h"
@@ -46,9 +48,31 @@ void addRobotOptions(CLI::App* c, fr::SimRobotOptions& o) {
   c->add_option("--speedup", o.speedup, "embedded simulator: sim time per wall time, (0, 20]")->capture_default_str();
 }
 
+// The simulated operator of `--operator FILE.json`: OperatorOptions in protobuf's JSON
+// mapping (unknown keys and wrong types are refused by the parser; ranges by the simulator,
+// which names the field).
+sim::OperatorOptions loadOperator(const std::string& path) {
+  sim::OperatorOptions o;
+  if (path.empty()) return o;
+  readJsonFile(path, o);
+  const auto* d = o.GetDescriptor();
+  const auto* r = o.GetReflection();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const auto* f = d->field(i);
+    if (r->HasField(o, f) && !std::isfinite(r->GetDouble(o, f)))
+      throw Error(path + ": " + f->name() + " is not a finite number");
+  }
+  return o;
+}
+
+std::string operatorHelp() {
+  return "the simulated operator: OperatorOptions as JSON, e.g. {\"glove_noise_m\": 0.02, "
+         "\"adaptation_time_s\": 0} (docs/operator.md)";
+}
+
 // ---- record ------------------------------------------------------------------------------
 struct RecordArgs {
-  std::string scenario, out;
+  std::string scenario, out, operator_file;
   int demos = 0;
   long long seed = 1;
   bool json = false;
@@ -61,6 +85,7 @@ void runRecord(const RecordArgs& a) {
   const uint64_t seed = fr::checkedSeed(a.seed, (UINT32_MAX - 200) / 1000);
   const Scenario sc = resolveScenario(a.scenario);
   fr::validateSimRobotOptions(a.robot);
+  const sim::OperatorOptions person = loadOperator(a.operator_file);
   std::error_code ec;
   if (fs::exists(a.out, ec) && !fs::is_directory(a.out, ec)) throw Error("--out " + a.out + " exists and is not a directory");
   fs::create_directories(a.out, ec);
@@ -73,6 +98,7 @@ void runRecord(const RecordArgs& a) {
     fr::TeleopRunOptions o;
     o.scenario = sc;
     o.seed = seed * 1000 + static_cast<uint64_t>(n);
+    o.operator_options = person;
     o.speedup = robot.speedup();
     const FixtureRun run = fr::runTeleoperation(robot.link(), robot.sim(), o);
     const std::string path = (fs::path(a.out) / ("demo_" + std::to_string(n) + ".pb")).string();
@@ -204,12 +230,14 @@ std::string runText(const FixtureRunReport& r) {
 
 struct RunArgs {
   fr::FixtureRunOptions options;
+  std::string operator_file;
   bool no_fixture = false, json = false;
 };
 
 void runRun(const RunArgs& a) {
   fr::FixtureRunOptions o = a.options;
   o.use_fixture = !a.no_fixture;
+  o.operator_options = loadOperator(a.operator_file);
   const FixtureRunReport r = fr::runFixtureExperiment(o);
   printReport(r, a.json, runText(r) + (o.plot.empty() ? "" : "plot written to " + o.plot + "\n"));
 }
@@ -264,16 +292,59 @@ std::string evalText(const FixtureEvalReport& ev) {
   return t.str();
 }
 
+std::string operatorsText(const FixtureEvalReport& ev) {
+  auto pct = [](bool has, const google::protobuf::DoubleValue& x) {
+    return has ? fmt("%+.1f%%", -100 * x.value()) : std::string("-");
+  };
+  auto mm = [](bool has, const google::protobuf::DoubleValue& x) {
+    return has ? fmt("%.1f", 1000 * x.value()) : std::string("-");
+  };
+  auto num = [](bool has, const google::protobuf::DoubleValue& x, const char* f) {
+    return has ? fmt(f, x.value()) : std::string("-");
+  };
+  std::ostringstream t;
+  char line[300];
+  std::snprintf(line, sizeof line, "%-34s %9s %9s %8s %8s %7s %7s %7s\n", "operator", "rms off", "rms on", "change",
+                "dur on/off", "states", "4-state", "raised");
+  t << line;
+  for (const auto& o : ev.operators()) {
+    std::snprintf(line, sizeof line, "%-34s %9s %9s %8s %8s %7s %4u/%-2u %7u%s\n", o.name().c_str(),
+                  mm(o.has_rms_without_m(), o.rms_without_m()).c_str(), mm(o.has_rms_with_m(), o.rms_with_m()).c_str(),
+                  pct(o.has_reduction(), o.reduction()).c_str(),
+                  num(o.has_duration_ratio(), o.duration_ratio(), "%.2f").c_str(),
+                  num(o.has_states_found(), o.states_found(), "%.2f").c_str(), o.four_state_models(), o.models(),
+                  o.raised(), o.failed_runs() ? (" (" + std::to_string(o.failed_runs()) + " failed)").c_str() : "");
+    t << line;
+  }
+  t << "(rms in mm, means over paths and seeds; change: the fixture's change of the RMS deviation)\n";
+  return t.str();
+}
+
 struct EvalArgs {
   fr::EvaluationOptions options;
-  bool json = false;
+  std::string operator_file;
+  int seeds = -1;  // not given
+  bool family = false, json = false;
 };
 
 void runEval(const EvalArgs& a) {
   fr::EvaluationOptions o = a.options;
+  o.seeds = a.seeds >= 0 ? a.seeds : a.family ? 3 : 20;
   o.progress = [](const std::string& line) { std::cerr << line << "\n"; };
-  const FixtureEvalReport r = fr::runFixtureEvaluation(o);
-  printReport(r, a.json, evalText(r));
+  if (a.family) {
+    if (!a.operator_file.empty()) throw Error("--family runs the family's own operators: leave out --operator");
+    const FixtureEvalReport r = fr::evaluateOperatorFamily(o);
+    printReport(r, a.json,
+                "fixture eval --family: " + std::to_string(r.seed_count()) + " seeds from " + std::to_string(o.first_seed) +
+                    ", paths family_a and family_b, " + std::to_string(r.demos()) +
+                    " demonstrations per model\n" + operatorsText(r) + "wall time " + fmt("%.0f s", r.wall_time_s()));
+    return;
+  }
+  o.operator_options = loadOperator(a.operator_file);
+  const fr::Evaluation ev = fr::evaluateFixture(o);
+  FixtureEvalReport r = fr::evaluationReport(ev, o);
+  if (!a.operator_file.empty()) *r.add_operators() = fr::operatorRow(a.operator_file, o.operator_options, ev);
+  printReport(r, a.json, evalText(r) + (a.operator_file.empty() ? "" : "\n" + operatorsText(r)));
 }
 
 void recordOptions(CLI::App* c, RecordArgs& a) {
@@ -281,6 +352,7 @@ void recordOptions(CLI::App* c, RecordArgs& a) {
   c->add_option("--demos", a.demos, "number of demonstrations")->required();
   c->add_option("--out", a.out, "directory for demo_<n>.pb")->required();
   c->add_option("--seed", a.seed, "demo n uses operator seed seed*1000+n")->capture_default_str();
+  c->add_option("--operator", a.operator_file, operatorHelp());
   c->add_flag("--json", a.json, "print the result as JSON");
   addRobotOptions(c, a.robot);
 }
@@ -301,12 +373,17 @@ void runOptions(CLI::App* c, RunArgs& a) {
   c->add_flag("--json", a.json, "print the figures and per-sample states and k as JSON");
   c->add_option("--plot", a.options.plot, "write the fig. 2.8 style plot (PNG)");
   c->add_option("--out", a.options.out, "also save the recording (.pb)");
+  c->add_option("--operator", a.operator_file, operatorHelp());
   addRobotOptions(c, a.options.robot);
 }
 
 void evalOptions(CLI::App* c, EvalArgs& a) {
   fr::EvaluationOptions& o = a.options;
-  c->add_option("--seeds", o.seeds, "seeds 1..N")->capture_default_str();
+  c->add_option("--seeds", a.seeds, "how many seeds (default 20; 3 with --family)");
+  c->add_option("--first-seed", o.first_seed, "the first seed")->capture_default_str();
+  c->add_option("--operator", a.operator_file, operatorHelp());
+  c->add_flag("--family", a.family,
+              "the operator family of docs/operator.md on its two paths (default seeds: 3)");
   c->add_option("--demos", o.demos, "following demonstrations per seed for its model")->capture_default_str();
   c->add_option("--workers", o.workers, "simulators at once")->capture_default_str();
   c->add_option("--experiments", o.experiments, "scenarios to run (built-in names or files), comma-separated")

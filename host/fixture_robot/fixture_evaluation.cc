@@ -20,8 +20,8 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
-SeedResult runSeed(SimRobot& robot, int seed, const EvaluationOptions& o, const std::vector<fixture::Scenario>& scenarios,
-                   const std::function<void(const std::string&)>& say) {
+SeedResult runSeed(SimRobot& robot, int seed, const EvaluationOptions& o, const fixture::Scenario& training,
+                   const std::vector<fixture::Scenario>& scenarios, const std::function<void(const std::string&)>& say) {
   SeedResult r;
   r.seed = seed;
   FixtureModel model;
@@ -29,8 +29,9 @@ SeedResult runSeed(SimRobot& robot, int seed, const EvaluationOptions& o, const 
     std::vector<Demonstration> demos;
     for (int d = 1; d <= o.demos; ++d) {
       TeleopRunOptions t;
-      t.scenario = fixture::builtinScenario("following");
+      t.scenario = training;
       t.seed = static_cast<uint64_t>(seed) * 1000 + d;
+      t.operator_options = o.operator_options;
       t.telemetry_hz = o.telemetry_hz;
       t.speedup = robot.speedup();
       demos.push_back(runDemonstration(runTeleoperation(robot.link(), robot.sim(), t)));
@@ -47,7 +48,7 @@ SeedResult runSeed(SimRobot& robot, int seed, const EvaluationOptions& o, const 
     say("seed " + std::to_string(seed) + ": training failed: " + r.error);
     return r;
   }
-  for (size_t e = 0; e < o.experiments.size(); ++e) {
+  for (size_t e = 0; e < scenarios.size(); ++e) {
     for (bool fix : {false, true}) {
       ExperimentRun x;
       x.seed = seed;
@@ -60,6 +61,7 @@ SeedResult runSeed(SimRobot& robot, int seed, const EvaluationOptions& o, const 
         t.seed = x.operator_seed;
         t.model = fix ? &model : nullptr;
         t.use_fixture = fix;
+        t.operator_options = o.operator_options;
         t.telemetry_hz = o.telemetry_hz;
         t.speedup = robot.speedup();
         const FixtureRun run = runTeleoperation(robot.link(), robot.sim(), t);
@@ -158,14 +160,22 @@ std::vector<EvaluationRow> summarizeEvaluation(const std::vector<SeedResult>& se
 
 Evaluation evaluateFixture(const EvaluationOptions& o) {
   if (o.seeds < 1 || o.seeds > 1000) throw Error("--seeds must be in [1, 1000]");
+  if (o.first_seed < 1 || o.first_seed > 1000000) throw Error("--first-seed must be in [1, 1000000]");
+  const fixture::Scenario training = o.scenarios.empty() ? fixture::resolveScenario(o.training) : o.scenarios.front();
   if (o.demos < 1 || o.demos > 50) throw Error("--demos must be in [1, 50]");
   if (o.workers < 1 || o.workers > 8) throw Error("--workers must be in [1, 8]");
   validateSimRobotOptions(o.robot);
-  if (o.experiments.empty()) throw Error("--experiments: give at least one scenario");
+  if (o.experiments.empty() && o.scenarios.empty()) throw Error("--experiments: give at least one scenario");
   std::vector<fixture::Scenario> scenarios;
   std::vector<std::string> names;
-  for (const auto& e : o.experiments) {
-    scenarios.push_back(fixture::resolveScenario(e));
+  const size_t count = o.scenarios.empty() ? o.experiments.size() : o.scenarios.size();
+  for (size_t i = 0; i < count; ++i) {
+    if (o.scenarios.empty()) {
+      scenarios.push_back(fixture::resolveScenario(o.experiments[i]));
+    } else {
+      fixture::validateScenario(o.scenarios[i], "scenario " + o.scenarios[i].name);
+      scenarios.push_back(o.scenarios[i]);
+    }
     for (const auto& n : names)
       if (n == scenarios.back().name) throw Error("--experiments: scenario '" + n + "' given twice");
     names.push_back(scenarios.back().name);
@@ -186,7 +196,8 @@ Evaluation evaluateFixture(const EvaluationOptions& o) {
     threads.emplace_back([&, w] {
       try {
         SimRobot robot(o.robot);
-        for (int s; (s = next.fetch_add(1)) <= o.seeds;) results[s - 1] = runSeed(robot, s, o, scenarios, say);
+        for (int s; (s = next.fetch_add(1)) <= o.seeds;)
+          results[s - 1] = runSeed(robot, o.first_seed + s - 1, o, training, scenarios, say);
       } catch (const std::exception& e) {
         worker_errors[w] = e.what();
       }

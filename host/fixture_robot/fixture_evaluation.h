@@ -21,14 +21,21 @@ using fixture::FixtureEvalSeed;
 
 /// The settings of `fixture eval`; evaluateFixture() checks them.
 struct EvaluationOptions {
-  int seeds = 20;                 ///< seeds 1..seeds
+  int seeds = 20;                 ///< how many seeds
   int demos = 5;                  ///< training demonstrations per seed
   int workers = 2;                ///< simulators run at once (1 when attached by URL)
   SimRobotOptions robot;          ///< where to run
   unsigned telemetry_hz = 100;    ///< telemetry rate of the runs (Hz)
-  /// The experiments: built-in scenario names or scenario files (the models are always
-  /// trained on `following`).
+  /// The experiments: built-in scenario names or scenario files.
   std::vector<std::string> experiments = {"following", "changed", "obstacle"};
+  /// What the models are trained on: demonstrations of this scenario (a name or a file).
+  std::string training = "following";
+  /// Scenarios given as they are: when not empty, they replace `experiments` and `training`
+  /// (the first is trained on).
+  std::vector<fixture::Scenario> scenarios;
+  /// The simulated operator of every demonstration and run (absent fields: its defaults).
+  sim::OperatorOptions operator_options;
+  int first_seed = 1;             ///< seeds first_seed .. first_seed + seeds - 1
   /// Called (from worker threads, serialized) with one line per finished run.
   std::function<void(const std::string&)> progress;
 };

@@ -43,6 +43,7 @@ FixtureRunReport runFixtureExperiment(const FixtureRunOptions& a) {
   o.seed = seed;
   o.model = a.use_fixture ? &model : nullptr;
   o.use_fixture = a.use_fixture;
+  o.operator_options = a.operator_options;
   o.speedup = robot.speedup();
   const FixtureRun run = runTeleoperation(robot.link(), robot.sim(), o);
   if (!a.out.empty()) saveFixtureRun(a.out, run);

@@ -25,6 +25,7 @@ struct FixtureRunOptions {
   std::string plot;          ///< write the fig. 2.8 plot here (.png); empty: none
   std::string out;           ///< also save the recording here (.pb); empty: not
   SimRobotOptions robot;     ///< where to run
+  sim::OperatorOptions operator_options;  ///< the simulated operator (absent fields: defaults)
 };
 
 /// Runs the scenario once and returns its figures. With the fixture the per-sample states

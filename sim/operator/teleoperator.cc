@@ -28,27 +28,55 @@ void checkRange(const char* name, double v, double lo, double hi, bool lo_open) 
                 num(lo) + ", " + num(hi) + "] (got " + num(v) + ")");
 }
 
-double orDefault(double proto_value, double default_value) {
-  return proto_value == 0.0 ? default_value : proto_value;
-}
 
 }  // namespace
 
 TeleoperatorOptions TeleoperatorOptions::fromProto(const OperatorOptions& p) {
   TeleoperatorOptions o;
-  o.speed_m_s = orDefault(p.speed_m_s(), o.speed_m_s);
-  o.speed_variation = orDefault(p.speed_variation(), o.speed_variation);
-  o.reaction_delay_s = orDefault(p.reaction_delay_s(), o.reaction_delay_s);
-  o.correction_gain_per_s = orDefault(p.correction_gain_per_s(), o.correction_gain_per_s);
-  o.lookahead_m = orDefault(p.lookahead_m(), o.lookahead_m);
-  o.drift_m_s = orDefault(p.drift_m_s(), o.drift_m_s);
-  o.drift_time_s = orDefault(p.drift_time_s(), o.drift_time_s);
-  o.tremor_m = orDefault(p.tremor_m(), o.tremor_m);
-  o.glove_noise_m = orDefault(p.glove_noise_m(), o.glove_noise_m);
-  o.timeout_s = p.timeout_s();
-  o.prediction = orDefault(p.prediction(), o.prediction);
+#define APPRENTICE_OPERATOR_FIELD(f) \
+  if (p.has_##f()) o.f = p.f();
+  APPRENTICE_OPERATOR_FIELD(speed_m_s)
+  APPRENTICE_OPERATOR_FIELD(speed_variation)
+  APPRENTICE_OPERATOR_FIELD(reaction_delay_s)
+  APPRENTICE_OPERATOR_FIELD(correction_gain_per_s)
+  APPRENTICE_OPERATOR_FIELD(lookahead_m)
+  APPRENTICE_OPERATOR_FIELD(drift_m_s)
+  APPRENTICE_OPERATOR_FIELD(drift_time_s)
+  APPRENTICE_OPERATOR_FIELD(tremor_m)
+  APPRENTICE_OPERATOR_FIELD(glove_noise_m)
+  APPRENTICE_OPERATOR_FIELD(timeout_s)
+  APPRENTICE_OPERATOR_FIELD(prediction)
+  APPRENTICE_OPERATOR_FIELD(remnant_ratio)
+  APPRENTICE_OPERATOR_FIELD(remnant_time_s)
+  APPRENTICE_OPERATOR_FIELD(adaptation_time_s)
+  APPRENTICE_OPERATOR_FIELD(adaptation_floor)
+  APPRENTICE_OPERATOR_FIELD(adaptation_settle_s)
+  APPRENTICE_OPERATOR_FIELD(end_gain_per_s)
+#undef APPRENTICE_OPERATOR_FIELD
   o.validate();
   return o;
+}
+
+OperatorOptions TeleoperatorOptions::toProto() const {
+  OperatorOptions p;
+  p.set_speed_m_s(speed_m_s);
+  p.set_speed_variation(speed_variation);
+  p.set_reaction_delay_s(reaction_delay_s);
+  p.set_correction_gain_per_s(correction_gain_per_s);
+  p.set_lookahead_m(lookahead_m);
+  p.set_drift_m_s(drift_m_s);
+  p.set_drift_time_s(drift_time_s);
+  p.set_tremor_m(tremor_m);
+  p.set_glove_noise_m(glove_noise_m);
+  p.set_timeout_s(timeout_s);
+  p.set_prediction(prediction);
+  p.set_remnant_ratio(remnant_ratio);
+  p.set_remnant_time_s(remnant_time_s);
+  p.set_adaptation_time_s(adaptation_time_s);
+  p.set_adaptation_floor(adaptation_floor);
+  p.set_adaptation_settle_s(adaptation_settle_s);
+  p.set_end_gain_per_s(end_gain_per_s);
+  return p;
 }
 
 void TeleoperatorOptions::validate() const {
@@ -67,6 +95,8 @@ void TeleoperatorOptions::validate() const {
   checkRange("adaptation_time_s", adaptation_time_s, 0.0, 20.0, false);
   checkRange("adaptation_floor", adaptation_floor, 0.0, 1.0, true);
   checkRange("adaptation_settle_s", adaptation_settle_s, 0.0, 5.0, false);
+  checkRange("remnant_ratio", remnant_ratio, 0.0, 2.0, false);
+  checkRange("remnant_time_s", remnant_time_s, 0.0, 5.0, true);
 }
 
 void validateOperatorPath(const std::vector<Eigen::Vector3d>& path) {
@@ -217,10 +247,16 @@ bool Teleoperator::poseAt(double t, hal::SensorPose out[hal::kGloveSensors]) {
   const double dt = std::max(0.0, t - t_prev_);
   t_prev_ = std::max(t_prev_, t);
   if (active()) {
-    hand_ += (v_cmd_ + drift_) * dt;  // what the hand did since the last sample
+    // What the hand did since the last sample: the wanted velocity, the drift and the remnant.
+    hand_ += (v_cmd_ + drift_ + (opt_.remnant_ratio * v_cmd_.norm()) * remnant_) * dt;
     const double a = std::exp(-dt / opt_.drift_time_s);
     const double b = opt_.drift_m_s * std::sqrt(std::max(0.0, 1.0 - a * a));
     for (int k = 0; k < 3; ++k) drift_[k] = a * drift_[k] + b * normal_(rng_);
+    if (opt_.remnant_ratio > 0.0) {  // drawn only then: without it, a seed's hand is unchanged
+      const double ar = std::exp(-dt / opt_.remnant_time_s);
+      const double br = std::sqrt(std::max(0.0, 1.0 - ar * ar));
+      for (int k = 0; k < 3; ++k) remnant_[k] = ar * remnant_[k] + br * normal_(rng_);
+    }
   }
   history_.push_back({t, ee_(), hand_});
   const double keep_from = t - opt_.reaction_delay_s - 1.0;

@@ -15,8 +15,9 @@
 //     the speed is drawn per segment (speed_m_s, relative std speed_variation) and falls to
 //     zero approaching the last waypoint (v <= end_gain * remaining arc length);
 //   - unintended motion: a hand-velocity disturbance per axis, an Ornstein-Uhlenbeck process
-//     of std drift_m_s and correlation time drift_time_s, plus white tremor of std tremor_m on
-//     the hand position; everything random comes from the seed;
+//     of std drift_m_s and correlation time drift_time_s, the remnant (a noise proportional
+//     to the wanted speed), plus white tremor of std tremor_m on the hand position;
+//     everything random comes from the seed;
 //   - the hand integrates desired velocity + disturbance (zero-order hold between samples),
 //     palm down with a fixed orientation; the three fingertip sensors sit at fixed offsets;
 //   - done when the current segment is the last and the seen EE is within 1.5 cm of the last
@@ -34,8 +35,8 @@
 
 namespace apprentice::sim {
 
-/// The operator's parameters (see proto/sim.proto OperatorOptions). Unlike the proto, zero is
-/// a real value here (e.g. no drift); fromProto() fills proto zeros with the defaults.
+/// The operator's parameters (see proto/sim.proto OperatorOptions); fromProto() takes the
+/// fields that are set and leaves the rest at these defaults.
 struct TeleoperatorOptions {
   double speed_m_s = 0.12;             ///< (0, 0.5]
   double speed_variation = 0.15;       ///< [0, 0.5]
@@ -66,9 +67,17 @@ struct TeleoperatorOptions {
   /// motion is not sideways motion. [0, 5].
   double adaptation_settle_s = 0.8;
 
-  /// Proto zeros take the defaults above. Throws apprentice::Error (naming the field) when a
-  /// value is not finite or out of range.
+  /// Levison's remnant: a noise on the hand velocity, per axis, of std remnant_ratio times
+  /// the operator's wanted speed (an Ornstein-Uhlenbeck process of unit std and correlation
+  /// time remnant_time_s, scaled at every sample). [0, 2] and (0, 5].
+  double remnant_ratio = 0.0;
+  double remnant_time_s = 0.1;
+
+  /// Absent proto fields take the defaults above. Throws apprentice::Error (naming the field)
+  /// when a value is not finite or out of range.
   static TeleoperatorOptions fromProto(const OperatorOptions& proto);
+  /// Every field set (what the operator really ran with, for reports).
+  OperatorOptions toProto() const;
   /// Throws apprentice::Error naming the first field out of range.
   void validate() const;
 };
@@ -156,6 +165,7 @@ class Teleoperator final : public HandMotionSource {
   double progress_m_ = 0.0;  // monotone arc length of the foot
   std::vector<double> segment_start_s_;
   Eigen::Vector3d hand_, v_cmd_ = Eigen::Vector3d::Zero(), drift_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d remnant_ = Eigen::Vector3d::Zero();  // unit-std OU process
   Eigen::Vector3d seen_ = Eigen::Vector3d::Zero();
 };
 

@@ -374,7 +374,7 @@ TEST(Teleoperator, RejectsBadPathsAndOptions) {
   expectError([&] { Teleoperator t(narrow(), {}, 1, nullptr); }, "position source");
 }
 
-TEST(Teleoperator, ProtoZerosTakeTheDefaultsAndBadValuesAreRefused) {
+TEST(Teleoperator, AbsentProtoFieldsTakeTheDefaultsSetOnesAreTakenAsTheyAre) {
   OperatorOptions p;
   const TeleoperatorOptions d = TeleoperatorOptions::fromProto(p);
   const TeleoperatorOptions ref;
@@ -382,16 +382,70 @@ TEST(Teleoperator, ProtoZerosTakeTheDefaultsAndBadValuesAreRefused) {
   EXPECT_EQ(d.reaction_delay_s, ref.reaction_delay_s);
   EXPECT_EQ(d.drift_m_s, ref.drift_m_s);
   EXPECT_EQ(d.glove_noise_m, ref.glove_noise_m);
+  EXPECT_EQ(d.adaptation_time_s, ref.adaptation_time_s);
+  EXPECT_EQ(d.remnant_ratio, 0.0);
   EXPECT_EQ(d.timeout_s, 0.0);
   p.set_speed_m_s(0.07);
   p.set_reaction_delay_s(0.25);
+  p.set_drift_m_s(0.0);           // zero is a value: no drift
+  p.set_adaptation_time_s(0.0);   // the adaptation off
+  p.set_remnant_ratio(0.3);
   const TeleoperatorOptions s = TeleoperatorOptions::fromProto(p);
   EXPECT_EQ(s.speed_m_s, 0.07);
   EXPECT_EQ(s.reaction_delay_s, 0.25);
+  EXPECT_EQ(s.drift_m_s, 0.0);
+  EXPECT_EQ(s.adaptation_time_s, 0.0);
+  EXPECT_EQ(s.remnant_ratio, 0.3);
+  // toProto sets every field, and reads back the same.
+  const OperatorOptions all = s.toProto();
+  EXPECT_TRUE(all.has_end_gain_per_s() && all.has_adaptation_settle_s() && all.has_remnant_time_s());
+  EXPECT_EQ(TeleoperatorOptions::fromProto(all).toProto().SerializeAsString(), all.SerializeAsString());
+  p.set_speed_m_s(0.0);
+  expectError([&] { TeleoperatorOptions::fromProto(p); }, "speed_m_s");
+  p.set_speed_m_s(0.1);
   p.set_lookahead_m(-0.01);
   expectError([&] { TeleoperatorOptions::fromProto(p); }, "lookahead_m");
   p.set_lookahead_m(NAN);
   expectError([&] { TeleoperatorOptions::fromProto(p); }, "lookahead_m");
+  p.clear_lookahead_m();
+  p.set_remnant_ratio(3);
+  expectError([&] { TeleoperatorOptions::fromProto(p); }, "remnant_ratio");
+}
+
+TEST(Teleoperator, TheRemnantGrowsWithTheOperatorsOutput) {
+  // The same person on the same straight path, without and with a remnant: the hand's
+  // sideways wander grows with the remnant, and a remnant of zero leaves the hand as it was.
+  auto sideways = [](double remnant, double speed) {
+    TeleoperatorOptions o;
+    o.drift_m_s = 0.0;
+    o.tremor_m = 0.0;
+    o.remnant_ratio = remnant;
+    o.speed_m_s = speed;
+    o.speed_variation = 0.0;
+    Eigen::Vector3d ee(0.4, -0.2, 0.1);
+    const std::vector<Eigen::Vector3d> path{{0.4, -0.2, 0.1}, {0.4, 0.4, 0.1}};
+    Teleoperator t(path, o, 5, [&] { return ee; });
+    hal::SensorPose s[hal::kGloveSensors];
+    Eigen::Vector3d last = t.hand_m();
+    double sum2 = 0;
+    int n = 0;
+    for (int i = 0; i < 90; ++i) {
+      t.poseAt(i / 30.0, s);
+      const Eigen::Vector3d step = t.hand_m() - last;
+      last = t.hand_m();
+      ee += step;  // a tool that follows the hand one to one
+      if (i > 0) {
+        sum2 += step.x() * step.x() + step.z() * step.z();
+        ++n;
+      }
+    }
+    return std::sqrt(sum2 / n);
+  };
+  EXPECT_LT(sideways(0.0, 0.12), 1e-4);
+  const double small = sideways(0.3, 0.12), slow = sideways(0.3, 0.06);
+  EXPECT_GT(small, 10 * sideways(0.0, 0.12));
+  EXPECT_GT(sideways(0.6, 0.12), 1.5 * small);
+  EXPECT_LT(slow, 0.75 * small);  // proportional to the output, not a fixed noise
 }
 
 }  // namespace
