@@ -51,6 +51,38 @@ Eigen::MatrixXd fingertipFeatureSequence(const GloveRecording& rec) {
   return out;
 }
 
+Eigen::VectorXd sampleClock(const GloveRecording& rec) {
+  if (!(rec.rate_hz() > 0) || !std::isfinite(rec.rate_hz()))
+    throw Error("recording rate_hz must be > 0");
+  const int n = rec.frames_size();
+  const double period_us = 1e6 / rec.rate_hz();
+  Eigen::VectorXd clock(n);
+  for (int t = 0; t < n; ++t) {
+    if (t == 0) {
+      clock(0) = 0;
+      continue;
+    }
+    const uint64_t a = rec.frames(t - 1).time_us(), b = rec.frames(t).time_us();
+    if (b <= a)
+      throw Error("glove frame " + std::to_string(t) + ": time_us " + std::to_string(b) +
+                  " does not increase");
+    const double dt_us = static_cast<double>(b - a);
+    const double periods = std::round(dt_us / period_us);
+    clock(t) = clock(t - 1) +
+               (periods >= 1 && std::abs(dt_us - periods * period_us) <= 1.0 ? periods
+                                                                              : dt_us / period_us);
+  }
+  return clock;
+}
+
+Eigen::MatrixXd evenFingertipFeatureSequence(const GloveRecording& rec) {
+  const Eigen::MatrixXd f = fingertipFeatureSequence(rec);
+  if (f.rows() < 2) return f;
+  const Eigen::VectorXd clock = sampleClock(rec);
+  const int k = std::max(2, static_cast<int>(std::lround(clock(clock.size() - 1))) + 1);
+  return resample(f, clock, k);
+}
+
 Eigen::MatrixXd armStateTrajectory(const GloveRecording& rec) {
   const int n = rec.frames_size();
   if (n == 0) throw Error("arm trajectory of an empty recording");
@@ -77,12 +109,13 @@ Eigen::MatrixXd armStateTrajectory(const GloveRecording& rec) {
     s.col(3 + a).array() -= offset;
   }
   const double rate = rec.rate_hz();
+  const Eigen::VectorXd clock = sampleClock(rec);  // in periods of 1 / rate
   for (int t = 0; t < n; ++t) {
     const int a = std::max(0, t - 1), b = std::min(n - 1, t + 1);
     if (a == b)
       s.block<1, 6>(t, 6).setZero();
     else
-      s.block<1, 6>(t, 6) = (s.block<1, 6>(b, 0) - s.block<1, 6>(a, 0)) * rate / (b - a);
+      s.block<1, 6>(t, 6) = (s.block<1, 6>(b, 0) - s.block<1, 6>(a, 0)) * rate / (clock(b) - clock(a));
   }
   return s;
 }
@@ -98,6 +131,32 @@ Eigen::MatrixXd resample(const Eigen::MatrixXd& x, int k) {
     const int b = std::min(a + 1, static_cast<int>(x.rows() - 1));
     const double w = u - a;
     out.row(i) = (1 - w) * x.row(a) + w * x.row(b);
+  }
+  return out;
+}
+
+Eigen::MatrixXd resample(const Eigen::MatrixXd& x, const Eigen::VectorXd& times, int k) {
+  if (k < 2) throw Error("resampling needs k >= 2, got " + std::to_string(k));
+  if (x.rows() == 0) throw Error("resampling an empty trajectory");
+  if (times.size() != x.rows())
+    throw Error("resampling " + std::to_string(x.rows()) + " rows with " +
+                std::to_string(times.size()) + " time stamps");
+  for (Eigen::Index t = 1; t < times.size(); ++t)
+    if (!(times(t) > times(t - 1)))
+      throw Error("resampling by time: time of row " + std::to_string(t) + " does not increase");
+  Eigen::MatrixXd out(k, x.cols());
+  if (x.rows() == 1) {
+    for (int i = 0; i < k; ++i) out.row(i) = x.row(0);
+    return out;
+  }
+  const Eigen::Index last = x.rows() - 1;
+  const double span = times(last) - times(0);
+  Eigen::Index a = 0;
+  for (int i = 0; i < k; ++i) {
+    const double u = times(0) + span * i / (k - 1);
+    while (a + 1 < last && times(a + 1) <= u) ++a;  // times(a) <= u < times(a + 1)
+    const double w = std::clamp((u - times(a)) / (times(a + 1) - times(a)), 0.0, 1.0);
+    out.row(i) = (1 - w) * x.row(a) + w * x.row(a + 1);
   }
   return out;
 }

@@ -37,14 +37,33 @@ Eigen::Matrix<double, kPostureDim, 1> fingertipFeatures(const link::GloveSample&
 /// fingertipFeatures() of every frame: T x 9.
 Eigen::MatrixXd fingertipFeatureSequence(const GloveRecording& rec);
 
+/// When each frame was taken, from the frames' time stamps (time_us): the time since the first
+/// frame in nominal sample periods (1 / rec.rate_hz()). Samples need not be evenly spaced (a
+/// glove's clock jitters, samples get lost); the recognizers resample by this clock, never by
+/// frame index. time_us is quantized to 1 us, so an interval within 1 us of a whole number of
+/// periods counts as exactly that number: evenly sampled recordings get the clock 0, 1, 2, ...
+/// Throws Error if the rate is not positive or the time stamps do not increase.
+Eigen::VectorXd sampleClock(const GloveRecording& rec);
+
+/// fingertipFeatureSequence() resampled by time onto evenly spaced instants at the nominal
+/// rate (round(last clock) + 1 rows from the first frame's instant to the last's), so the HMMs
+/// see one posture per sample period however the samples arrived.
+Eigen::MatrixXd evenFingertipFeatureSequence(const GloveRecording& rec);
+
 /// The ArmState trajectory, T x 12: back-of-hand position (m) and Euler angles (rad, unwrapped
 /// along time) relative to the last frame's hand pose, then their time derivatives (m/s, rad/s)
-/// by central differences at rec.rate_hz().
+/// by central differences over the frames' time stamps (sampleClock()).
 Eigen::MatrixXd armStateTrajectory(const GloveRecording& rec);
 
-/// Each column resampled to k points evenly spaced over the trajectory (linear interpolation).
-/// Throws Error if k < 2 or the trajectory has no rows.
+/// Each column resampled to k points evenly spaced over the rows (linear interpolation), as
+/// if the rows were evenly spaced in time. Throws Error if k < 2 or the trajectory has no rows.
 Eigen::MatrixXd resample(const Eigen::MatrixXd& trajectory, int k);
+
+/// Each column resampled at k instants evenly spaced in time from times(0) to times(T - 1),
+/// row t having been taken at times(t) (any unit, strictly increasing), by linear
+/// interpolation between the rows around each instant. Throws Error if k < 2, the trajectory
+/// has no rows, times has another length or does not increase.
+Eigen::MatrixXd resample(const Eigen::MatrixXd& trajectory, const Eigen::VectorXd& times, int k);
 
 /// Eq. 4.5: X(mu) = 1/N sum_n x(n) exp(-j mu n 2 pi / N) for mu = 1 .. f_c.
 std::vector<std::complex<double>> dftComponents(const Eigen::VectorXd& x, int cutoff_fc);

@@ -71,7 +71,7 @@ std::vector<learning::DiscreteHmm> trainHmms(const std::vector<std::vector<int>>
 }  // namespace
 
 std::vector<int> HmmGraspRecognizer::symbols(const GloveRecording& rec) const {
-  return codebook_.quantizeRows(fingertipFeatureSequence(rec));
+  return codebook_.quantizeRows(evenFingertipFeatureSequence(rec));
 }
 
 HmmGraspRecognizer HmmGraspRecognizer::train(const std::vector<GloveRecording>& training,
@@ -94,7 +94,7 @@ HmmGraspRecognizer HmmGraspRecognizer::train(const std::vector<GloveRecording>& 
   std::vector<Eigen::MatrixXd> features;
   Eigen::Index rows = 0;
   for (const auto& r : training) {
-    features.push_back(fingertipFeatureSequence(r));
+    features.push_back(evenFingertipFeatureSequence(r));
     rows += features.back().rows();
   }
   Eigen::MatrixXd all(rows, kPostureDim);

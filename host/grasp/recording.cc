@@ -6,6 +6,7 @@
 
 #include "common/error.h"
 #include "common/files.h"
+#include "host/grasp/features.h"
 #include "host/grasp/grasp_type.h"
 
 namespace apprentice::grasp {
@@ -90,9 +91,15 @@ std::vector<GloveRecording> readRecordingFolder(const std::string& dir) {
 GloveRecording firstFraction(const GloveRecording& rec, double fraction) {
   if (!(fraction > 0 && fraction <= 1))
     throw Error("grasp fraction " + std::to_string(fraction) + " is outside (0, 1]");
+  // By time, not by frame count: the frames taken in the first `fraction` of the grasp's
+  // duration, the duration counting the last sample's period (so an evenly sampled grasp of
+  // n frames keeps ceil(fraction n) of them).
   const int n = rec.frames_size();
-  const int keep = std::min(n, std::max(kMinPartialFrames,
-                                        static_cast<int>(std::ceil(fraction * n - 1e-9))));
+  const Eigen::VectorXd clock = sampleClock(rec);
+  const double until = fraction * (clock(n - 1) + 1) - 1e-9;
+  int taken = 0;
+  while (taken < n && clock(taken) < until) ++taken;
+  const int keep = std::min(n, std::max(kMinPartialFrames, taken));
   GloveRecording out = rec;
   out.mutable_frames()->DeleteSubrange(keep, n - keep);
   return out;

@@ -31,7 +31,8 @@ GloveRecording readRecording(const std::string& path, bool require_label = false
 /// name is rejected. Throws Error if dir holds none.
 std::vector<GloveRecording> readRecordingFolder(const std::string& dir);
 
-/// The first `fraction` (0, 1] of the recording's frames, at least kMinPartialFrames.
+/// The frames taken in the first `fraction` (0, 1] of the recording's duration, by their time
+/// stamps (sampleClock()), at least kMinPartialFrames.
 GloveRecording firstFraction(const GloveRecording& rec, double fraction);
 
 }  // namespace apprentice::grasp

@@ -21,14 +21,17 @@ double logAdd(double a, double b) {
   return m + std::log(std::exp(a - m) + std::exp(b - m));
 }
 
-TrajectoryFeatures featuresOf(const Eigen::MatrixXd& arm, const std::vector<double>& mn,
-                              const std::vector<double>& mx, int k, int fc) {
+// Eq. 4.9 normalization, resampling to k instants evenly spaced in time (by the frames' time
+// stamps, `clock`), then the DFT components 1..f_c of each parameter.
+TrajectoryFeatures featuresOf(const Eigen::MatrixXd& arm, const Eigen::VectorXd& clock,
+                              const std::vector<double>& mn, const std::vector<double>& mx, int k,
+                              int fc) {
   Eigen::MatrixXd norm = arm;
   for (int i = 0; i < kArmStateDim; ++i) {
     const double range = mx[i] - mn[i];
     norm.col(i) = (arm.col(i).array() - mn[i]) / (range > 1e-12 ? range : 1.0);  // eq. 4.9
   }
-  const Eigen::MatrixXd r = resample(norm, k);
+  const Eigen::MatrixXd r = resample(norm, clock, k);
   TrajectoryFeatures f;
   for (int i = 0; i < kArmStateDim; ++i) {
     const auto c = dftComponents(r.col(i), fc);
@@ -89,7 +92,7 @@ double weightedTrajectoryDistance(const TrajectoryFeatures& x, const TrajectoryF
 }
 
 TrajectoryFeatures TrajectoryGraspRecognizer::features(const GloveRecording& rec) const {
-  return featuresOf(armStateTrajectory(rec), min_, max_, k_, fc_);
+  return featuresOf(armStateTrajectory(rec), sampleClock(rec), min_, max_, k_, fc_);
 }
 
 TrajectoryGraspRecognizer TrajectoryGraspRecognizer::train(
@@ -103,10 +106,12 @@ TrajectoryGraspRecognizer TrajectoryGraspRecognizer::train(
   r.sigma_ = opt.sigma;
   r.grasps_ = trainingClasses(training);
   std::vector<Eigen::MatrixXd> arms;
+  std::vector<Eigen::VectorXd> clocks;
   r.min_.assign(kArmStateDim, std::numeric_limits<double>::infinity());
   r.max_.assign(kArmStateDim, -std::numeric_limits<double>::infinity());
   for (const auto& rec : training) {
     arms.push_back(armStateTrajectory(rec));
+    clocks.push_back(sampleClock(rec));
     for (int i = 0; i < kArmStateDim; ++i) {
       r.min_[i] = std::min(r.min_[i], arms.back().col(i).minCoeff());
       r.max_[i] = std::max(r.max_[i], arms.back().col(i).maxCoeff());
@@ -114,7 +119,8 @@ TrajectoryGraspRecognizer TrajectoryGraspRecognizer::train(
     r.labels_.push_back(static_cast<int>(
         std::find(r.grasps_.begin(), r.grasps_.end(), rec.grasp()) - r.grasps_.begin()));
   }
-  for (const auto& a : arms) r.examples_.push_back(featuresOf(a, r.min_, r.max_, r.k_, r.fc_));
+  for (size_t e = 0; e < arms.size(); ++e)
+    r.examples_.push_back(featuresOf(arms[e], clocks[e], r.min_, r.max_, r.k_, r.fc_));
   const int n = static_cast<int>(r.examples_.size());
   const int classes = static_cast<int>(r.grasps_.size());
   // Per-parameter squared DFT distances between every pair of examples.
