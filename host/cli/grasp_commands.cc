@@ -255,7 +255,18 @@ std::string evalText(const GraspEvalReport& r) {
   std::ostringstream text;
   text << "grasp eval, seed " << u.seed() << ": single user user" << u.single_user() << " (" << per_type
        << " train + " << per_type << " test per type); multiple users user" << u.multi_train(0) << " + user"
-       << u.multi_train(1) << " train, user" << u.multi_test() << " tests\n\n";
+       << u.multi_train(1) << " train, user" << u.multi_test() << " tests\n";
+  if (r.has_styled_users()) {
+    const GraspEvalStyledUsers& st = r.styled_users();
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "styled users: style configuration %u, %u ways per type, time-stamp jitter %.1f ms, "
+                  "%.0f%% of samples lost, sensor noise x%.2f-%.2f per sensor\n",
+                  st.style_seed(), st.ways_per_grasp(), 1e3 * st.time_jitter_s(), 100 * st.drop_probability(),
+                  st.sensor_noise_min(), st.sensor_noise_max());
+    text << line;
+  }
+  text << "\n";
   text << "method       single user  multi user   (10 grasp types)\n";
   for (const auto& m : evaluationMethods()) {
     char line[96];
@@ -332,10 +343,20 @@ struct EvalArgs {
   GraspEvalOptions options;
   std::string plots;
   bool json = false;
+  bool styled = false;        // users differing in style (sim/human_hand/grasp_style.h)
+  sim::StyleConfig styles;    // their configuration
 };
 
 void runEval(const EvalArgs& a) {
-  GraspEvalReport r = evaluateGrasps(a.options, emulatedRecordings);
+  GraspEvalOptions options = a.options;
+  RecordingSource source = emulatedRecordings;
+  if (a.styled) {
+    if (a.styles.style_seed > UINT32_MAX) throw Error("--style-seed must be at most " + std::to_string(UINT32_MAX));
+    const uint64_t s = options.seed;
+    options.styled_users = styledUsersReport(a.styles, {s, s + 1, s + 2, s + 3});
+    source = styledRecordingSource(a.styles);
+  }
+  GraspEvalReport r = evaluateGrasps(options, source);
   if (!a.plots.empty()) {
     writeGraspEvalPlots(r, a.plots);
     r.set_plots(a.plots);
@@ -419,6 +440,16 @@ CommandRegistrar reg([](CLI::App& root) {
   eval->add_option("--baum-welch-iterations", eo.baum_welch_iterations, "most Baum-Welch iterations");
   eval->add_option("--plots", ea->plots, "write PNG figures into this folder");
   eval->add_flag("--json", ea->json, "print JSON");
+  auto* styled = eval->add_flag("--styled", ea->styled,
+                 "users that differ in style: each performs every type in one of several ways, "
+                 "with their own noise per sensor and time-stamp jitter");
+  eval->add_option("--style-seed", ea->styles.style_seed,
+                   "with --styled: the style configuration (draws the catalog of ways; 1 is the "
+                   "development configuration, see docs/grasp.md)")->needs(styled);
+  eval->add_option("--ways-per-grasp", ea->styles.ways_per_grasp, "with --styled: ways to perform each type")->needs(styled);
+  eval->add_option("--time-jitter-s", ea->styles.time_jitter_s,
+                   "with --styled: std of each sample instant around the 1/30 s grid (s)")->needs(styled);
+  eval->add_option("--drop-probability", ea->styles.drop_probability, "with --styled: chance a sample is lost")->needs(styled);
   eval->callback([ea] { runEval(*ea); });
 });
 

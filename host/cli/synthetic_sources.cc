@@ -19,6 +19,38 @@ std::vector<grasp::GloveRecording> emulatedRecordings(uint64_t user_seed, const 
   }
 }
 
+grasp::RecordingSource styledRecordingSource(const sim::StyleConfig& styles) {
+  return [styles](uint64_t user_seed, const std::vector<std::string>& grasps, int first, int count) {
+    try {
+      return sim::synthesizeStyledRecordings(user_seed, styles, grasps, first, count);
+    } catch (const std::invalid_argument& e) {
+      throw Error(e.what());
+    }
+  };
+}
+
+grasp::GraspEvalStyledUsers styledUsersReport(const sim::StyleConfig& styles, const std::vector<uint64_t>& users) {
+  grasp::GraspEvalStyledUsers r;
+  try {
+    styles.validate();
+    r.set_style_seed(static_cast<uint32_t>(styles.style_seed));
+    r.set_ways_per_grasp(static_cast<uint32_t>(styles.ways_per_grasp));
+    r.set_time_jitter_s(styles.time_jitter_s);
+    r.set_drop_probability(styles.drop_probability);
+    r.set_sensor_noise_min(styles.sensor_noise_min);
+    r.set_sensor_noise_max(styles.sensor_noise_max);
+    const auto& names = sim::emulatedGraspNames();
+    for (uint64_t u : users) {
+      const sim::HumanUser h = sim::HumanUser::fromSeed(u, styles);
+      for (size_t g = 0; g < names.size(); ++g)
+        r.add_ways(h.name() + " " + names[g] + ": " + h.grasp_styles[g].describe());
+    }
+  } catch (const std::invalid_argument& e) {
+    throw Error(e.what());
+  }
+  return r;
+}
+
 sim::camera::CodidBenchmark codidBenchmark(uint64_t seed, int arrangements, const std::string& texture_dir) {
   sim::camera::CodidOptions o;
   o.seed = seed;

@@ -11,7 +11,9 @@
 #include "host/grasp/grasp_eval.h"
 #include "host/grasp/recognizer.h"
 #include "host/vision/vision_bench.h"
+#include "proto/grasp_report.pb.h"
 #include "sim/camera/codid_benchmark.h"
+#include "sim/human_hand/grasp_style.h"
 
 namespace apprentice::cli {
 
@@ -19,6 +21,15 @@ namespace apprentice::cli {
 /// user_seed (a grasp::RecordingSource). Throws apprentice::Error for an unknown grasp.
 std::vector<grasp::GloveRecording> emulatedRecordings(uint64_t user_seed, const std::vector<std::string>& grasps,
                                                       int first, int count);
+
+/// The styled emulated users of a style configuration as a grasp::RecordingSource: the user
+/// of user_seed performs each type in their own way (sim::HumanUser::fromSeed(seed, styles)).
+/// Throws apprentice::Error for an invalid configuration (when called) or an unknown grasp.
+grasp::RecordingSource styledRecordingSource(const sim::StyleConfig& styles);
+
+/// The report's account of a style configuration and of the way each of `users` performs
+/// every grasp type under it. Throws apprentice::Error for an invalid configuration.
+grasp::GraspEvalStyledUsers styledUsersReport(const sim::StyleConfig& styles, const std::vector<uint64_t>& users);
 
 /// The CODID-like benchmark of a seed, textures from texture_dir. Throws apprentice::Error
 /// naming a missing texture.

@@ -159,6 +159,7 @@ GraspEvalReport evaluateGrasps(const GraspEvalOptions& a, const RecordingSource&
   t->set_scoring_pass_s(score_s);
   t->set_training_over_scoring(score_s > 0 ? hmm_s / score_s : 0.0);
   t->set_training_recordings(static_cast<uint32_t>(single_train.size()));
+  if (a.styled_users) *r.mutable_styled_users() = *a.styled_users;
   setRates(single.trajectory_weights, r.mutable_trajectory_weights_single_user());
   r.set_trajectory_cv_rate_single_user(single.trajectory_cv_rate);
   return r;

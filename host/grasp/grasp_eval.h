@@ -7,6 +7,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,9 @@ struct GraspEvalOptions {
   HmmSettings hmm;              ///< clusters, states, emission smoothing of the HMM recognizer
   double emission_floor = 1e-3; ///< Baum-Welch emission floor, in [0, 1 / clusters)
   int baum_welch_iterations = 15;  ///< most Baum-Welch iterations (>= 1)
+  /// The style configuration the recording source's users were drawn under, when they are
+  /// styled; copied into the report (the source itself says how the users perform).
+  std::optional<GraspEvalStyledUsers> styled_users;
 };
 
 /// Runs the experiments on recordings from `users`. Throws apprentice::Error naming the

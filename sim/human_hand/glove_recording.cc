@@ -23,12 +23,11 @@ uint64_t trialSeed(int grasp_index, int n) {
          0x2545F4914F6CDD1Dull * static_cast<uint64_t>(n + 1);
 }
 
-std::vector<grasp::GloveRecording> synthesizeRecordings(uint64_t user_seed,
-                                                        const std::vector<std::string>& grasps,
-                                                        int first, int count,
-                                                        const GloveNoise& noise) {
+namespace {
+std::vector<grasp::GloveRecording> performAll(const HumanGraspEmulator& person,
+                                              const std::vector<std::string>& grasps, int first,
+                                              int count) {
   if (first < 0 || count < 0) throw std::invalid_argument("negative trial range");
-  const HumanGraspEmulator person(HumanUser::fromSeed(user_seed), noise);
   const auto& names = emulatedGraspNames();
   std::vector<grasp::GloveRecording> out;
   for (const auto& g : grasps) {
@@ -39,6 +38,22 @@ std::vector<grasp::GloveRecording> synthesizeRecordings(uint64_t user_seed,
       out.push_back(toRecording(person.perform(g, trialSeed(gi, n)), person.user().name()));
   }
   return out;
+}
+}  // namespace
+
+std::vector<grasp::GloveRecording> synthesizeRecordings(uint64_t user_seed,
+                                                        const std::vector<std::string>& grasps,
+                                                        int first, int count,
+                                                        const GloveNoise& noise) {
+  return performAll(HumanGraspEmulator(HumanUser::fromSeed(user_seed), noise), grasps, first, count);
+}
+
+std::vector<grasp::GloveRecording> synthesizeStyledRecordings(uint64_t user_seed, const StyleConfig& styles,
+                                                              const std::vector<std::string>& grasps,
+                                                              int first, int count,
+                                                              const GloveNoise& noise) {
+  return performAll(HumanGraspEmulator(HumanUser::fromSeed(user_seed, styles), noise), grasps, first,
+                    count);
 }
 
 }  // namespace apprentice::sim

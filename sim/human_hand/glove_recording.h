@@ -23,4 +23,12 @@ std::vector<grasp::GloveRecording> synthesizeRecordings(uint64_t user_seed,
                                                         int first, int count,
                                                         const GloveNoise& noise = GloveNoise{});
 
+/// As synthesizeRecordings, by the styled user of user_seed under the style configuration
+/// (HumanUser::fromSeed(user_seed, styles)). Throws std::invalid_argument for an unknown grasp
+/// name or an invalid configuration.
+std::vector<grasp::GloveRecording> synthesizeStyledRecordings(uint64_t user_seed, const StyleConfig& styles,
+                                                              const std::vector<std::string>& grasps,
+                                                              int first, int count,
+                                                              const GloveNoise& noise = GloveNoise{});
+
 }  // namespace apprentice::sim

@@ -165,6 +165,40 @@ Eigen::Matrix3d yawPitchRoll(const Eigen::Vector3d& ypr) {
       .toRotationMatrix();
 }
 
+// A styled user's way of holding a type (GraspStyle), applied to the type's final posture v.
+void applyStyle(const GraspStyle& st, Eigen::Matrix<double, 10, 1>& v) {
+  v(0) += st.thumb_radial_rad;
+  v(1) += st.thumb_palmar_rad;
+  v(2) *= st.thumb_flexion_scale;
+  v(3) *= st.thumb_flexion_scale;
+  Eigen::Vector3d little = v.segment<3>(7), target = little;
+  switch (st.little) {
+    case LittleFinger::kAsTheType: return;
+    case LittleFinger::kTucked: target << 0.0, 80 * kDeg, 95 * kDeg; break;
+    case LittleFinger::kTrailing: target << little(0) + 12 * kDeg, 0.4 * little(1), 0.4 * little(2); break;
+    case LittleFinger::kJoining: target = v.segment<3>(4); break;  // the index's abduction and flexion
+  }
+  v.segment<3>(7) = (1 - st.little_amount) * little + st.little_amount * target;
+}
+
+// Progress of the motion against time for a hesitation: the phase rate dips (a raised cosine)
+// to a tenth for `pause` of the grasp's time, centred where the phase is at `at`.
+double hesitationPhase(double tau, double at, double pause) {
+  const double r = 1.0 / (1.0 - 0.45 * pause);  // the rate outside the dip, so phase(1) = 1
+  const double start = at / r - 0.275 * pause;
+  const double x = std::clamp((tau - start) / pause, 0.0, 1.0);
+  const double dip = pause * (x / 2 - std::sin(2 * M_PI * x) / (4 * M_PI));
+  return std::clamp(r * (tau - 0.9 * dip), 0.0, 1.0);
+}
+
+// The approach direction d turned by angle towards `towards` (unit vectors), in their plane.
+Eigen::Vector3d turnedTowards(const Eigen::Vector3d& d, const Eigen::Vector3d& towards, double angle) {
+  Eigen::Vector3d e = towards - towards.dot(d) * d;
+  if (e.norm() < 1e-6) return d;
+  e.normalize();
+  return (std::cos(angle) * d + std::sin(angle) * e).normalized();
+}
+
 int graspIndex(const std::string& name) {
   for (int i = 0; i < kGraspCount; ++i)
     if (name == kGrasps[i].name) return i;
@@ -275,6 +309,13 @@ HumanGraspEmulator::HumanGraspEmulator(HumanUser user, GloveNoise noise)
     : user_(std::move(user)), noise_(noise) {
   if (user_.style_rad.size() != static_cast<size_t>(kGraspCount))
     throw std::invalid_argument("human user has no style for every grasp type");
+  if (!user_.grasp_styles.empty() && user_.grasp_styles.size() != static_cast<size_t>(kGraspCount))
+    throw std::invalid_argument("styled human user has no way of performing every grasp type");
+  for (double s : user_.sensor_noise_scale)
+    if (!(s >= 0) || !std::isfinite(s)) throw std::invalid_argument("sensor noise scale must be >= 0");
+  if (!(user_.timing.time_jitter_s >= 0) || !(user_.timing.drop_probability >= 0) ||
+      !(user_.timing.drop_probability < 1))
+    throw std::invalid_argument("sample timing: jitter must be >= 0 and drop probability in [0, 1)");
 }
 
 HandPosture HumanGraspEmulator::finalPosture(int gi, double size_m) const {
@@ -291,6 +332,7 @@ HandPosture HumanGraspEmulator::finalPosture(int gi, double size_m) const {
     v(4) += user_.four_finger_spread_rad;
     v(7) += user_.four_finger_spread_rad;
   }
+  if (!user_.grasp_styles.empty()) applyStyle(user_.grasp_styles[static_cast<size_t>(gi)], v);
   return fromVector(v);
 }
 
@@ -301,12 +343,22 @@ GraspTrial HumanGraspEmulator::perform(const std::string& grasp, uint64_t trial_
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::normal_distribution<double> n(0.0, 1.0);
 
+  // A styled user's trials draw their extra randomness from a stream of their own, so the
+  // unstyled emulator's draws (and recordings) stay as they are.
+  const GraspStyle* style = user_.grasp_styles.empty() ? nullptr : &user_.grasp_styles[static_cast<size_t>(gi)];
+  std::mt19937_64 style_rng(trial_seed * 0xBF58476D1CE4E5B9ull ^ (user_.seed + 0x2545F4914F6CDD1Dull));
+
   GraspTrial trial;
   trial.grasp = spec.name;
   const int object = static_cast<int>(rng() % 2);
   trial.object = spec.objects[object];
   trial.object_size_m = spec.size_min_m + (spec.size_max_m - spec.size_min_m) * u(rng);
   trial.duration_s = std::clamp(user_.mean_duration_s * (0.9 + 0.2 * u(rng)), 0.6, 1.5);
+  double pause = 0;  // a hesitation's share of the grasp's time
+  if (style && style->speed == SpeedProfile::kHesitation) {
+    pause = style->hesitation_s / (trial.duration_s + style->hesitation_s);
+    trial.duration_s += style->hesitation_s;
+  }
 
   // Postures: relaxed at rest, the preshape formed during prepare, the final one at closure.
   HandPosture final_posture = finalPosture(gi, trial.object_size_m);
@@ -333,8 +385,9 @@ GraspTrial HumanGraspEmulator::perform(const std::string& grasp, uint64_t trial_
   const Eigen::Vector3d object_pos(0.40 + 0.10 * (2 * u(rng) - 1), 0.15 * (2 * u(rng) - 1),
                                    spec.approach == Approach::kUnder ? 0.10 : trial.object_size_m / 2);
   const Eigen::Vector3d trial_wrist = Eigen::Vector3d(n(rng), n(rng), n(rng)) * 5.0 * kDeg;
-  const Eigen::Vector3d grasp_wrist(spec.wrist_deg[0] * kDeg, spec.wrist_deg[1] * kDeg,
-                                    spec.wrist_deg[2] * kDeg);
+  Eigen::Vector3d grasp_wrist(spec.wrist_deg[0] * kDeg, spec.wrist_deg[1] * kDeg,
+                              spec.wrist_deg[2] * kDeg);
+  if (style) grasp_wrist += Eigen::Vector3d(0, style->wrist_pitch_rad, style->wrist_roll_rad);
   const Eigen::Matrix3d r_final = yawPitchRoll(user_.wrist_offset_rad + trial_wrist) *
                                   baseOrientation(spec.approach) * yawPitchRoll(grasp_wrist);
   const Eigen::Vector3d p_final =
@@ -348,6 +401,16 @@ GraspTrial HumanGraspEmulator::perform(const std::string& grasp, uint64_t trial_
     case Approach::kSidePrecision: approach_dir = r_final.col(0); break;  // fingertips first
     case Approach::kUnder: approach_dir = (r_final.col(0) + Eigen::Vector3d::UnitZ()).normalized(); break;
   }
+  if (style && style->approach_turn_rad != 0) {
+    // Grasps from the side may come down from above; grasps from above may come in from the
+    // side (along the hand's distal axis, level).
+    const bool from_side = spec.approach == Approach::kSideWrap || spec.approach == Approach::kSidePrecision;
+    Eigen::Vector3d level = r_final.col(0) - r_final.col(0).z() * Eigen::Vector3d::UnitZ();
+    if (level.norm() < 1e-6) level = Eigen::Vector3d::UnitX();
+    approach_dir = turnedTowards(approach_dir, from_side ? Eigen::Vector3d(-Eigen::Vector3d::UnitZ())
+                                                         : Eigen::Vector3d(level.normalized()),
+                                 style->approach_turn_rad);
+  }
   const Eigen::Vector3d p_pre = p_final - (0.08 + 0.04 * u(rng)) * approach_dir;
   const Eigen::Vector3d p_start = Eigen::Vector3d(0.10, -0.25, 0.08) + user_.start_offset_m +
                                   Eigen::Vector3d(n(rng), n(rng), n(rng)) * 0.03;
@@ -357,10 +420,24 @@ GraspTrial HumanGraspEmulator::perform(const std::string& grasp, uint64_t trial_
       baseOrientation(Approach::kTopPower));
   const Eigen::Quaterniond q_final(r_final);
 
-  const double prepare_end = std::clamp(user_.prepare_end + 0.03 * n(rng), 0.2, 0.5);
-  const double arrive = std::clamp(user_.approach_end + 0.03 * n(rng), 0.7, 0.92);
-  const double pregrasp = arrive - 0.2;
-  const double close_start = arrive - 0.08;
+  double prepare_end = std::clamp(user_.prepare_end + 0.03 * n(rng), 0.2, 0.5);
+  double arrive = std::clamp(user_.approach_end + 0.03 * n(rng), 0.7, 0.92);
+  double pregrasp = arrive - 0.2;
+  double close_start = arrive - 0.08;
+  if (style && style->speed == SpeedProfile::kFastReachSlowClosure) {
+    // Arrive at 55-65% of the grasp and close over the rest.
+    arrive = 0.55 + 0.1 * std::uniform_real_distribution<double>(0.0, 1.0)(style_rng);
+    prepare_end = std::min(prepare_end, arrive - 0.25);
+    pregrasp = arrive - 0.15;
+    close_start = arrive - 0.1;
+  }
+  // The reach's own profile (a skewed reach peaks early: minimum jerk of a time warped by
+  // sqrt-like 1 - (1 - x)^1.8).
+  const auto reach = [&](double x) {
+    x = std::clamp(x, 0.0, 1.0);
+    if (style && style->speed == SpeedProfile::kSkewedReach) x = 1.0 - std::pow(1.0 - x, 1.8);
+    return minimumJerk(x);
+  };
 
   // Tracker: slowly varying position error on each sensor, jitter, and an orientation error
   // on the back-of-hand sensor (it rotates the computed fingertip features).
@@ -368,21 +445,32 @@ GraspTrial HumanGraspEmulator::perform(const std::string& grasp, uint64_t trial_
   GaussMarkov3 common_err(noise_.common_sigma_m, dt, noise_.correlation_time_s, rng);
   std::vector<GaussMarkov3> pos_err;
   for (int k = 0; k < hal::kGloveSensors; ++k)
-    pos_err.emplace_back(noise_.sensor_sigma_m, dt, noise_.correlation_time_s, rng);
+    pos_err.emplace_back(noise_.sensor_sigma_m * user_.sensor_noise_scale[static_cast<size_t>(k)], dt,
+                         noise_.correlation_time_s, rng);
   GaussMarkov3 rot_err(noise_.orientation_sigma_rad, dt, noise_.correlation_time_s, rng);
 
   const int frames = static_cast<int>(std::lround(trial.duration_s * hal::kGloveRateHz)) + 1;
+  std::normal_distribution<double> time_jitter(0.0, std::max(user_.timing.time_jitter_s, 1e-12));
+  std::uniform_real_distribution<double> lost(0.0, 1.0);
   for (int i = 0; i < frames; ++i) {
-    const double tau = static_cast<double>(i) / (frames - 1);
+    // When this sample is taken: on the 30 Hz grid, or jittered around it (never by more than
+    // 0.35 periods, so the order stays; the first sample defines time 0).
+    double t_s = i * dt;
+    double tau = static_cast<double>(i) / (frames - 1);
+    if (user_.timing.time_jitter_s > 0 && i > 0) {
+      t_s += std::clamp(time_jitter(style_rng), -0.35 * dt, 0.35 * dt);
+      tau = std::clamp(t_s / ((frames - 1) * dt), 0.0, 1.0);
+    }
+    if (pause > 0) tau = hesitationPhase(tau, style->hesitation_phase, pause);
     // Arm: minimum-jerk to the pre-grasp point (orientation arriving there), then in.
     Eigen::Vector3d p;
     Eigen::Quaterniond q;
     if (tau < pregrasp) {
-      const double s = minimumJerk(tau / pregrasp);
+      const double s = reach(tau / pregrasp);
       p = p_start + s * (p_pre - p_start);
       q = q_start.slerp(s, q_final);
     } else {
-      const double s = minimumJerk((tau - pregrasp) / (arrive - pregrasp));
+      const double s = reach((tau - pregrasp) / (arrive - pregrasp));
       p = p_pre + s * (p_final - p_pre);
       q = q_final;
     }
@@ -401,12 +489,13 @@ GraspTrial HumanGraspEmulator::perform(const std::string& grasp, uint64_t trial_
                                       p + r * tips.little_m};
 
     hal::GloveReading reading{};
-    reading.time_us = static_cast<uint64_t>(std::llround(i * dt * 1e6));
+    reading.time_us = static_cast<uint64_t>(std::llround(t_s * 1e6));
     std::normal_distribution<double> jitter(0.0, noise_.position_jitter_m);
     const Eigen::Vector3d common = common_err.step(rng);
     for (int k = 0; k < hal::kGloveSensors; ++k) {
+      const double own = user_.sensor_noise_scale[static_cast<size_t>(k)];
       const Eigen::Vector3d measured = world[k] + common + pos_err[static_cast<size_t>(k)].step(rng) +
-                                       Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng));
+                                       own * Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng));
       // Fingertip sensors report the hand's orientation (only their position is used).
       Eigen::Quaterniond qm = q;
       if (k == 0) {
@@ -421,6 +510,10 @@ GraspTrial HumanGraspEmulator::perform(const std::string& grasp, uint64_t trial_
       s.quaternion[2] = qm.y();
       s.quaternion[3] = qm.z();
     }
+    // A lost sample (never the first or the last): the tracker moved on, the host never got it.
+    if (user_.timing.drop_probability > 0 && i > 0 && i + 1 < frames &&
+        lost(style_rng) < user_.timing.drop_probability)
+      continue;
     trial.frames.push_back(reading);
   }
   return trial;

@@ -23,6 +23,7 @@
 
 #include "hal/glove.h"
 #include "sim/glove/tracker_noise.h"
+#include "sim/human_hand/grasp_style.h"
 
 namespace apprentice::sim {
 
@@ -110,8 +111,19 @@ struct HumanUser {
   /// Per grasp type (emulatedGraspNames() order), 10 joint-angle offsets: thumb radial,
   /// palmar, mcp, ip; index abduction, mcp, pip; little abduction, mcp, pip (rad).
   std::vector<Eigen::Matrix<double, 10, 1>> style_rad;
+  /// The way this person performs each grasp type (emulatedGraspNames() order); empty for an
+  /// unstyled user, who performs every type the one way of the unstyled emulator.
+  std::vector<GraspStyle> grasp_styles;
+  /// Each sensor's own noise level (back of hand, thumb, index, little) times the tracker's
+  /// per-sensor slow error and jitter; all 1 for an unstyled user.
+  std::array<double, hal::kGloveSensors> sensor_noise_scale{1, 1, 1, 1};
+  SampleTiming timing;                ///< how this person's glove samples arrive
   /// Draws a person from a seed.
   static HumanUser fromSeed(uint64_t seed);
+  /// Draws the same person as fromSeed(seed), then their styles under config: one way per
+  /// grasp type from styleCatalog(config), per-sensor noise levels and the sample timing.
+  /// Throws std::invalid_argument for an invalid config.
+  static HumanUser fromSeed(uint64_t seed, const StyleConfig& config);
   /// "user<seed>".
   std::string name() const;
 };
@@ -122,7 +134,9 @@ struct GraspTrial {
   std::string object;
   double object_size_m = 0;
   double duration_s = 0;
-  std::vector<hal::GloveReading> frames;  ///< 30 Hz, time from 0
+  /// 30 Hz, time from 0; a styled user's samples are taken with jitter around that grid and
+  /// some are lost, and each time stamp says when its sample was taken.
+  std::vector<hal::GloveReading> frames;
 };
 
 /// Performs grasps as one person.
