@@ -93,6 +93,35 @@ TEST(GraspEvalTest, SmallEvaluationHasConsistentFiguresAndIsRepeatable) {
   EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(first, again));
 }
 
+TEST(GraspEvalTest, StyledUsersAreRecognizedWellAboveChance) {
+  // Development users of style configuration 1 (docs/grasp.md), a small evaluation: 5 train
+  // and 5 test grasps per type for the single user, 4 per type by each training user and 3 by
+  // the test user. Chance is 10%.
+  GraspEvalOptions o = small();
+  o.seed = 1001;
+  o.single_per_grasp = 10;
+  o.multi_train = 4;
+  o.multi_test = 3;
+  o.hmm.clusters = 20;
+  o.restarts = 0;
+  sim::StyleConfig styles;
+  o.styled_users = cli::styledUsersReport(styles, {1001, 1002, 1003, 1004});
+  const GraspEvalReport r = evaluateGrasps(o, cli::styledRecordingSource(styles));
+  EXPECT_GE(r.hmm().single_user(), 0.8);
+  EXPECT_GE(r.hmm().multi_user(), 0.45);
+  EXPECT_GE(r.baseline().single_user(), 0.7);
+  ASSERT_TRUE(r.has_styled_users());
+  EXPECT_EQ(r.styled_users().style_seed(), 1u);
+  EXPECT_EQ(r.styled_users().ways_size(), 40);  // four users, ten types
+  // The styled users are not the unstyled ones: other recordings, other figures.
+  const auto styled = cli::styledRecordingSource(styles)(1001, {"medium_wrap"}, 0, 1);
+  const auto plain = emulated(1001, {"medium_wrap"}, 0, 1);
+  EXPECT_NE(styled[0].SerializeAsString(), plain[0].SerializeAsString());
+  // A bad style configuration is refused with a clear error.
+  styles.drop_probability = 0.5;
+  test::expectErrorNaming([&] { cli::styledRecordingSource(styles)(1, {"medium_wrap"}, 0, 1); }, "drop probability");
+}
+
 TEST(GraspEvalTest, BadOptionsAreRefusedBeforeAnyRecordingIsMade) {
   const RecordingSource never = [](uint64_t, const std::vector<std::string>&, int, int) -> std::vector<GloveRecording> {
     ADD_FAILURE() << "the source was asked for recordings";
