@@ -10,6 +10,10 @@
 // fingertip terms for real hands (power sphere, precision disc, four-finger-thumb) are alike
 // here: they differ by a few degrees of finger spread and flexion only.
 //
+// A styled user (HumanUser::fromSeed(seed, StyleConfig), grasp_style.h) is the same person
+// who also performs each type in one of several ways, has their own noise level per sensor,
+// and whose samples are taken with time-stamp jitter and sometimes lost.
+//
 // Frames: the transmitter frame has z up, x away from the person, y to their left. The hand
 // frame (the back-of-hand sensor) has x distal (towards the fingertips), y radial (towards the
 // thumb) and z dorsal (out of the back of the hand): a right hand.
