@@ -10,6 +10,10 @@
 // fingertip terms for real hands (power sphere, precision disc, four-finger-thumb) are alike
 // here: they differ by a few degrees of finger spread and flexion only.
 //
+// A styled user (HumanUser::fromSeed(seed, StyleConfig), grasp_style.h) is the same person
+// who also performs each type in one of several ways, has their own noise level per sensor,
+// and whose samples are taken with time-stamp jitter and sometimes lost.
+//
 // Frames: the transmitter frame has z up, x away from the person, y to their left. The hand
 // frame (the back-of-hand sensor) has x distal (towards the fingertips), y radial (towards the
 // thumb) and z dorsal (out of the back of the hand): a right hand.
@@ -23,6 +27,7 @@
 
 #include "hal/glove.h"
 #include "sim/glove/tracker_noise.h"
+#include "sim/human_hand/grasp_style.h"
 
 namespace apprentice::sim {
 
@@ -110,8 +115,19 @@ struct HumanUser {
   /// Per grasp type (emulatedGraspNames() order), 10 joint-angle offsets: thumb radial,
   /// palmar, mcp, ip; index abduction, mcp, pip; little abduction, mcp, pip (rad).
   std::vector<Eigen::Matrix<double, 10, 1>> style_rad;
+  /// The way this person performs each grasp type (emulatedGraspNames() order); empty for an
+  /// unstyled user, who performs every type the one way of the unstyled emulator.
+  std::vector<GraspStyle> grasp_styles;
+  /// Each sensor's own noise level (back of hand, thumb, index, little) times the tracker's
+  /// per-sensor slow error and jitter; all 1 for an unstyled user.
+  std::array<double, hal::kGloveSensors> sensor_noise_scale{1, 1, 1, 1};
+  SampleTiming timing;                ///< how this person's glove samples arrive
   /// Draws a person from a seed.
   static HumanUser fromSeed(uint64_t seed);
+  /// Draws the same person as fromSeed(seed), then their styles under config: one way per
+  /// grasp type from styleCatalog(config), per-sensor noise levels and the sample timing.
+  /// Throws std::invalid_argument for an invalid config.
+  static HumanUser fromSeed(uint64_t seed, const StyleConfig& config);
   /// "user<seed>".
   std::string name() const;
 };
@@ -122,7 +138,9 @@ struct GraspTrial {
   std::string object;
   double object_size_m = 0;
   double duration_s = 0;
-  std::vector<hal::GloveReading> frames;  ///< 30 Hz, time from 0
+  /// 30 Hz, time from 0; a styled user's samples are taken with jitter around that grid and
+  /// some are lost, and each time stamp says when its sample was taken.
+  std::vector<hal::GloveReading> frames;
 };
 
 /// Performs grasps as one person.
