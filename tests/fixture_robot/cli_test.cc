@@ -186,4 +186,54 @@ TEST(fixture_robot_cli, RecordTrainRunOverTheLink) {
   fs::remove_all(dir);
 }
 
+// The headline of chapter 2 over the link: on each of five seeds (a model per seed from five
+// demonstrations, as `fixture eval`), the fixture lowers the RMS deviation from the intended
+// path; the operator is given as a file (every field at its default but the glove's 1 mm,
+// written out), and the operators row reports the same means.
+TEST(fixture_robot_cli, TheFixtureLowersTheDeviationOnEachOfFiveSeedsOverTheLink) {
+  const std::string dir = tempDir();
+  const std::string person = dir + "/operator.json";
+  apprentice::writeFileAtomic(person, R"({"glove_noise_m": 0.001, "adaptation_time_s": 1.5})");
+  Result r = run("fixture eval --seeds 5 --experiments following --operator " + person + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto ev = parse(r, "eval");
+  const auto& seeds = ev.fields().at("seeds").list_value();
+  ASSERT_EQ(seeds.values_size(), 5);
+  double sum_off = 0, sum_on = 0;
+  for (const auto& sv : seeds.values()) {
+    const auto& sf = sv.struct_value().fields();
+    const auto& runs = sf.at("runs").list_value();
+    ASSERT_EQ(runs.values_size(), 2) << r.out;
+    double rms[2] = {0, 0};
+    for (const auto& rv : runs.values()) {
+      const auto& rf = rv.struct_value().fields();
+      ASSERT_TRUE(rf.at("rms_deviation_m").has_number_value()) << r.out;  // a run's figures sit in the run
+      rms[rf.at("fixture").bool_value() ? 1 : 0] = rf.at("rms_deviation_m").number_value();
+    }
+    EXPECT_GT(rms[0], 0.0);
+    EXPECT_LT(rms[1], rms[0]) << "seed " << sf.at("seed").number_value();
+    sum_off += rms[0];
+    sum_on += rms[1];
+  }
+  EXPECT_LT(sum_on, 0.8 * sum_off);  // measured: about 40 % lower
+  const auto& ops = ev.fields().at("operators").list_value();
+  ASSERT_EQ(ops.values_size(), 1);
+  const auto& op = ops.values(0).struct_value().fields();
+  EXPECT_EQ(op.at("name").string_value(), person);
+  EXPECT_NEAR(op.at("rms_without_m").number_value(), sum_off / 5, 1e-9);
+  EXPECT_NEAR(op.at("rms_with_m").number_value(), sum_on / 5, 1e-9);
+  EXPECT_NEAR(op.at("reduction").number_value(), 1 - sum_on / sum_off, 1e-9);
+  EXPECT_EQ(op.at("models").number_value(), 5);
+  EXPECT_EQ(op.at("options").struct_value().fields().at("glove_noise_m").number_value(), 0.001);
+  for (const char* key : {"duration_ratio", "states_found", "four_state_models", "raised", "paths"})
+    EXPECT_TRUE(op.count(key)) << key;
+
+  // A bad operator file is refused with its reason before anything runs.
+  apprentice::writeFileAtomic(person, R"({"glove_noise": 0.001})");
+  r = run("fixture eval --seeds 1 --operator " + person);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("glove_noise"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
 }  // namespace

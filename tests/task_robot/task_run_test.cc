@@ -115,5 +115,25 @@ TEST(task_robot_run, DISABLED_ImitationExperimentUnpaced) {
   std::printf("%d of %zu succeeded, %d re-plans, %.0f s sim\n", res.successes, res.tasks.size(), res.replans,
               res.sim_time_s);
 }
+
+// A reduced imitation experiment that runs in ctest: every tenth of the 30 (source, target)
+// pairs in the experiment's order, chosen by position and not by outcome (1 -> 2, 3 -> 1,
+// 5 -> 1). The full experiment succeeds 30 of 30 (README); the test asserts every one of the
+// three succeeds.
+TEST(task_robot_run, ReducedImitationExperimentUnpaced) {
+  UnpacedRobot robot;
+  std::vector<std::pair<int, int>> pairs;
+  int index = 0;
+  for (int s = 0; s < 6; ++s)
+    for (int t = 0; t < 6; ++t)
+      if (s != t && index++ % 10 == 0) pairs.push_back({s, t});
+  ASSERT_EQ(pairs.size(), 3u);
+  const ExperimentResult res = runImitationExperiment(robot.client, robot.sim, RunOptions{}, pairs);
+  ASSERT_EQ(res.tasks.size(), 3u);
+  for (const auto& t : res.tasks)
+    EXPECT_EQ(t.result.outcome, Outcome::kSuccess)
+        << "task " << t.source + 1 << " -> " << t.target + 1 << ": " << t.result.reason;
+  EXPECT_EQ(res.successes, 3);
+}
 }  // namespace
 }  // namespace apprentice::task_robot
