@@ -18,11 +18,12 @@ apprentice_warnings(apprentice_synthetic_sources)
 
 add_executable(apprentice
   main.cc robot_connection.cc bench_link_commands.cc camera_commands.cc perception_commands.cc fixture_commands.cc grasp_commands.cc robot_commands.cc
+  teleop_command.cc
   task_commands.cc task_run_commands.cc teach_commands.cc vision_commands.cc)
 target_link_libraries(apprentice PRIVATE
   apprentice_report_output apprentice_synthetic_sources apprentice_host_common
   apprentice_link_host apprentice_robot apprentice_task apprentice_task_robot apprentice_vision
-  apprentice_grasp apprentice_fixture apprentice_fixture_robot apprentice_teaching
+  apprentice_grasp apprentice_fixture apprentice_fixture_robot apprentice_teaching apprentice_teleop
   apprentice_sim_human_hand apprentice_sim_camera
   CLI11::CLI11)
 apprentice_warnings(apprentice)
