@@ -32,8 +32,9 @@ namespace fs = std::filesystem;
 struct TeleopArgs {
   Connection con;
   std::string fixture, scenario, out, calibration;
-  double frame_rate_hz = 15;
+  double frame_rate_hz = 10;
   double glove_noise_m = 0.001;
+  double hand_speed_m_s = 0.15;
 };
 
 void checkOut(const std::string& out) {
@@ -65,6 +66,8 @@ void runTeleop(TeleopArgs& a) {
   if (!con.link_url.empty() && a.calibration.empty())
     throw Error("give --calibration FILE (from apprentice camera calibrate) for a robot given by --link");
   if (!(a.frame_rate_hz > 0 && a.frame_rate_hz <= 60)) throw Error("--frame-rate must be in (0, 60] Hz");
+  if (!(a.hand_speed_m_s > 0 && a.hand_speed_m_s <= 0.3))
+    throw Error("--hand-speed must be in (0, 0.3] m/s (the firmware's teleoperation speed limit)");
   if (!(a.glove_noise_m >= 0 && a.glove_noise_m <= 0.05)) throw Error("--glove-noise-m must be in [0, 0.05] m");
   checkOut(a.out);
   std::optional<fixture::FixtureModel> model;
@@ -106,6 +109,7 @@ void runTeleop(TeleopArgs& a) {
   o.model = model ? &*model : nullptr;
   o.frame_rate_hz = a.frame_rate_hz;
   o.glove_noise_m = a.glove_noise_m;
+  o.hand.hand_speed_m_s = a.hand_speed_m_s;
   o.speedup = own ? con.speedup : 0;
   o.progress = [](const std::string& s) { std::cerr << s << std::endl; };
   const teleop::PersonTeleopResult r = teleop::runPersonTeleop(*con.client, sim, *calibration, o);
@@ -158,6 +162,9 @@ void addTeleop(CLI::App& root) {
   c->add_option("--calibration", a->calibration,
                 "the scene camera's calibration (camera calibrate); default: calibrate on the cleared table first");
   c->add_option("--glove-noise-m", a->glove_noise_m, "the simulated glove's white sensor noise per axis, m")
+      ->capture_default_str();
+  c->add_option("--hand-speed", a->hand_speed_m_s,
+                "the hand's top speed towards where the mouse and keys put it, m/s (0, 0.3]")
       ->capture_default_str();
   c->add_option("--frame-rate", a->frame_rate_hz, "camera frames shown per second, (0, 60]")->capture_default_str();
   c->callback([a] { runTeleop(*a); });

@@ -51,7 +51,7 @@ struct HandInputOptions {
   /// The hand follows its target at most this fast (m/s), as a person's hand moves: below
   /// the firmware's teleoperation speed limit (teleop max 0.3 m/s), so the tool is not asked
   /// for more than it may do and ends where the hand asks.
-  double hand_speed_m_s = 0.25;
+  double hand_speed_m_s = 0.15;
   HandShape shape;
 };
 
@@ -82,7 +82,7 @@ class HandInput {
   /// Applies a key; returns what it did.
   KeyAction key(int key_code);
 
-  /// Moves the hand towards its target by at most hand_speed_m_s * dt_s.
+  /// Moves the hand towards its target by at most hand_speed_m_s * dt_s (firmware time).
   void advance(double dt_s);
 
   /// The tool's target (base frame, m): where the person asks the tool to be.

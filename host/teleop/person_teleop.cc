@@ -103,8 +103,10 @@ void checkOptions(const PersonTeleopOptions& o) {
 /// towards its target at every pose.
 class GloveSender {
  public:
-  GloveSender(const std::string& sim_url, double rate_hz, std::mutex& mu, HandInput& hand)
-      : sim_(sim_url), period_(1.0 / rate_hz), mu_(mu), hand_(hand) {
+  /// firmware_us: the firmware's time now (its latest telemetry).
+  GloveSender(const std::string& sim_url, double rate_hz, std::mutex& mu, HandInput& hand,
+              std::function<uint64_t()> firmware_us)
+      : sim_(sim_url), period_(1.0 / rate_hz), mu_(mu), hand_(hand), firmware_us_(std::move(firmware_us)) {
     send();  // the first pose starts the live hand: refusals show here, before the window opens
     thread_ = std::thread([this] { loop(); });
   }
@@ -131,9 +133,11 @@ class GloveSender {
     std::array<Eigen::Vector3d, 4> s;
     {
       std::lock_guard<std::mutex> g(mu_);
-      const Clock::time_point now = Clock::now();
-      if (last_) hand_.advance(std::chrono::duration<double>(now - *last_).count());
-      last_ = now;
+      // The hand's speed is in firmware time: a simulator slowed by a busy machine sees the
+      // hand move no faster than an unhurried one would.
+      const uint64_t now_us = firmware_us_();
+      if (last_us_ && now_us > *last_us_) hand_.advance((now_us - *last_us_) * 1e-6);
+      last_us_ = now_us;
       s = hand_.sensors_m();
     }
     for (const Eigen::Vector3d& x : s) {
@@ -167,7 +171,8 @@ class GloveSender {
   double period_;
   std::mutex& mu_;
   HandInput& hand_;  // advanced here, towards its target, at every pose sent
-  std::optional<Clock::time_point> last_;
+  std::function<uint64_t()> firmware_us_;
+  std::optional<uint64_t> last_us_;
   std::atomic<bool> stop_{false};
   mutable std::mutex err_mu_;
   std::string error_;
@@ -366,7 +371,10 @@ PersonTeleopResult runPersonTeleop(link::LinkClient& l, link::SimClient& sim, co
   const size_t faults_before = l.faults().size();
 
   const bool use_fixture = o.model != nullptr;
-  GloveSender sender(sim.url(), o.glove_rate_hz, hand_mu, hand);
+  GloveSender sender(sim.url(), o.glove_rate_hz, hand_mu, hand, [&l]() -> uint64_t {
+    const auto t = l.latestTelemetry();
+    return t ? t->time_us() : 0;
+  });
   teleopCommand(l, true, use_fixture);
   const uint64_t t0 = arm.telemetry().time_us();
 

@@ -32,11 +32,12 @@ struct PersonTeleopOptions {
   const fixture::FixtureModel* model = nullptr;
   unsigned telemetry_hz = 100;       ///< telemetry and glove stream rate, a divisor of 1000 in [50, 1000]
   double glove_rate_hz = 50;         ///< live_glove poses sent per second (wall), (0, 200]
-  double frame_rate_hz = 15;         ///< camera frames shown per second (wall), (0, 60]
+  double frame_rate_hz = 10;         ///< camera frames shown per second (wall), (0, 60]
   double approach_speed_m_s = 0.15;  ///< the move to the start, (0, 0.5]
   /// Firmware watchdog during the run (firmware ms without a frame that stops the arm),
-  /// restored afterwards; 0 leaves it. 1000 ms keeps a loaded machine's stalls from stopping it.
-  double watchdog_ms = 1000;
+  /// restored afterwards; 0 leaves it. 2000 ms keeps a loaded machine's stalls of the host from
+  /// stopping the arm (a person's run also renders the camera at every frame).
+  double watchdog_ms = 2000;
   double speedup = 0;                ///< the simulator's pacing, recorded in the run
   /// The simulated glove's white sensor noise per axis for the run (sim request
   /// glove_noise_m), in [0, 0.05] m; the simulated operator's default. Negative: leave the
