@@ -14,6 +14,7 @@
 #include "proto/robot_report.pb.h"
 #include "proto/task_report.pb.h"
 #include "proto/task_robot_report.pb.h"
+#include "proto/teleop_report.pb.h"
 #include "proto/vision_report.pb.h"
 #include "tests/cli/report_keys.h"
 #include "tests/cli/run_cli.h"
@@ -100,6 +101,7 @@ TEST(CliReportOutput, NoReportHasA64BitInteger) {
       apprentice::robot::StatusReport::descriptor()->file(),
       apprentice::task::PlannerBenchReport::descriptor()->file(),
       apprentice::task_robot::ImitationReport::descriptor()->file(),
+      apprentice::teleop::TeleopReport::descriptor()->file(),
       apprentice::vision::VisionBenchReport::descriptor()->file()};
   int fields = 0;
   for (const auto* file : files) {

@@ -50,9 +50,9 @@ done
 
 # The screenshot's camera image (the window at the screen's corner, as Xvfb without a window
 # manager puts it): the tool marker (the one magenta disc) as pixel count and centre, the
-# table (unsaturated grey) and the intended path (green) as pixel counts.
-count() {  # count COLOUR: pixels of that colour (12 % fuzz) in the camera image
-  convert "$dir/shot.png" -crop 640x480+0+0 +repage -fuzz 12% -fill black +opaque "$1" -fill white -opaque "$1" \
+# table, the background beyond it and the intended path (green) as pixel counts.
+count() {  # count COLOUR: pixels of that colour (6 % fuzz) in the camera image
+  convert "$dir/shot.png" -crop 640x480+0+0 +repage -fuzz 6% -fill black +opaque "$1" -fill white -opaque "$1" \
     -format "%[fx:round(mean*w*h)]" info:
 }
 look() {
@@ -66,11 +66,12 @@ look() {
 i=0
 while :; do
   look
-  table=$(convert "$dir/shot.png" -crop 640x480+0+0 +repage -colorspace HSL -channel G -separate +channel \
-    -threshold 12% -format "%[fx:round((1-mean)*w*h)]" info:)
+  table=$(count "srgb(150,153,159)")   # the renderer's grey table cloth, lit
+  wall=$(count "srgb(62,57,52)")        # the dark background beyond the table's edge
   path=$(count "#00c800")
-  echo "tool marker pixels: $tool at ($tool_x, $tool_y), table pixels: $table, path pixels: $path"
-  if [ "$tool" -gt 80 ] && [ "$tool" -lt 400 ] && [ "$table" -gt 100000 ] && [ "$path" -gt 300 ]; then break; fi
+  echo "tool marker pixels: $tool at ($tool_x, $tool_y), table pixels: $table, background pixels: $wall, path pixels: $path"
+  if [ "$tool" -gt 80 ] && [ "$tool" -lt 400 ] && [ "$table" -gt 60000 ] && [ "$wall" -gt 5000 ] && [ "$path" -gt 300 ]
+  then break; fi
   i=$((i + 1))
   if [ "$i" -gt 120 ]; then echo "the screenshot does not show the tool on the table with the path"; exit 1; fi
   sleep 1
