@@ -1,7 +1,7 @@
 #!/bin/sh
 # apprentice teleop under Xvfb, driven by scripted input: without a display it refuses with the
 # reason; on one, its window shows the scene camera's view of the table with the tool marker
-# and the scenario's path; the pointer moved right and five presses of w move the tool right
+# and the scenario's path; the pointer moved right and ten presses of w move the tool right
 # (+x of the base for the camera over the path) and up, as the screenshots and the recorded
 # FixtureRun show; space closes the hand, q ends the run; `fixture train` learns from the
 # recording. Every wait is for a condition, with a generous timeout, never a fixed speed.
@@ -81,7 +81,8 @@ x0=$tool_x
 y0=$tool_y
 
 # The pointer from the tool 100 px to the right (about 15 cm at the tool, within the arm's
-# reach with the tool down), in 10 px steps; then the hand 5 cm up.
+# reach with the tool down), in 10 px steps; then the hand 10 cm up (two lines for the fixture
+# training to tell apart: five dead-zone steps along z beside seven along x).
 xdotool mousemove "$x0" "$y0"
 sleep 0.2
 k=1
@@ -90,7 +91,7 @@ while [ "$k" -le 10 ]; do
   sleep 0.05
   k=$((k + 1))
 done
-xdotool key --delay 150 w w w w w
+xdotool key --delay 150 w w w w w w w w w w
 # The tool follows: its marker right by more than 60 px and up by more than 10 px.
 i=0
 while :; do
@@ -116,16 +117,17 @@ wait "$pid" || { echo "teleop failed"; cat "$dir/teleop.log"; exit 1; }
 cat "$dir/report.json"
 grep -q '"hand_closures": 1' "$dir/report.json" || { echo "the hand was not closed once"; exit 1; }
 
-# The recording: the tool moved +x by more than 8 cm, stayed within 3 cm in y, rose by 3 cm.
+# The recording: the tool moved +x by more than 8 cm, stayed within 3 cm in y, rose by 7 cm.
 line=$("$summary" "$run")
 echo "$line"
 set -- $line
 [ "$1" = samples ] && [ "$2" -gt 100 ] || { echo "too few samples"; exit 1; }
-ok=$(echo "($8 - $4) > 0.08 && ($9 - $5) < 0.03 && ($5 - $9) < 0.03 && (${12} - $6) > 0.03" | bc -l)
+ok=$(echo "($8 - $4) > 0.08 && ($9 - $5) < 0.03 && ($5 - $9) < 0.03 && (${12} - $6) > 0.07" | bc -l)
 [ "$ok" = 1 ] || { echo "the recorded tool did not move right and up"; exit 1; }
 
 # fixture train takes the person's demonstration.
 "$app" fixture train "$dir/demos" --out "$dir/model.pb" --json >"$dir/train.json"
 grep -q '"demonstrations": 1' "$dir/train.json" || { cat "$dir/train.json"; exit 1; }
+[ "$(grep -c '"direction"' "$dir/train.json")" -ge 2 ] || { echo "fewer than two line states"; cat "$dir/train.json"; exit 1; }
 [ -s "$dir/model.pb" ] || { echo "no model written"; exit 1; }
 echo "teleop under Xvfb: ok"
