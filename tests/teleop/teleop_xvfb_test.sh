@@ -1,9 +1,9 @@
 #!/bin/sh
 # apprentice teleop under Xvfb, driven by scripted input: without a display it refuses with the
 # reason; on one, its window shows the scene camera's view of the table with the tool marker
-# and the scenario's path; the pointer moved right and ten presses of w move the tool right
-# (+x of the base for the camera over the path) and up, as the screenshots and the recorded
-# FixtureRun show; space closes the hand, q ends the run; `fixture train` learns from the
+# and the scenario's path; the pointer moved right, ten presses of w and the pointer back move
+# the tool right (+x of the base for the camera over the path), up and back, as the
+# screenshots and the recorded FixtureRun show; space closes the hand, q ends the run; `fixture train` learns from the
 # recording. Every wait is for a condition, with a generous timeout, never a fixed speed.
 #   teleop_xvfb_test.sh APPRENTICE RUN_SUMMARY WORKDIR
 set -eu
@@ -28,6 +28,9 @@ refused "paced simulator" --speedup 0
 refused "neither a built-in scenario" --scenario nowhere
 refused "needs --sim" --link tcp://127.0.0.1:1
 refused "frame-rate" --frame-rate 0
+refused "nowhere.pb" --fixture "$dir/nowhere.pb"
+refused "give --calibration" --link tcp://127.0.0.1:1 --sim tcp://127.0.0.1:2
+refused "hand-speed" --hand-speed 0.5
 
 rm -rf "$dir/demos" "$dir/model.pb"
 mkdir -p "$dir/demos"
@@ -81,8 +84,10 @@ x0=$tool_x
 y0=$tool_y
 
 # The pointer from the tool 100 px to the right (about 15 cm at the tool, within the arm's
-# reach with the tool down), in 10 px steps; then the hand 10 cm up (two lines for the fixture
-# training to tell apart: five dead-zone steps along z beside seven along x).
+# reach with the tool down), in 10 px steps; the tool's marker follows it right by more than
+# 60 px. Only then the hand 10 cm up: two separate lines, along x and along z, for the fixture
+# training to tell apart (up while still moving right gives a fan of directions it may take
+# for one line).
 xdotool mousemove "$x0" "$y0"
 sleep 0.2
 k=1
@@ -91,17 +96,32 @@ while [ "$k" -le 10 ]; do
   sleep 0.05
   k=$((k + 1))
 done
+wait_for() {  # wait_for WHAT CONDITION: screenshots until the shell condition holds (300 tries)
+  i=0
+  while :; do
+    look
+    echo "tool marker at ($tool_x, $tool_y)"
+    if [ "$tool" -gt 80 ] && eval "$2"; then break; fi
+    i=$((i + 1))
+    if [ "$i" -gt 300 ]; then echo "the tool did not follow $1"; cat "$dir/teleop.log"; exit 1; fi
+    sleep 1
+  done
+}
+wait_for "the pointer" '[ "$((tool_x - x0))" -gt 60 ]'
+x1=$tool_x
+sleep 2  # let the hand settle (a still marker is not checked: the tool shakes a little)
 xdotool key --delay 150 w w w w w w w w w w
-# The tool follows: its marker right by more than 60 px and up by more than 10 px.
-i=0
-while :; do
-  look
-  echo "tool marker at ($tool_x, $tool_y)"
-  if [ "$tool" -gt 80 ] && [ "$((tool_x - x0))" -gt 60 ] && [ "$((y0 - tool_y))" -gt 10 ]; then break; fi
-  i=$((i + 1))
-  if [ "$i" -gt 300 ]; then echo "the tool did not follow the pointer and the keys"; cat "$dir/teleop.log"; exit 1; fi
-  sleep 1
+wait_for "the keys" '[ "$((y0 - tool_y))" -gt 20 ] && [ "$((tool_x - x1))" -gt -15 ]'
+# And the pointer back left: a third line (-x), so that one short demonstration holds lines
+# enough for the training's choice of their number.
+sleep 2
+k=9
+while [ "$k" -ge 0 ]; do
+  xdotool mousemove "$((x0 + 10 * k))" "$y0"
+  sleep 0.05
+  k=$((k - 1))
 done
+wait_for "the pointer back" '[ "$((tool_x - x0))" -lt 30 ] && [ "$((y0 - tool_y))" -gt 20 ]'
 cp "$dir/shot.png" "$dir/moved.png"
 xdotool key space
 sleep 1
@@ -117,13 +137,15 @@ wait "$pid" || { echo "teleop failed"; cat "$dir/teleop.log"; exit 1; }
 cat "$dir/report.json"
 grep -q '"hand_closures": 1' "$dir/report.json" || { echo "the hand was not closed once"; exit 1; }
 
-# The recording: the tool moved +x by more than 8 cm, stayed within 3 cm in y, rose by 7 cm.
+# The recording: the tool went more than 8 cm along +x, rose by more than 7 cm and came back
+# along -x to within 5 cm of its start's x, staying within 3 cm of it in y.
 line=$("$summary" "$run")
 echo "$line"
 set -- $line
 [ "$1" = samples ] && [ "$2" -gt 100 ] || { echo "too few samples"; exit 1; }
-ok=$(echo "($8 - $4) > 0.08 && ($9 - $5) < 0.03 && ($5 - $9) < 0.03 && (${12} - $6) > 0.07" | bc -l)
-[ "$ok" = 1 ] || { echo "the recorded tool did not move right and up"; exit 1; }
+ok=$(echo "(${12} - $4) > 0.08 && (${14} - $6) > 0.07 && ($8 - $4) < 0.05 && ($4 - $8) < 0.05 && (${13} - $5) < 0.03" \
+  | bc -l)
+[ "$ok" = 1 ] || { echo "the recorded tool did not move right, up and back"; exit 1; }
 
 # fixture train takes the person's demonstration.
 "$app" fixture train "$dir/demos" --out "$dir/model.pb" --json >"$dir/train.json"
