@@ -1,0 +1,27 @@
+#!/bin/sh
+# Coverage-guided fuzzing with libFuzzer under ASan and UBSan (Debian's clang 14): builds the
+# fuzz targets of tests/fuzz in build-fuzz/ and runs each for SECONDS (default 60) from the
+# repository's seed corpus, new inputs into build-fuzz/tests/fuzz/new_<target>/ (never into
+# the repository). Prints each target's executions, coverage and corpus size; a crash stops
+# with the input that caused it (crash-*) in build-fuzz/.
+#   scripts/fuzz.sh [SECONDS] [TARGET...]     targets: frame_decoder link_envelope
+#                                             firmware_link fixture_model scenario_json
+set -eu
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+[ "$#" -gt 0 ] && shift
+targets=${*:-frame_decoder link_envelope firmware_link fixture_model scenario_json}
+command -v clang++-14 >/dev/null && [ -f /usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a ] ||
+  apt-get install -y clang-14 libfuzzer-14-dev >/dev/null
+flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -g"
+cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER=clang-14 \
+  -DCMAKE_CXX_COMPILER=clang++-14 "-DCMAKE_C_FLAGS=$flags" "-DCMAKE_CXX_FLAGS=$flags" \
+  "-DCMAKE_CXX_FLAGS_RELEASE=-O1" "-DCMAKE_C_FLAGS_RELEASE=-O1" -DAPPRENTICE_LIBFUZZER=ON >/dev/null
+for t in $targets; do cmake --build build-fuzz --parallel "$(nproc)" --target "fuzz_$t"; done
+for t in $targets; do
+  mkdir -p "build-fuzz/tests/fuzz/new_$t"
+  echo "== $t, $seconds s"
+  (cd build-fuzz && ASAN_OPTIONS=detect_leaks=0 "tests/fuzz/fuzz_$t" -max_total_time="$seconds" -seed=1 \
+     -print_final_stats=1 "tests/fuzz/new_$t" "../tests/fuzz/corpus/$t" 2>&1) |
+    grep -E "DONE|stat::number_of_executed_units|stat::peak_rss|ERROR|SUMMARY|Test unit written" || true
+done
