@@ -3,7 +3,7 @@
 # plot, and the three-experiment evaluation.
 add_library(apprentice_fixture_robot STATIC
   run_figures.cc teleop_session.cc run_plot.cc fixture_evaluation.cc fixture_experiment.cc
-  operator_family.cc)
+  operator_family.cc teleop_setup.cc)
 target_include_directories(apprentice_fixture_robot PUBLIC ${APPRENTICE_ROOT})
 target_link_libraries(apprentice_fixture_robot PUBLIC apprentice_fixture apprentice_robot apprentice_host_common
   apprentice_link_host apprentice_common apprentice_proto_host opencv_core opencv_imgproc

@@ -10,7 +10,7 @@
 
 #include "common/error.h"
 #include "host/link/glove_stream.h"
-#include "host/robot/model_upload.h"
+#include "host/fixture_robot/teleop_setup.h"
 #include "host/robot/robot.h"
 
 namespace apprentice::fixture_robot {
@@ -42,51 +42,6 @@ SimRobot::SimRobot(const SimRobotOptions& o) {
 
 namespace {
 
-float getParam(link::LinkClient& l, const std::string& name, double timeout_s) {
-  std::optional<link::ParamValue> got;
-  std::mutex mu;
-  std::condition_variable cv;
-  const int id = l.subscribe([&](const link::Envelope& e) {
-    if (!e.has_param_value() || e.param_value().name() != name) return;
-    std::lock_guard<std::mutex> g(mu);
-    got = e.param_value();
-    cv.notify_all();
-  });
-  link::Envelope q;
-  q.mutable_get_param()->set_name(name);
-  l.send(q);
-  std::unique_lock<std::mutex> lk(mu);
-  const bool ok = cv.wait_for(lk, std::chrono::duration<double>(timeout_s), [&] { return got.has_value(); });
-  lk.unlock();
-  l.unsubscribe(id);
-  if (!ok) throw Error("firmware parameter " + name + ": no answer from the firmware");
-  if (!got->found()) throw Error("firmware parameter " + name + ": the firmware has no such parameter");
-  return got->value();
-}
-
-void commandOk(link::LinkClient& l, const link::Envelope& env, const std::string& what) {
-  const link::CommandAck a = l.command(env);
-  if (a.result() != link::RESULT_OK)
-    throw Error(what + " refused by the firmware: " + robot::resultName(a.result()) +
-                (a.detail().empty() ? "" : " (" + a.detail() + ")"));
-}
-
-void setParam(link::LinkClient& l, const std::string& name, float value) {
-  link::Envelope env;
-  env.mutable_set_param()->set_name(name);
-  env.mutable_set_param()->set_value(value);
-  env.mutable_set_param()->set_persist(false);
-  commandOk(l, env, "setting " + name);
-}
-
-void teleop(link::LinkClient& l, bool enable, bool use_fixture) {
-  link::Envelope env;
-  env.mutable_teleop()->set_enable(enable);
-  env.mutable_teleop()->set_scale(1.0f);
-  env.mutable_teleop()->set_use_fixture(use_fixture);
-  commandOk(l, env, enable ? "Teleop on" : "Teleop off");
-}
-
 sim::SimResponse simRequestOperator(link::SimClient& sim, bool stop) {
   sim::SimRequest r;
   if (stop) r.set_stop_operator(true);
@@ -95,8 +50,7 @@ sim::SimResponse simRequestOperator(link::SimClient& sim, bool stop) {
 }
 
 std::string faultText(link::LinkClient& l) {
-  const auto f = l.latestFault();
-  std::string s = f ? link::FaultCode_Name(f->code()) + ": " + f->detail() : std::string("no fault message");
+  std::string s = latestFaultText(l);
   if (const auto t = l.latestTelemetry()) {
     char b[96];
     std::snprintf(b, sizeof(b), ", tool at (%.3f, %.3f, %.3f) m", t->tool().x_m(), t->tool().y_m(), t->tool().z_m());
@@ -130,43 +84,10 @@ FixtureRun runTeleoperation(link::LinkClient& l, link::SimClient& sim, const Tel
 
   // A clean start: no operator, no teleoperation, no latched fault.
   simRequestOperator(sim, true);
-  teleop(l, false, false);
-  struct WatchdogGuard {
-    link::LinkClient& l;
-    float old_ms = 0;
-    bool set = false;
-    ~WatchdogGuard() {
-      if (!set) return;
-      try {
-        setParam(l, "watchdog_ms", old_ms);
-      } catch (...) {
-      }
-    }
-  } watchdog{l};
-  if (o.watchdog_ms > 0) {
-    watchdog.old_ms = getParam(l, "watchdog_ms", 3.0);
-    setParam(l, "watchdog_ms", static_cast<float>(o.watchdog_ms));
-    watchdog.set = true;
-  }
+  setTeleop(l, false, false);
+  const WatchdogOverride watchdog(l, o.watchdog_ms);
   robot::Robot arm(l, o.telemetry_hz);
-  if (arm.telemetry().faults() != 0) {
-    link::Envelope reset;
-    reset.mutable_reset();
-    commandOk(l, reset, "Reset");
-  }
-  if (o.model) robot::uploadFixtureModel(l, *o.model);
-
-  // Tool down at the start of the followed path, keeping the current heading of the jaws.
-  const Eigen::Isometry3d now = arm.toolPose();
-  Eigen::Vector3d jaw = now.linear().col(1);
-  if (std::hypot(jaw.x(), jaw.y()) < 0.3) jaw = Eigen::Vector3d(0, 1, 0);
-  Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
-  start.linear() = robot::toolDown(jaw);
-  start.translation() = followed.front();
-  robot::MoveOptions mo;
-  mo.speed_m_s = o.approach_speed_m_s;
-  mo.timeout_s = 120;
-  arm.moveTool(start, mo);
+  readyArm(l, arm, o.model, followed.front(), o.approach_speed_m_s);
 
   // Telemetry (>= 50 Hz) and the glove stream, recorded from here.
   std::mutex mu;
@@ -184,7 +105,7 @@ FixtureRun runTeleoperation(link::LinkClient& l, link::SimClient& sim, const Tel
   link::GloveStream glove_stream(l, o.telemetry_hz);
   const size_t faults_before = l.faults().size();
 
-  teleop(l, true, o.use_fixture);
+  setTeleop(l, true, o.use_fixture);
   sim::OperatorStatus status;
   try {
     sim::SimRequest req;
@@ -217,7 +138,7 @@ FixtureRun runTeleoperation(link::LinkClient& l, link::SimClient& sim, const Tel
   } catch (...) {
     try {
       simRequestOperator(sim, true);
-      teleop(l, false, false);
+      setTeleop(l, false, false);
     } catch (...) {
     }
     throw;
@@ -225,7 +146,7 @@ FixtureRun runTeleoperation(link::LinkClient& l, link::SimClient& sim, const Tel
   // Telemetry up to the operator's end must have arrived before we stop recording.
   l.waitTelemetry([&](const link::Telemetry& t) { return t.time_us() >= status.end_us(); }, 10.0,
                   "telemetry past the operator's end", true);
-  teleop(l, false, false);
+  setTeleop(l, false, false);
   simRequestOperator(sim, true);
   if (l.faults().size() > faults_before) throw Error("a fault during the run: " + faultText(l));
 

@@ -16,7 +16,7 @@
 #include "host/fixture_robot/run_figures.h"
 #include "host/fixture_robot/teleop_session.h"
 #include "host/link/glove_stream.h"
-#include "host/robot/model_upload.h"
+#include "host/fixture_robot/teleop_setup.h"
 #include "host/robot/robot.h"
 #include "host/robot/sim_camera.h"
 #include "host/teleop/teleop_view.h"
@@ -28,64 +28,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 namespace fr = apprentice::fixture_robot;
 
-void commandOk(link::LinkClient& l, const link::Envelope& env, const std::string& what) {
-  const link::CommandAck a = l.command(env);
-  if (a.result() != link::RESULT_OK)
-    throw Error(what + " refused by the firmware: " + robot::resultName(a.result()) +
-                (a.detail().empty() ? "" : " (" + a.detail() + ")"));
-}
-
-void teleopCommand(link::LinkClient& l, bool enable, bool use_fixture) {
-  link::Envelope env;
-  env.mutable_teleop()->set_enable(enable);
-  env.mutable_teleop()->set_scale(1.0f);
-  env.mutable_teleop()->set_use_fixture(use_fixture);
-  commandOk(l, env, enable ? "Teleop on" : "Teleop off");
-}
-
-float getParam(link::LinkClient& l, const std::string& name) {
-  std::optional<link::ParamValue> got;
-  std::mutex mu;
-  std::condition_variable cv;
-  const int id = l.subscribe([&](const link::Envelope& e) {
-    if (!e.has_param_value() || e.param_value().name() != name) return;
-    std::lock_guard<std::mutex> g(mu);
-    got = e.param_value();
-    cv.notify_all();
-  });
-  link::Envelope q;
-  q.mutable_get_param()->set_name(name);
-  l.send(q);
-  std::unique_lock<std::mutex> lk(mu);
-  const bool ok = cv.wait_for(lk, std::chrono::seconds(3), [&] { return got.has_value(); });
-  lk.unlock();
-  l.unsubscribe(id);
-  if (!ok) throw Error("firmware parameter " + name + ": no answer from the firmware");
-  if (!got->found()) throw Error("firmware parameter " + name + ": the firmware has no such parameter");
-  return got->value();
-}
-
-void setParam(link::LinkClient& l, const std::string& name, float value) {
-  link::Envelope env;
-  env.mutable_set_param()->set_name(name);
-  env.mutable_set_param()->set_value(value);
-  env.mutable_set_param()->set_persist(false);
-  commandOk(l, env, "setting " + name);
-}
-
 void gripper(link::LinkClient& l, bool close) {
   link::Envelope env;
   env.mutable_gripper()->set_mode(close ? link::GripperCommand::MODE_CLOSE : link::GripperCommand::MODE_OPEN);
   if (close) env.mutable_gripper()->set_force_n(40.0f);
-  commandOk(l, env, close ? "gripper close" : "gripper open");
+  fr::commandOk(l, env, close ? "gripper close" : "gripper open");
 }
 
 Eigen::Vector3d toolOf(const link::Telemetry& t) { return {t.tool().x_m(), t.tool().y_m(), t.tool().z_m()}; }
-
-std::string faultText(link::LinkClient& l) {
-  const auto f = l.latestFault();
-  return f ? link::FaultCode_Name(f->code()) + ": " + f->detail() : std::string("no fault message");
-}
 
 void checkOptions(const PersonTeleopOptions& o) {
   if (o.telemetry_hz < 50 || o.telemetry_hz > 1000 || 1000 % o.telemetry_hz != 0)
@@ -291,48 +241,17 @@ PersonTeleopResult runPersonTeleop(link::LinkClient& l, link::SimClient& sim, co
     noise.set_glove_noise_m(o.glove_noise_m);
     sim.request(noise, 10.0);
   }
-  teleopCommand(l, false, false);
-  struct WatchdogGuard {
-    link::LinkClient& l;
-    float old_ms = 0;
-    bool set = false;
-    ~WatchdogGuard() {
-      if (!set) return;
-      try {
-        setParam(l, "watchdog_ms", old_ms);
-      } catch (...) {
-      }
-    }
-  } watchdog{l};
-  if (o.watchdog_ms > 0) {
-    watchdog.old_ms = getParam(l, "watchdog_ms");
-    setParam(l, "watchdog_ms", static_cast<float>(o.watchdog_ms));
-    watchdog.set = true;
-  }
+  fr::setTeleop(l, false, false);
+  const fr::WatchdogOverride watchdog(l, o.watchdog_ms);
   robot::Robot arm(l, o.telemetry_hz);
-  if (arm.telemetry().faults() != 0) {
-    link::Envelope reset;
-    reset.mutable_reset();
-    commandOk(l, reset, "Reset");
-  }
-  if (o.model) robot::uploadFixtureModel(l, *o.model);
-
   // Tool down, at the followed path's start or where it is (kept inside the workspace).
-  const Eigen::Isometry3d now = arm.toolPose();
-  Eigen::Vector3d jaw = now.linear().col(1);
-  if (std::hypot(jaw.x(), jaw.y()) < 0.3) jaw = Eigen::Vector3d(0, 1, 0);
-  Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
-  start.linear() = robot::toolDown(jaw);
   const Eigen::Vector3d margin = Eigen::Vector3d::Constant(o.hand.workspace_margin_m + 0.005);
   Eigen::Vector3d lo = ws.min_m + margin;
   lo.z() = std::max(lo.z(), o.hand.min_height_m + 0.005);
-  start.translation() =
-      o.scenario ? o.scenario->followedPath().front() : Eigen::Vector3d(now.translation().cwiseMax(lo).cwiseMin(ws.max_m - margin));
+  const Eigen::Vector3d here = arm.toolPose().translation();
   say("moving the tool to its start");
-  robot::MoveOptions mo;
-  mo.speed_m_s = o.approach_speed_m_s;
-  mo.timeout_s = 120;
-  arm.moveTool(start, mo);
+  fr::readyArm(l, arm, o.model, o.scenario ? o.scenario->followedPath().front() : Eigen::Vector3d(here.cwiseMax(lo).cwiseMin(ws.max_m - margin)),
+               o.approach_speed_m_s);
 
   // Telemetry and the glove stream, recorded from here; the trail every 50 ms of firmware time.
   std::mutex tel_mu;
@@ -375,7 +294,7 @@ PersonTeleopResult runPersonTeleop(link::LinkClient& l, link::SimClient& sim, co
     const auto t = l.latestTelemetry();
     return t ? t->time_us() : 0;
   });
-  teleopCommand(l, true, use_fixture);
+  fr::setTeleop(l, true, use_fixture);
   const uint64_t t0 = arm.telemetry().time_us();
 
   PersonTeleopResult result;
@@ -451,16 +370,16 @@ PersonTeleopResult runPersonTeleop(link::LinkClient& l, link::SimClient& sim, co
       if (const std::string e = sender.error(); !e.empty()) throw Error(e);
       if (const auto t = l.latestTelemetry()) {
         if (t->motion() == link::MOTION_FAULT || t->motion() == link::MOTION_ESTOP)
-          throw Error("the arm stopped during teleoperation (" + faultText(l) + ")");
+          throw Error("the arm stopped during teleoperation (" + fr::latestFaultText(l) + ")");
         if (t->motion() != link::MOTION_TELEOP)
           throw Error("teleoperation ended during the run (motion " + link::MotionState_Name(t->motion()) + ", " +
-                      faultText(l) + ")");
+                      fr::latestFaultText(l) + ")");
       }
     }
     t1 = arm.telemetry().time_us();
   } catch (...) {
     try {
-      teleopCommand(l, false, false);
+      fr::setTeleop(l, false, false);
       cv::destroyAllWindows();
     } catch (...) {
     }
@@ -468,8 +387,8 @@ PersonTeleopResult runPersonTeleop(link::LinkClient& l, link::SimClient& sim, co
   }
   cv::destroyAllWindows();
   cv::waitKey(1);
-  teleopCommand(l, false, false);
-  if (l.faults().size() > faults_before) throw Error("a fault during the run: " + faultText(l));
+  fr::setTeleop(l, false, false);
+  if (l.faults().size() > faults_before) throw Error("a fault during the run: " + fr::latestFaultText(l));
   l.waitTelemetry([&](const link::Telemetry& t) { return t.time_us() >= t1; }, 10.0, "telemetry past the run's end",
                   true);
   const sim::LiveGloveStatus gs = sender.status();
