@@ -123,10 +123,11 @@ TEST(GraspLinkTest, RecognizeFindsAndRecognizesGraspsPlayedOnTheSimulatedGlove) 
     EXPECT_EQ(s.fields().at("scores").struct_value().fields().size(), 10u);
     EXPECT_FALSE(s.fields().at("robot_grasp").string_value().empty());
     // The segmented grasp is the played one, give or take its ends: the glove's noise holds off
-    // the still-hand detection (measured: 1 to 14 frames more than the 32 to 41 played).
+    // the still-hand detection (measured: 1 to 16 frames more than the 28 to 41 played, the
+    // most on a loaded machine), so at most 20 frames (0.67 s) more.
     const double frames = s.fields().at("frames").number_value();
     EXPECT_GE(frames, 0.75 * grasp.frames_size()) << g;
-    EXPECT_LE(frames, 1.5 * grasp.frames_size()) << g;
+    EXPECT_LE(frames, grasp.frames_size() + 20) << g;
     GloveRecording got;
     readProtoFile(saved, got);
     EXPECT_EQ(got.frames_size(), static_cast<int>(frames));
