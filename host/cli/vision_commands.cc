@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <sstream>
 
@@ -17,6 +18,7 @@
 #include "host/common/report_values.h"
 #include "host/vision/alpha_beta_filter.h"
 #include "host/vision/camera.h"
+#include "host/vision/descriptors.h"
 #include "host/vision/detection_benchmark.h"
 #include "host/vision/detector.h"
 #include "host/vision/image_io.h"
@@ -119,13 +121,16 @@ void addTrain(CLI::App& vision) {
   c->add_option("--background", o->background, "the same view without the object (6.3.1)")->excludes(m);
   c->add_option("--name", o->name, "object name")->required();
   c->add_option("--out", o->out, "model file (.pb)")->required();
-  c->add_option("--descriptors", o->spec, "method name (color-histogram, cch, 4d, 5d-gradient, 5d-laplacian, 6d, 10d, gray) or channel list")->capture_default_str();
+  auto* spec = c->add_option("--descriptors", o->spec,
+                              "method name (color-histogram, cch, 4d, 5d-gradient, 5d-laplacian, 6d, 10d, gray) or "
+                              "channel list; default 6d, or gray for a grayscale image")
+                   ->capture_default_str();
   c->add_option("--clusters", o->clusters, "N cluster centres (default from the descriptors: 80, 130 for 10d)");
   c->add_option("--dmax", o->dmax, "max pixel-pair distance (default 10; 0 for color-histogram)");
   c->add_option("--metres-per-pixel", o->mpp, "object face size per training pixel, for metric pose");
   c->add_option("--seed", o->seed, "K-means seed")->capture_default_str();
   c->add_flag("--json", o->json, "JSON output");
-  c->callback([o] {
+  c->callback([o, spec] {
     if (o->name.empty()) throw Error("--name must not be empty");
     if (o->clusters < 0 || o->clusters > 1000) throw Error("--clusters must be in [1, 1000]");
     if (o->dmax > 64) throw Error("--dmax must be <= 64");
@@ -139,12 +144,19 @@ void addTrain(CLI::App& vision) {
       if (bg.size() != img.size() || bg.type() != img.type()) throw Error(o->background + ": differs in size or type from " + o->image);
       mask = v::learnObjectFromDifference(bg, img).mask;
     }
+    // A grayscale training image (one channel, or three equal ones) has no colour for the
+    // default descriptors: without --descriptors it gets the intensity descriptors.
+    std::string spec_text = o->spec;
+    if (spec->count() == 0 && v::isGrayscale(img)) {
+      spec_text = "gray";
+      if (!o->json) std::cerr << o->image << ": a grayscale image, so intensity descriptors (gray)\n";
+    }
     v::TrainOptions opt;
     opt.clusters = o->clusters;
     opt.d_max_px = o->dmax;
     opt.seed = o->seed;
     opt.metres_per_pixel = o->mpp;
-    auto obj = v::trainObject(img, mask, o->name, v::parseDescriptorSpec(o->spec), opt);
+    auto obj = v::trainObject(img, mask, o->name, v::parseDescriptorSpec(spec_text), opt);
     v::saveObject(o->out, obj);
     VisionTrainReport j;
     j.set_name(obj.name);

@@ -10,7 +10,7 @@ apprentice_test(vision_sim_camera_tests
   LIBS apprentice_sim_camera apprentice_vision apprentice_synthetic_sources LABELS vision)
 apprentice_test(vision_cli_tests
   SOURCES cli_test.cc
-  LIBS apprentice_proto_host opencv_core opencv_imgcodecs LABELS vision)
+  LIBS apprentice_proto_host opencv_core opencv_imgcodecs opencv_imgproc LABELS vision)
 if(TARGET apprentice)
   add_dependencies(vision_cli_tests apprentice)
 endif()

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace {
 
@@ -83,6 +84,35 @@ TEST_F(vision_cli, TrainDetectVerifyTheBox) {
   EXPECT_NEAR(f1.at("filtered").list_value().values(0).number_value(), f1.at("measurement").list_value().values(0).number_value(), 1e-9);
 }
 
+TEST_F(vision_cli, AGrayscaleTrainingImageGetsIntensityDescriptors) {
+  // box.png is one channel; the same picture saved as three equal channels is grayscale too.
+  const cv::Mat gray = cv::imread(kData + "box.png", cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(gray.channels(), 1);
+  cv::Mat bgr;
+  cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
+  cv::imwrite(tmp("vision_cli_box_bgr.png"), bgr);
+  for (const std::string& image : {kData + "box.png", tmp("vision_cli_box_bgr.png")}) {
+    const std::string model = tmp("vision_cli_auto.pb");
+    CliRun t = run("vision train --image " + image + " --name box --clusters 40 --json --out " + model);
+    ASSERT_EQ(t.status, 0) << image << ": " << t.err;
+    google::protobuf::Struct j;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(t.out, &j).ok()) << t.out;
+    EXPECT_EQ(j.fields().at("descriptors").string_value(), "gray") << image;
+    // The model finds the box in the scene as the explicitly intensity-trained one does.
+    CliRun d = run("vision detect --model " + model + " --image " + kData + "box_in_scene.png --verify --json");
+    ASSERT_EQ(d.status, 0) << d.err;
+    google::protobuf::Struct s;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(d.out, &s).ok()) << d.out;
+    EXPECT_TRUE(s.fields().at("verification").struct_value().fields().at("recognized").bool_value()) << image;
+  }
+  // A colour image keeps the colour default.
+  CliRun c = run("vision train --image " + kData + "fruits.jpg --name fruit --json --out " + tmp("vision_cli_fruit.pb"));
+  ASSERT_EQ(c.status, 0) << c.err;
+  google::protobuf::Struct j;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(c.out, &j).ok()) << c.out;
+  EXPECT_EQ(j.fields().at("descriptors").string_value(), "6d");
+}
+
 TEST_F(vision_cli, BadImagesAndModelsGiveOneLineErrors) {
   const std::string model = tmp("vision_cli_bad.pb");
   expectCleanError(run("vision train --image /nonexistent.png --name x --out " + model), "/nonexistent.png");
@@ -92,7 +122,7 @@ TEST_F(vision_cli, BadImagesAndModelsGiveOneLineErrors) {
   expectCleanError(run("vision train --image " + tmp("vision_cli_empty.png") + " --name x --out " + model), "empty");
   cv::imwrite(tmp("vision_cli_1px.png"), cv::Mat(1, 1, CV_8UC3, cv::Scalar(9, 9, 9)));
   expectCleanError(run("vision train --image " + tmp("vision_cli_1px.png") + " --name x --out " + model), "1x1");
-  expectCleanError(run("vision train --image " + kData + "box.png --name x --out " + model), "grayscale");
+  expectCleanError(run("vision train --image " + kData + "box.png --name x --descriptors 6d --out " + model), "grayscale");
   cv::imwrite(tmp("vision_cli_huge.png"), cv::Mat(10, 9000, CV_8UC3, cv::Scalar(0, 0, 0)));
   expectCleanError(run("vision train --image " + tmp("vision_cli_huge.png") + " --name x --out " + model), "larger than");
   { std::ofstream f(tmp("vision_cli_garbage.pb")); f << "\x08\xff\xff\xff garbage"; }
