@@ -165,30 +165,7 @@ FixtureRun runTeleoperation(link::LinkClient& l, link::SimClient& sim, const Tel
   run.set_timed_out(status.timed_out());
   for (uint64_t s : status.segment_start_us()) run.add_segment_start_s(s >= t0 ? (s - t0) * 1e-6 : 0.0);
   std::lock_guard<std::mutex> g(mu);
-  uint64_t last_us = 0;
-  for (const auto& t : tel) {
-    if (t.time_us() < t0 || t.time_us() > t1 || t.time_us() < last_us) continue;
-    last_us = t.time_us();
-    auto* s = run.add_samples();
-    s->set_time_s((t.time_us() - t0) * 1e-6);
-    *s->mutable_tool_m() = toRunPoint({t.tool().x_m(), t.tool().y_m(), t.tool().z_m()});
-    if (o.use_fixture) {
-      s->set_state(static_cast<int32_t>(t.fixture_state()));
-      s->set_k(t.fixturing_factor());
-      for (float p : t.state_probability()) s->add_state_probability(p);
-    } else {
-      s->set_state(-1);
-      s->set_k(0.5);
-    }
-  }
-  last_us = 0;
-  for (const auto& gs : glove_stream.take()) {
-    if (gs.time_us() < t0 || gs.time_us() > t1 || gs.time_us() < last_us || gs.sensors_size() < 1) continue;
-    last_us = gs.time_us();
-    auto* h = run.add_hand();
-    h->set_time_s((gs.time_us() - t0) * 1e-6);
-    *h->mutable_hand_m() = toRunPoint({gs.sensors(0).x_m(), gs.sensors(0).y_m(), gs.sensors(0).z_m()});
-  }
+  addRunSamples(run, tel, glove_stream.take(), t0, t1, o.use_fixture);
   validateFixtureRun(run, "recorded run");
   return run;
 }

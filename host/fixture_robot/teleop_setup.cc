@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "common/error.h"
+#include "host/fixture_robot/run_figures.h"
 #include "host/robot/model_upload.h"
 
 namespace apprentice::fixture_robot {
@@ -95,6 +96,34 @@ void readyArm(link::LinkClient& l, robot::Robot& arm, const fixture::FixtureMode
   mo.speed_m_s = approach_speed_m_s;
   mo.timeout_s = 120;
   arm.moveTool(start, mo);
+}
+
+void addRunSamples(fixture::FixtureRun& run, const std::vector<link::Telemetry>& tel,
+                   const std::vector<link::GloveSample>& glove, uint64_t t0, uint64_t t1, bool use_fixture) {
+  uint64_t last_us = 0;
+  for (const auto& t : tel) {
+    if (t.time_us() < t0 || t.time_us() > t1 || t.time_us() < last_us) continue;
+    last_us = t.time_us();
+    auto* s = run.add_samples();
+    s->set_time_s((t.time_us() - t0) * 1e-6);
+    *s->mutable_tool_m() = toRunPoint({t.tool().x_m(), t.tool().y_m(), t.tool().z_m()});
+    if (use_fixture) {
+      s->set_state(static_cast<int32_t>(t.fixture_state()));
+      s->set_k(t.fixturing_factor());
+      for (float p : t.state_probability()) s->add_state_probability(p);
+    } else {
+      s->set_state(-1);
+      s->set_k(0.5);
+    }
+  }
+  last_us = 0;
+  for (const auto& g : glove) {
+    if (g.time_us() < t0 || g.time_us() > t1 || g.time_us() < last_us || g.sensors_size() < 1) continue;
+    last_us = g.time_us();
+    auto* h = run.add_hand();
+    h->set_time_s((g.time_us() - t0) * 1e-6);
+    *h->mutable_hand_m() = toRunPoint({g.sensors(0).x_m(), g.sensors(0).y_m(), g.sensors(0).z_m()});
+  }
 }
 
 }  // namespace apprentice::fixture_robot

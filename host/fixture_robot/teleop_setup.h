@@ -4,13 +4,16 @@
 // and restored after it, and the arm readied: latched faults cleared, the fixture model
 // uploaded, the tool pointing down at the run's start.
 #pragma once
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
 #include "host/link/link_client.h"
 #include "host/robot/robot.h"
 #include "proto/fixture.pb.h"
+#include "proto/fixture_run.pb.h"
 
 namespace apprentice::fixture_robot {
 
@@ -44,5 +47,12 @@ class WatchdogOverride {
 /// the tool, pointing down with its jaws' heading kept, to start_m at approach_speed_m_s.
 void readyArm(link::LinkClient& link, robot::Robot& arm, const fixture::FixtureModel* model,
               const Eigen::Vector3d& start_m, double approach_speed_m_s);
+
+/// A run's recording from what the link brought: the telemetry samples between firmware times
+/// t0 and t1 (time since t0, the tool, and with the fixture its state, k and probabilities;
+/// without, state -1 and k 0.5) and the back-of-hand glove samples of the same span, each in
+/// time order (samples going back in time are left out).
+void addRunSamples(fixture::FixtureRun& run, const std::vector<link::Telemetry>& telemetry,
+                   const std::vector<link::GloveSample>& glove, uint64_t t0_us, uint64_t t1_us, bool use_fixture);
 
 }  // namespace apprentice::fixture_robot

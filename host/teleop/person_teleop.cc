@@ -168,33 +168,10 @@ fixture::FixtureRun personRun(const std::vector<link::Telemetry>& tel, const std
                               bool use_fixture, double speedup) {
   fixture::FixtureRun run;
   run.set_format_version(fr::kFixtureRunFormatVersion);
-  uint64_t last_us = 0;
-  for (const auto& t : tel) {
-    if (t.time_us() < t0 || t.time_us() > t1 || t.time_us() < last_us) continue;
-    last_us = t.time_us();
-    auto* s = run.add_samples();
-    s->set_time_s((t.time_us() - t0) * 1e-6);
-    *s->mutable_tool_m() = fr::toRunPoint(toolOf(t));
-    if (use_fixture) {
-      s->set_state(static_cast<int32_t>(t.fixture_state()));
-      s->set_k(t.fixturing_factor());
-      for (float p : t.state_probability()) s->add_state_probability(p);
-    } else {
-      s->set_state(-1);
-      s->set_k(0.5);
-    }
-  }
+  fr::addRunSamples(run, tel, glove, t0, t1, use_fixture);
   if (run.samples_size() < 2)
     throw Error("the run recorded " + std::to_string(run.samples_size()) +
                 " telemetry sample(s); teleoperate for longer before quitting");
-  last_us = 0;
-  for (const auto& g : glove) {
-    if (g.time_us() < t0 || g.time_us() > t1 || g.time_us() < last_us || g.sensors_size() < 1) continue;
-    last_us = g.time_us();
-    auto* h = run.add_hand();
-    h->set_time_s((g.time_us() - t0) * 1e-6);
-    *h->mutable_hand_m() = fr::toRunPoint({g.sensors(0).x_m(), g.sensors(0).y_m(), g.sensors(0).z_m()});
-  }
   if (scenario) {
     run.set_scenario(scenario->name);
     for (const auto& p : scenario->waypoints_m) *run.add_waypoints_m() = fr::toRunPoint(p);
