@@ -97,11 +97,7 @@ FixtureRun runTeleoperation(link::LinkClient& l, link::SimClient& sim, const Tel
     std::lock_guard<std::mutex> g(mu);
     tel.push_back(e.telemetry());
   });
-  struct Unsub {
-    link::LinkClient& l;
-    int id;
-    ~Unsub() { l.unsubscribe(id); }
-  } unsub{l, sub};
+  const link::ScopedSubscription unsub(l, sub);
   link::GloveStream glove_stream(l, o.telemetry_hz);
   const size_t faults_before = l.faults().size();
 

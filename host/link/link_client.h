@@ -167,4 +167,17 @@ class LinkClient {
 /// The name of an envelope's body, e.g. "joint_move" ("none" when unset), for messages.
 std::string bodyName(const Envelope& env);
 
+/// A subscription that ends with its scope: unsubscribes `id` from `link` on destruction.
+class ScopedSubscription {
+ public:
+  ScopedSubscription(LinkClient& link, int id) : link_(link), id_(id) {}
+  ~ScopedSubscription() { link_.unsubscribe(id_); }
+  ScopedSubscription(const ScopedSubscription&) = delete;
+  ScopedSubscription& operator=(const ScopedSubscription&) = delete;
+
+ private:
+  LinkClient& link_;
+  int id_;
+};
+
 }  // namespace apprentice::link

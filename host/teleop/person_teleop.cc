@@ -244,11 +244,7 @@ PersonTeleopResult runPersonTeleop(link::LinkClient& l, link::SimClient& sim, co
       trail.push_back(toolOf(e.telemetry()));
     }
   });
-  struct Unsub {
-    link::LinkClient& l;
-    int id;
-    ~Unsub() { l.unsubscribe(id); }
-  } unsub{l, sub};
+  const link::ScopedSubscription unsub(l, sub);
   link::GloveStream glove_stream(l, o.telemetry_hz);
   const link::GloveSample first_glove =
       [&] {
