@@ -1,6 +1,7 @@
 // All devices of one board, passed to the firmware by reference (no global hal object).
 //
-// Every board has a clock, a link to the host and non-volatile memory. The other devices are
+// Every board has a clock, a link to the host and non-volatile memory, and may have a
+// random source. The other devices are
 // optional slots, in the manner of ArduPilot's AP_HAL: a board fills the ones it has and leaves
 // the rest null, and the firmware serves a command for an absent device with "not supported".
 // A new kind of device is one more slot here and one more part of the firmware; no other
@@ -12,6 +13,7 @@
 #include "hal/glove.h"
 #include "hal/gripper.h"
 #include "hal/nv_store.h"
+#include "hal/random.h"
 
 namespace apprentice::hal {
 
@@ -28,6 +30,9 @@ struct Hal {
   NvStore& store;
   Devices devices;
   const char* board;  ///< name reported in Hello, e.g. "sim-ur5"
+  /// Random bytes for the authenticated link's nonces; a board without one can serve only
+  /// an unauthenticated link.
+  Random* random = nullptr;
 };
 
 }  // namespace apprentice::hal

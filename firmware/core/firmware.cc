@@ -25,7 +25,7 @@ Firmware::Firmware(const hal::Hal& hal, const FirmwareConfig& config)
     : hal_(hal),
       config_(config),
       model_(ArmModel::ur5()),
-      session_(hal.link, hal.clock, config, hal.board, deviceBits(hal.devices)),
+      session_(hal.link, hal.clock, config, hal.board, deviceBits(hal.devices), hal.random),
       sched_(hal.clock),
       param_store_(hal.store, StoreLayout::kParamsOffset, StoreLayout::kParamsSlot, kParamMagic),
       arm_(model_),

@@ -18,13 +18,51 @@ void copyText(char* dst, size_t cap, const char* src) {
 }
 
 LinkSession::LinkSession(hal::ByteLink& link, const hal::Clock& clock, const FirmwareConfig& config,
-                         const char* board, uint32_t devices)
-    : endpoint_(link), clock_(clock), config_(config), board_(board), devices_(devices),
-      last_rx_us_(clock.micros()) {}
+                         const char* board, uint32_t devices, hal::Random* random)
+    : endpoint_(link), clock_(clock), config_(config), board_(board), devices_(devices), random_(random),
+      last_rx_us_(clock.micros()) {
+  if (config_.link_key_size > 0) endpoint_.setKey(config_.link_key, config_.link_key_size);
+}
 
 bool LinkSession::receive(apprentice_link_Envelope& out) {
-  if (!endpoint_.poll(out)) return false;
+  const bool got = endpoint_.poll(out);
+  if (const char* why = endpoint_.takeRefusal()) refuse(why);
+  if (!got) return false;
   last_rx_us_ = clock_.micros();
+  return true;
+}
+
+void LinkSession::refuse(const char* why) {
+  const uint64_t now = clock_.micros();
+  if (refused_before_ && now - last_refusal_us_ < kRefusalPeriod_us) return;
+  refused_before_ = true;
+  last_refusal_us_ = now;
+  auto& r = message(apprentice_link_Envelope_hello_tag).body.hello;
+  r.protocol_version = config_.protocol_version;
+  r.schema_hash = config_.schema_hash;
+  r.devices = devices_;
+  copyText(r.board, sizeof(r.board), board_);
+  r.accepted = false;
+  copyText(r.reason, sizeof(r.reason), why);
+  endpoint_.sendPlain(tx_);
+}
+
+bool LinkSession::answerAuthenticated(apprentice_link_Hello& r, const apprentice_link_Hello& h) {
+  if (h.nonce.size != wire::kNonceSize) {
+    copyText(r.reason, sizeof(r.reason), "refused: an authenticated Hello needs a 16-byte nonce");
+    return false;
+  }
+  const bool repeated = endpoint_.hasSession() && memcmp(h.nonce.bytes, host_nonce_, wire::kNonceSize) == 0;
+  if (!repeated) {
+    if (random_ == nullptr || !random_->fill(fw_nonce_, wire::kNonceSize)) {
+      copyText(r.reason, sizeof(r.reason), "refused: this board has no random source for the link's nonces");
+      return false;
+    }
+    memcpy(host_nonce_, h.nonce.bytes, wire::kNonceSize);
+    endpoint_.startSession(host_nonce_, fw_nonce_);
+  }
+  r.nonce.size = wire::kNonceSize;
+  memcpy(r.nonce.bytes, fw_nonce_, wire::kNonceSize);
   return true;
 }
 
@@ -49,8 +87,15 @@ bool LinkSession::answerHello(const apprentice_link_Hello& h) {
       copyText(r.reason, sizeof(r.reason),
                "refused: schema hash differs: host and firmware built from different link.proto");
   }
+  if (r.accepted && authenticated()) r.accepted = answerAuthenticated(r, h);
   handshaken_ = r.accepted;
-  send();
+  if (authenticated() && !handshaken_) {
+    // The host cannot read the session (there is none): refuse in plain.
+    endpoint_.endSession();
+    endpoint_.sendPlain(tx_);
+  } else {
+    send();
+  }
   return handshaken_;
 }
 

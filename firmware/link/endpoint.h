@@ -1,11 +1,14 @@
 // The firmware's end of the link: turns bytes from a hal::ByteLink into nanopb Envelopes and
 // back, numbering what it sends and counting everything it had to drop (LinkCounters, shown
-// in Status). No heap: every buffer is a fixed-size member.
+// in Status). With a pre-shared key it speaks the authenticated link of wire/link_auth.h:
+// every envelope in and out carries a tag, and envelopes replayed or out of order within a
+// session are refused. No heap: every buffer is a fixed-size member.
 #pragma once
 #include <stddef.h>
 #include <stdint.h>
 
 #include "wire/frame.h"
+#include "wire/link_auth.h"
 #include "hal/byte_link.h"
 #include "proto/link.npb.h"
 
@@ -18,22 +21,49 @@ class LinkEndpoint {
   LinkEndpoint(const LinkEndpoint&) = delete;
   LinkEndpoint& operator=(const LinkEndpoint&) = delete;
 
+  /// Requires authentication with the pre-shared key psk[0, n) (wire::kLinkKeyMinSize to
+  /// kLinkKeyMaxSize bytes); false, and every frame refused, for a key of another length.
+  bool setKey(const uint8_t* psk, size_t n);
+  /// True when a key was set (valid or not): plain frames are refused.
+  bool requiresAuthentication() const { return keyed_; }
+
   /// Reads what the link has and returns true with the next valid Envelope in out; call it
   /// until it returns false. Garbage, bad frames and undecodable or bodiless envelopes are
-  /// dropped and counted. Bounded work per call: at most kMaxReadsPerPoll reads of kRxChunk
-  /// bytes, so false means "nothing more now" (the link is empty or this call's budget is
-  /// spent; the rest is handled by the next call). When the link gets a new peer
-  /// (connected() goes false then true, checked around every read) a partial frame and the
-  /// old peer's seq are forgotten.
+  /// dropped and counted; so are frames refused by the authentication, which also leave a
+  /// refusal() for the session to answer. Bounded work per call: at most kMaxReadsPerPoll
+  /// reads of kRxChunk bytes, so false means "nothing more now" (the link is empty or this
+  /// call's budget is spent; the rest is handled by the next call). When the link gets a new
+  /// peer (connected() goes false then true, checked around every read) a partial frame,
+  /// the old peer's seq and its session are forgotten.
   bool poll(apprentice_link_Envelope& out);
 
   /// Sets env.seq to the next number of this endpoint's own counter (1, 2, ...; every call
   /// uses one, so a gap in seq at the peer means a frame was lost) and env.ack to
-  /// lastPeerSeq(), encodes it and writes the whole frame, or nothing: if writable() is
-  /// smaller than the frame, or the envelope does not encode (a count over its bound),
-  /// tx_dropped is counted and false returned. Returns false without counting while the
-  /// link has no peer (connected() is false).
+  /// lastPeerSeq(), encodes it, seals it under the session key on an authenticated link, and
+  /// writes the whole frame, or nothing: if writable() is smaller than the frame, or the
+  /// envelope does not encode (a count over its bound), tx_dropped is counted and false
+  /// returned. Returns false without counting while the link has no peer (connected() is
+  /// false), or on an authenticated link that has no session yet.
   bool send(apprentice_link_Envelope& env);
+  /// As send(), but always a plain frame: for refusing a peer that cannot read the session.
+  bool sendPlain(apprentice_link_Envelope& env);
+
+  /// Whether the last envelope poll() returned came under the hello key (a Hello from a
+  /// host that has no session yet) rather than the session key or a plain frame.
+  bool lastWasHelloKey() const { return last_hello_key_; }
+  /// Starts a session from the host's and the firmware's nonces: from now on envelopes in
+  /// and out go under the session key, and the replay window starts afresh.
+  void startSession(const uint8_t host_nonce[wire::kNonceSize], const uint8_t fw_nonce[wire::kNonceSize]);
+  void endSession() { keys_.endSession(); }
+  bool hasSession() const { return keys_.hasSession(); }
+
+  /// Why the last refused frame was refused (a reason for a plain Hello refusal), or
+  /// nullptr; cleared by the call.
+  const char* takeRefusal() {
+    const char* r = refusal_;
+    refusal_ = nullptr;
+    return r;
+  }
 
   /// What was received and dropped, by reason (Status.link).
   const apprentice_link_LinkCounters& counters() const { return counters_; }
@@ -56,14 +86,22 @@ class LinkEndpoint {
 
  private:
   bool decodeFrame(apprentice_link_Envelope& out);
+  bool decodeEnvelope(const uint8_t* p, size_t n, apprentice_link_Envelope& out);
+  void refuse(uint32_t& counter, const char* why);
+  bool sendFrame(apprentice_link_Envelope& env, bool plain);
   void noteConnection(bool now_connected);
 
   hal::ByteLink& link_;
-  wire::FrameDecoder decoder_;
+  wire::FrameDecoderN<wire::kMaxLinkPayload> decoder_;
+  wire::LinkKeys keys_;
+  wire::ReplayWindow window_;
+  bool keyed_ = false;
+  bool last_hello_key_ = false;
+  const char* refusal_ = nullptr;
   uint8_t rx_[kRxChunk];
   size_t rx_len_ = 0, rx_pos_ = 0;
-  uint8_t tx_payload_[wire::kMaxEnvelopeSize];
-  uint8_t tx_frame_[wire::kMaxFrameSize];
+  uint8_t tx_payload_[wire::kMaxLinkPayload];
+  uint8_t tx_frame_[wire::kMaxAuthFrameSize];
   uint32_t seq_ = 0;
   uint32_t last_peer_seq_ = 0;
   uint32_t connections_ = 0;

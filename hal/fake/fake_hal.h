@@ -13,6 +13,23 @@ class FakeClock final : public Clock {
   uint64_t now_us = 0;
 };
 
+/// Reproducible "random" bytes (xorshift64*, seeded), or a failing source for tests.
+class FakeRandom final : public Random {
+ public:
+  bool fill(uint8_t* buf, size_t n) override {
+    if (fail) return false;
+    for (size_t i = 0; i < n; ++i) {
+      state ^= state >> 12;
+      state ^= state << 25;
+      state ^= state >> 27;
+      buf[i] = uint8_t((state * 0x2545F4914F6CDD1Dull) >> 56);
+    }
+    return true;
+  }
+  uint64_t state = 0x9E3779B97F4A7C15ull;
+  bool fail = false;
+};
+
 /// Each joint is an inertia with viscous damping driven by the commanded torque plus a
 /// test-set disturbance torque: J qdd = tau + disturbance - b qd.
 class FakeArm final : public Arm {
@@ -177,8 +194,9 @@ struct FakeBoard {
   FakeGlove glove;
   FakeByteLink link;
   FakeNvStore store;
+  FakeRandom random;
   /// The HAL with every device present.
-  Hal hal() { return Hal{clock, link, store, {&arm, &gripper, &glove}, "fake"}; }
+  Hal hal() { return Hal{clock, link, store, {&arm, &gripper, &glove}, "fake", &random}; }
   /// Advances fake time and the fake devices by dt_us.
   void advance(uint64_t dt_us) {
     clock.now_us += dt_us;

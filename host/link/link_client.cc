@@ -1,5 +1,7 @@
 #include "host/link/link_client.h"
 
+#include <sys/random.h>
+
 #include <chrono>
 #include <cstdio>
 
@@ -37,7 +39,12 @@ std::string bodyName(const Envelope& env) {
   return field ? field->name() : "body " + std::to_string(int(env.body_case()));
 }
 
-LinkClient::LinkClient(LinkClientOptions options) : opt_(std::move(options)) {}
+LinkClient::LinkClient(LinkClientOptions options) : opt_(std::move(options)) {
+  if (!opt_.link_key.empty() && !keys_.setPsk(opt_.link_key.data(), opt_.link_key.size()))
+    throw Error("link key of " + std::to_string(opt_.link_key.size()) + " bytes: a link key has " +
+                std::to_string(wire::kLinkKeyMinSize) + " to " + std::to_string(wire::kLinkKeyMaxSize) +
+                " bytes");
+}
 
 LinkClient::~LinkClient() { close(); }
 
@@ -123,11 +130,80 @@ uint32_t LinkClient::sendLocked(Envelope& env) {
     throw Error(url_ + ": a " + bodyName(env) + " envelope of " +
                 std::to_string(payload.size()) + " bytes is over the firmware's bound of " +
                 std::to_string(wire::kMaxEnvelopeSize) + " bytes (see proto/link.options)");
-  const std::string frame = encodeFrame(payload);
+  const std::string frame = encodeFrame(opt_.link_key.empty() ? payload : seal(env, payload));
   transport_->writeAll(reinterpret_cast<const uint8_t*>(frame.data()), frame.size(), 2.0);
   std::lock_guard<std::mutex> lock(mu_);
   ++counters_.tx_frames;
   return env.seq();
+}
+
+std::string LinkClient::seal(const Envelope& env, const std::string& payload) {
+  std::lock_guard<std::mutex> a(auth_mu_);
+  const wire::KeyId id = keys_.hasSession() ? wire::KeyId::kSession : wire::KeyId::kHello;
+  if (id == wire::KeyId::kHello && env.body_case() != Envelope::kHello)
+    throw Error(url_ + ": no authenticated session for a " + bodyName(env) +
+                " envelope: the link's Hello comes first");
+  std::string sealed(payload.size() + wire::kAuthOverhead, '\0');
+  const size_t n = keys_.seal(id, wire::Direction::kHostToFirmware,
+                              reinterpret_cast<const uint8_t*>(payload.data()), payload.size(),
+                              reinterpret_cast<uint8_t*>(sealed.data()), sealed.size());
+  if (n != sealed.size()) throw Error(url_ + ": cannot seal a " + bodyName(env) + " envelope");
+  return sealed;
+}
+
+bool LinkClient::openFrame(const uint8_t* p, size_t n, Envelope& env) {
+  auto count = [this](uint64_t HostLinkCounters::*c) {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++(counters_.*c);
+    return false;
+  };
+  auto parse = [&](const uint8_t* e, size_t en) {
+    if (env.ParseFromArray(e, int(en))) return true;
+    return count(&HostLinkCounters::decode_error);
+  };
+  if (opt_.link_key.empty()) {
+    if (wire::isAuthenticated(p, n)) return count(&HostLinkCounters::auth_unexpected);
+    if (n > wire::kMaxEnvelopeSize) return count(&HostLinkCounters::oversize);
+    return parse(p, n);
+  }
+  if (!wire::isAuthenticated(p, n)) {
+    // The firmware refuses in plain what it cannot authenticate; nothing else is taken.
+    if (n <= wire::kMaxEnvelopeSize && env.ParseFromArray(p, int(n)) && env.has_hello() &&
+        !env.hello().accepted())
+      return true;
+    return count(&HostLinkCounters::auth_missing);
+  }
+  std::lock_guard<std::mutex> a(auth_mu_);
+  const uint8_t* e = nullptr;
+  size_t en = 0;
+  wire::KeyId id{};
+  const wire::AuthResult r = keys_.open(wire::Direction::kFirmwareToHost, p, n, &e, &en, &id);
+  if (r == wire::AuthResult::kOk && id == wire::KeyId::kSession) {
+    if (!parse(e, en)) return false;
+    switch (rx_window_.check(env.seq())) {
+      case wire::ReplayWindow::Verdict::kFresh: rx_window_.accept(env.seq()); return true;
+      case wire::ReplayWindow::Verdict::kReplayed: return count(&HostLinkCounters::replayed);
+      case wire::ReplayWindow::Verdict::kReordered: return count(&HostLinkCounters::reordered);
+    }
+  }
+  // The firmware's Hello that starts a session: its nonce gives the key that must open it.
+  if ((r == wire::AuthResult::kNoSession || r == wire::AuthResult::kBadTag) && nonce_drawn_ &&
+      p[1] == uint8_t(wire::KeyId::kSession)) {
+    Envelope h;
+    if (h.ParseFromArray(p + 2, int(n - wire::kAuthOverhead)) && h.has_hello() &&
+        h.hello().nonce().size() == wire::kNonceSize) {
+      wire::LinkKeys candidate = keys_;
+      candidate.startSession(host_nonce_, reinterpret_cast<const uint8_t*>(h.hello().nonce().data()));
+      if (candidate.open(wire::Direction::kFirmwareToHost, p, n, &e, &en, &id) == wire::AuthResult::kOk) {
+        keys_ = candidate;
+        rx_window_.reset();
+        rx_window_.accept(h.seq());
+        env = std::move(h);
+        return true;
+      }
+    }
+  }
+  return count(&HostLinkCounters::auth_failed);
 }
 
 uint32_t LinkClient::send(Envelope env) {
@@ -142,6 +218,19 @@ Hello LinkClient::hello() {
   h->set_protocol_version(opt_.protocol_version);
   h->set_schema_hash(opt_.schema_hash);
   h->set_board(opt_.board);
+  if (!opt_.link_key.empty()) {
+    std::lock_guard<std::mutex> a(auth_mu_);
+    if (!nonce_drawn_) {
+      size_t done = 0;
+      while (done < sizeof(host_nonce_)) {
+        const ssize_t got = getrandom(host_nonce_ + done, sizeof(host_nonce_) - done, 0);
+        if (got <= 0) throw Error(url_ + ": no random bytes for the link's nonce");
+        done += size_t(got);
+      }
+      nonce_drawn_ = true;
+    }
+    h->set_nonce(std::string(reinterpret_cast<const char*>(host_nonce_), sizeof(host_nonce_)));
+  }
   const auto deadline = deadlineIn(opt_.hello_timeout_s);
   std::unique_lock<std::mutex> lock(mu_);
   peer_hello_.reset();
@@ -337,7 +426,7 @@ void LinkClient::handle(const Envelope& env) {
 }
 
 void LinkClient::readerLoop() {
-  wire::FrameDecoder decoder;
+  wire::FrameDecoderN<wire::kMaxLinkPayload> decoder;
   uint8_t buf[4096];
   try {
     for (;;) {
@@ -361,11 +450,7 @@ void LinkClient::readerLoop() {
           continue;
         }
         Envelope env;
-        if (!env.ParseFromArray(decoder.payload(), int(decoder.size()))) {
-          std::lock_guard<std::mutex> lock(mu_);
-          ++counters_.decode_error;
-          continue;
-        }
+        if (!openFrame(decoder.payload(), decoder.size(), env)) continue;
         {
           std::lock_guard<std::mutex> lock(mu_);
           if (env.body_case() == Envelope::BODY_NOT_SET) {

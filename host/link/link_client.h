@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "host/link/transport.h"
+#include "wire/link_auth.h"
 #include "proto/link.pb.h"
 #include "proto/schema_hash.h"
 
@@ -36,6 +37,9 @@ struct LinkClientOptions {
   uint32_t protocol_version = proto::kProtocolVersion;
   uint32_t schema_hash = proto::kSchemaHash;
   std::string board = "host";
+  /// The link's pre-shared key (common/link_key.h reads a key file); empty speaks the plain
+  /// link. With a key every frame is authenticated (docs/link.md "Authenticated link").
+  std::vector<uint8_t> link_key;
   /// How many recent Telemetry messages waitTelemetry() can look back over.
   size_t telemetry_history = 4096;
 };
@@ -52,6 +56,11 @@ struct HostLinkCounters {
   uint64_t seq_gaps = 0;      ///< firmware envelopes missing from its seq sequence (lost)
   uint64_t tx_frames = 0;     ///< frames this host sent
   uint64_t telemetry = 0;     ///< Telemetry messages received
+  uint64_t auth_failed = 0;      ///< frames whose tag did not match (another key, altered bytes)
+  uint64_t auth_missing = 0;     ///< plain frames on an authenticated link (refusals excepted)
+  uint64_t auth_unexpected = 0;  ///< authenticated frames, but this host has no key
+  uint64_t replayed = 0;         ///< envelopes whose seq was already accepted in this session
+  uint64_t reordered = 0;        ///< envelopes older than the newest accepted one
 };
 
 class LinkClient {
@@ -68,8 +77,9 @@ class LinkClient {
   /// Sends Hello{protocol_version, schema_hash, board} (again every 0.5 s until answered)
   /// and waits for the firmware's Hello. Throws apprentice::Error, naming both sides'
   /// versions and schema hashes, when they differ; naming the firmware's reason when it
-  /// refused; and on timeout. On success starts the heartbeat and returns the firmware's
-  /// Hello (its board name).
+  /// refused (a wrong key, a key on one side only); and on timeout. On success starts the
+  /// heartbeat and returns the firmware's Hello (its board name). With a link key the Hello
+  /// carries a fresh nonce and the firmware's answer starts the session.
   Hello hello();
   /// connect(url) then hello().
   Hello open(const std::string& url);
@@ -125,6 +135,12 @@ class LinkClient {
   void readerLoop();
   void heartbeatLoop();
   void handle(const Envelope& env);
+  /// The envelope of a received frame's payload, authenticated as the link requires; false
+  /// (counted) when the frame is refused.
+  bool openFrame(const uint8_t* p, size_t n, Envelope& env);
+  /// payload (env serialized) as an authenticated payload: under the session key, or the
+  /// hello key for a Hello before the session.
+  std::string seal(const Envelope& env, const std::string& payload);
   void fail(const std::string& why);
   void throwIfFailed(std::unique_lock<std::mutex>& lock) const;
   uint32_t sendLocked(Envelope& env);
@@ -136,6 +152,12 @@ class LinkClient {
 
   mutable std::mutex tx_mu_;  // serializes writes; guards tx_seq_
   uint32_t tx_seq_ = 0;
+
+  std::mutex auth_mu_;  // the keys, nonce and window (reader and senders use them)
+  wire::LinkKeys keys_;
+  wire::ReplayWindow rx_window_;
+  uint8_t host_nonce_[wire::kNonceSize] = {};
+  bool nonce_drawn_ = false;
 
   mutable std::mutex mu_;  // everything below
   std::condition_variable cv_;

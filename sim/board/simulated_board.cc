@@ -71,7 +71,7 @@ SimulatedBoard::SimulatedBoard(hal::ByteLink& link, const BoardOptions& o)
       hal_{clock_, link, *store_,
            {o.devices.arm ? &arm_ : nullptr, o.devices.gripper ? &gripper_ : nullptr,
             o.devices.glove ? &glove_ : nullptr},
-           kBoardName},
+           kBoardName, &random_},
       pacer_(o.speedup) {
   world_.loadScene(o.scene);
   cameras_.loadScene(world_.scene());

@@ -37,6 +37,7 @@
 #include "sim/board/pacer.h"
 #include "sim/board/sim_cameras.h"
 #include "sim/board/sim_nv_store.h"
+#include "sim/board/sim_random.h"
 #include "sim/glove/live_hand.h"
 #include "sim/glove/sim_glove.h"
 #include "sim/operator/teleoperator.h"
@@ -205,6 +206,7 @@ class SimulatedBoard {
   std::string store_path_;
   bool temp_store_ = false;
   std::unique_ptr<SimNvStore> store_;
+  SimRandom random_;
   hal::Hal hal_;
   std::unique_ptr<fw::Firmware> owned_firmware_;
   fw::Firmware* firmware_ = nullptr;

@@ -4,19 +4,22 @@
 // with the sim-only endpoint for scenes, ground truth and the simulated person.
 //
 //   apprentice-firmware --link tcp://127.0.0.1:0 [--sim tcp://127.0.0.1:0] [--scene S.json]
-//                       [--speedup 1] [--store nv.bin] [--duration-s 0] [--viewer]
+//                       [--speedup 1] [--store nv.bin] [--duration-s 0] [--viewer] [--key FILE]
 // Prints "sim URL" on stderr and then, when ready to serve, the one line "link URL" on stdout.
 #include <signal.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "common/error.h"
 #include "common/files.h"
+#include "common/link_key.h"
 #include "sim/board/simulated_board.h"
 #include "sim/link/open_firmware_link.h"
 #include "sim/link/sim_endpoint_server.h"
@@ -25,6 +28,15 @@ namespace {
 
 volatile sig_atomic_t g_stop = 0;
 void onSignal(int) { g_stop = 1; }
+
+/// The host part of tcp://HOST:PORT, or "" for another kind of link.
+std::string tcpHost(const std::string& spec) {
+  const std::string prefix = "tcp://";
+  if (spec.rfind(prefix, 0) != 0) return "";
+  const std::string rest = spec.substr(prefix.size());
+  const auto colon = rest.rfind(':');
+  return colon == std::string::npos ? rest : rest.substr(0, colon);
+}
 
 std::string parseEndpointHostPort(const std::string& url, uint16_t& port) {
   const std::string prefix = "tcp://";
@@ -44,7 +56,8 @@ int run(int argc, char** argv) {
   namespace sim = apprentice::sim;
   CLI::App app{"apprentice-firmware: the Apprentice firmware running on the simulated robot",
                "apprentice-firmware"};
-  std::string link_spec = "tcp://127.0.0.1:0", sim_url = "tcp://127.0.0.1:0", scene_path, schema_hash_text;
+  std::string link_spec = "tcp://127.0.0.1:0", sim_url = "tcp://127.0.0.1:0", scene_path, schema_hash_text,
+              key_path;
   double duration_s = 0.0;
   sim::BoardOptions options;
   options.static_firmware = true;  // its RAM in .bss, as on the board
@@ -63,6 +76,9 @@ int run(int argc, char** argv) {
   app.add_flag("--viewer", options.viewer,
                "show the live simulation in Simbody's visualizer (needs a display; headless by default)");
   app.add_option("--glove-seed", options.glove_seed, "seed of the glove's sensor noise")->capture_default_str();
+  app.add_option("--key", key_path,
+                 "pre-shared link key file (hex, mode 0600): authenticate every frame (docs/link.md); "
+                 "required to serve a non-loopback address");
   app.add_option("--schema-hash", schema_hash_text,
                  "for tests: act as a firmware built from a schema with this hash (hex)");
   try {
@@ -76,6 +92,20 @@ int run(int argc, char** argv) {
     char* end = nullptr;
     options.firmware.schema_hash = static_cast<uint32_t>(std::strtoul(schema_hash_text.c_str(), &end, 16));
     if (*end != '\0') throw apprentice::Error("--schema-hash: not a hex number: " + schema_hash_text);
+  }
+  const std::string link_host = tcpHost(link_spec);
+  if (!link_host.empty() && key_path.empty() && !apprentice::isLoopbackHost(link_host))
+    throw apprentice::Error("--link " + link_spec + ": serving a non-loopback address needs --key FILE, a "
+                            "pre-shared link key (docs/link.md); without one anyone who reaches the port "
+                            "could drive the arm");
+  const std::string sim_host_part = tcpHost(sim_url);
+  if (!sim_host_part.empty() && !apprentice::isLoopbackHost(sim_host_part))
+    throw apprentice::Error("--sim " + sim_url + ": the sim endpoint is not authenticated and serves a "
+                            "loopback address only, e.g. tcp://127.0.0.1:0");
+  if (!key_path.empty()) {
+    const std::vector<uint8_t> key = apprentice::readLinkKeyFile(key_path);
+    std::copy(key.begin(), key.end(), options.firmware.link_key);
+    options.firmware.link_key_size = static_cast<uint8_t>(key.size());
   }
   if (!scene_path.empty()) apprentice::readJsonFile(scene_path, options.scene);
   options.ground_truth = !no_ground_truth;

@@ -1,6 +1,6 @@
 apprentice_test(firmware_tests
   SOURCES arm_model_test.cc trajectory_test.cc store_test.cc firmware_test.cc virtual_fixture_test.cc
-    hand_tracker_test.cc hand_kalman_test.cc link_session_test.cc safety_test.cc motion_supervisor_test.cc
+    hand_tracker_test.cc hand_kalman_test.cc link_session_test.cc link_auth_session_test.cc safety_test.cc motion_supervisor_test.cc
     jaw_gripper_test.cc teleoperation_test.cc model_upload_test.cc
   LIBS apprentice_firmware apprentice_hal_fake)
 apprentice_test(firmware_alloc_tests SOURCES alloc_test.cc LIBS apprentice_firmware apprentice_hal_fake)

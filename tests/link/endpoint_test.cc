@@ -42,7 +42,7 @@ apprentice_link_Envelope heartbeat(uint32_t seq) {
 
 uint32_t rxTotal(const apprentice_link_LinkCounters& c) {
   return c.frames_ok + c.bad_crc + c.bad_cobs + c.oversize + c.truncated + c.decode_error +
-         c.unknown_body;
+         c.unknown_body + c.auth_failed + c.auth_missing + c.auth_unexpected + c.replayed + c.reordered;
 }
 
 TEST(LinkEndpoint, ReceivesEnvelopesAndTracksPeerSeq) {
@@ -206,7 +206,8 @@ TEST(LinkEndpoint, TenThousandRandomOrCorruptedFramesAllCounted) {
   auto expectPayload = [&](const Bytes& p) {
     apprentice_link_Envelope env = apprentice_link_Envelope_init_zero;
     pb_istream_t in = pb_istream_from_buffer(p.data(), p.size());
-    if (!pb_decode(&in, apprentice_link_Envelope_fields, &env)) ++want.decode_error;
+    if (!p.empty() && p[0] == kAuthMarker) ++want.auth_unexpected;  // this endpoint has no key
+    else if (!pb_decode(&in, apprentice_link_Envelope_fields, &env)) ++want.decode_error;
     else if (env.which_body == 0) ++want.unknown_body;
     else { ++want.frames_ok; valid_seqs.push_back(env.seq); }
   };
@@ -248,8 +249,8 @@ TEST(LinkEndpoint, TenThousandRandomOrCorruptedFramesAllCounted) {
         ++want.bad_cobs;
         break;
       }
-      case 3: {  // oversize
-        wire = randomNonZero(kMaxFrameSize + rng() % 2000);
+      case 3: {  // oversize: longer than the largest (authenticated) frame the decoder holds
+        wire = randomNonZero(kMaxAuthFrameSize + rng() % 2000);
         wire.push_back(0);
         ++want.oversize;
         break;
