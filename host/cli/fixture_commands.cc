@@ -44,6 +44,7 @@ std::string fmt(const char* f, double v) {
 
 void addRobotOptions(CLI::App* c, fr::SimRobotOptions& o) {
   c->add_option("--link", o.link_url, "firmware link URL; without it a simulated robot is started");
+  c->add_option("--key", o.key_path, "pre-shared link key file (hex, mode 0600): authenticate the link");
   c->add_option("--sim", o.sim_url, "sim endpoint URL of that firmware (drives the simulated operator)");
   c->add_option("--speedup", o.speedup, "embedded simulator: sim time per wall time, (0, 20]")->capture_default_str();
 }

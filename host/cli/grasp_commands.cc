@@ -120,7 +120,7 @@ void runTrain(const TrainArgs& a) {
 
 // ---- grasp recognize -----------------------------------------------------------------------
 struct RecognizeArgs {
-  std::string model, input, link, mapping, save;
+  std::string model, input, link, mapping, save, key;
   double fraction = 1.0;
   int frames = 0;  // 0: still-hand segmentation
   StillHandOptions still;
@@ -140,7 +140,7 @@ GloveRecording recordFromLink(const RecognizeArgs& a) {
   StillHandSegmenter segmenter(a.still, 30.0);  // validates the still-hand options
   StillHandSegmenter::Phase shown = segmenter.phase();
   std::string failure;
-  link::LinkClient client;
+  link::LinkClient client(link::linkOptionsWithKey(a.key));
   client.open(a.link);
   GloveRecording rec;
   rec.set_rate_hz(30.0);
@@ -407,6 +407,7 @@ CommandRegistrar reg([](CLI::App& root) {
   auto* in = recog->add_option("--input", ra->input, "glove recording (.pb)");
   auto* link = recog->add_option("--link", ra->link, "firmware link URL: record the glove stream");
   in->excludes(link);
+  recog->add_option("--key", ra->key, "with --link: pre-shared link key file (hex, mode 0600)")->needs(link);
   recog->add_option("--frames", ra->frames,
                     "with --link: record this many glove samples (30 Hz) as the grasp; "
                     "0 (default): find the grasp by still-hand segmentation");

@@ -69,6 +69,9 @@ void addSim(CLI::App& root) {
   c->add_option("--speedup", *speedup, "sim time per wall time (0 = unpaced)")->capture_default_str();
   auto viewer = std::make_shared<bool>(false);
   c->add_flag("--viewer", *viewer, "show the live simulation in Simbody's visualizer (needs a display)");
+  auto key = std::make_shared<std::string>();
+  c->add_option("--key", *key, "pre-shared link key file (hex, mode 0600): authenticate the link; "
+                               "required for a non-loopback --link");
   c->callback([=] {
     std::vector<std::string> args = {robot::firmwareExecutable(), "--link", *link, "--sim", *sim,
                                      "--speedup", std::to_string(*speedup)};
@@ -77,6 +80,7 @@ void addSim(CLI::App& root) {
       args.push_back(*scene);
     }
     if (*viewer) args.push_back("--viewer");
+    if (!key->empty()) args.insert(args.end(), {"--key", *key});
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

@@ -16,6 +16,8 @@ namespace apprentice::cli {
 void Connection::addOptions(CLI::App* c, bool with_sim, bool with_scene_and_json) {
   c->add_option("--link", link_url, "firmware link URL (tcp://HOST:PORT or serial:/dev/tty..?baud=N); "
                                     "without it a simulated robot is started");
+  c->add_option("--key", key_path, "pre-shared link key file (hex, mode 0600): authenticate the link "
+                                   "(docs/link.md); the simulated robot started here gets it too");
   if (with_sim)
     c->add_option("--sim", sim_url, "sim-only endpoint URL of that firmware (scenes, cameras, ground truth)");
   if (with_scene_and_json) c->add_option("--scene", scene_path, "scene file for the embedded simulator (JSON Scene)");
@@ -67,6 +69,7 @@ void Connection::startSimulatorIfNeeded() {
   o.scene_path = scene_path;
   o.speedup = speedup;
   if (no_ground_truth) o.extra_args.push_back("--no-ground-truth");
+  if (!key_path.empty()) o.extra_args.insert(o.extra_args.end(), {"--key", key_path});
   process = std::make_unique<robot::SimProcess>(o);
   link_url = process->linkUrl();
   sim_url = process->simUrl();
@@ -74,7 +77,7 @@ void Connection::startSimulatorIfNeeded() {
 
 link::LinkClient& Connection::open() {
   startSimulatorIfNeeded();
-  client = std::make_unique<link::LinkClient>();
+  client = std::make_unique<link::LinkClient>(link::linkOptionsWithKey(key_path));
   client->open(link_url);
   return *client;
 }

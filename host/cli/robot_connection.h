@@ -17,12 +17,13 @@ namespace apprentice::cli {
 
 struct Connection {
   std::string link_url, sim_url, scene_path;
+  std::string key_path;  ///< --key: the link's pre-shared key file (an authenticated link)
   double speedup = 1.0;
   bool json = false;
   /// The simulated robot started here refuses ground truth until revealed (--no-ground-truth).
   bool no_ground_truth = false;
 
-  /// --link, --sim (with_sim), --speedup, and --scene and --json (with_scene_and_json; a
+  /// --link, --key, --sim (with_sim), --speedup, and --scene and --json (with_scene_and_json; a
   /// command whose --scene means something else, or that adds --json itself, leaves them out).
   void addOptions(CLI::App* c, bool with_sim = true, bool with_scene_and_json = true);
   /// For a command that needs the firmware and its sim endpoint together: --speedup >= 0,

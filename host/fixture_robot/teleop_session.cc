@@ -30,12 +30,13 @@ SimRobot::SimRobot(const SimRobotOptions& o) {
   if (link_url.empty()) {
     robot::SimProcessOptions po;
     po.speedup = o.speedup;
+    if (!o.key_path.empty()) po.extra_args = {"--key", o.key_path};
     process_ = std::make_unique<robot::SimProcess>(po);
     link_url = process_->linkUrl();
     sim_url = process_->simUrl();
     speedup_ = o.speedup;
   }
-  link_ = std::make_unique<link::LinkClient>();
+  link_ = std::make_unique<link::LinkClient>(link::linkOptionsWithKey(o.key_path));
   link_->open(link_url);
   sim_ = std::make_unique<link::SimClient>(sim_url);
 }

@@ -23,6 +23,7 @@ namespace apprentice::fixture_robot {
 struct SimRobotOptions {
   std::string link_url;   ///< firmware link URL; empty: start apprentice-firmware
   std::string sim_url;    ///< its sim endpoint URL (required with link_url)
+  std::string key_path;   ///< the link's pre-shared key file; empty: a plain link
   /// Simulated time per wall time of a simulator started here. Host heartbeats are wall
   /// clock and the firmware watchdog counts firmware time, so unpaced runs are refused; 3 is
   /// comfortable on a loaded 2-core machine.

@@ -7,6 +7,7 @@
 
 #include "wire/frame.h"
 #include "common/error.h"
+#include "common/link_key.h"
 #include "host/link/framing.h"
 
 namespace apprentice::link {
@@ -37,6 +38,12 @@ std::string bodyName(const Envelope& env) {
   if (env.body_case() == Envelope::BODY_NOT_SET) return "none";
   const auto* field = Envelope::descriptor()->FindFieldByNumber(int(env.body_case()));
   return field ? field->name() : "body " + std::to_string(int(env.body_case()));
+}
+
+LinkClientOptions linkOptionsWithKey(const std::string& key_path) {
+  LinkClientOptions o;
+  if (!key_path.empty()) o.link_key = readLinkKeyFile(key_path);
+  return o;
 }
 
 LinkClient::LinkClient(LinkClientOptions options) : opt_(std::move(options)) {

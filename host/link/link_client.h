@@ -44,6 +44,10 @@ struct LinkClientOptions {
   size_t telemetry_history = 4096;
 };
 
+/// Client options with the pre-shared key of the key file at key_path (common/link_key.h),
+/// or the defaults when key_path is empty. Throws apprentice::Error for a bad key file.
+LinkClientOptions linkOptionsWithKey(const std::string& key_path);
+
 /// What the host received and dropped on the link, by reason.
 struct HostLinkCounters {
   uint64_t frames_ok = 0;     ///< envelopes decoded

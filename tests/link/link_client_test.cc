@@ -25,12 +25,40 @@ namespace {
 using ::testing::HasSubstr;
 using testing::waitFor;
 
+/// The firmware's byte link with a hand in it: it can hold back the next frame written and
+/// let it go later (a reordered frame), or write the last frame again (a replayed one).
+class MeddlingLink final : public hal::ByteLink {
+ public:
+  explicit MeddlingLink(hal::ByteLink& inner) : inner_(inner) {}
+  size_t read(uint8_t* buf, size_t max) override { return inner_.read(buf, max); }
+  size_t writable() const override { return inner_.writable(); }
+  bool connected() const override { return inner_.connected(); }
+  size_t write(const uint8_t* buf, size_t n) override {
+    last_.assign(buf, buf + n);
+    if (hold_next) {
+      hold_next = false;
+      held_ = last_;
+      return n;
+    }
+    return inner_.write(buf, n);
+  }
+  void replayLast() { inner_.write(last_.data(), last_.size()); }
+  void releaseHeld() { inner_.write(held_.data(), held_.size()); }
+  bool hold_next = false;
+
+ private:
+  hal::ByteLink& inner_;
+  std::vector<uint8_t> last_, held_;
+};
+
 class FakeFirmware {
  public:
   explicit FakeFirmware(const std::string& spec = "tcp://127.0.0.1:0",
-                        uint32_t claim_hash = proto::kSchemaHash, bool answer_hello = true)
-      : link_(sim::openFirmwareLink(spec)), ep_(*link_), claim_hash_(claim_hash),
+                        uint32_t claim_hash = proto::kSchemaHash, bool answer_hello = true,
+                        const std::vector<uint8_t>& key = {})
+      : link_(sim::openFirmwareLink(spec)), meddle_(*link_), ep_(meddle_), claim_hash_(claim_hash),
         answer_hello_(answer_hello) {
+    if (!key.empty()) ep_.setKey(key.data(), key.size());
     thread_ = std::thread([this] { loop(); });
   }
   ~FakeFirmware() {
@@ -44,6 +72,8 @@ class FakeFirmware {
   std::atomic<int> commands{0};
   std::atomic<bool> handshaken{false};
   /// Raw bytes to write to the link from the firmware thread (garbage injection).
+  /// What the meddling link does, from the firmware thread at its next tick.
+  std::atomic<bool> replay_last{false}, hold_next{false}, release_held{false};
   void injectRaw(const std::string& bytes) {
     std::lock_guard<std::mutex> lock(mu_);
     raw_ += bytes;
@@ -82,6 +112,13 @@ class FakeFirmware {
                            in.body.hello.schema_hash == claim_hash_;
         h.accepted = match;
         if (!match) std::strcpy(h.reason, "schema hash mismatch");
+        if (ep_.requiresAuthentication()) {
+          uint8_t fw_nonce[wire::kNonceSize];
+          std::memset(fw_nonce, 0x42, sizeof(fw_nonce));
+          ep_.startSession(in.body.hello.nonce.bytes, fw_nonce);
+          h.nonce.size = wire::kNonceSize;
+          std::memcpy(h.nonce.bytes, fw_nonce, sizeof(fw_nonce));
+        }
         handshaken = match;
         reply(env);
         return;
@@ -135,6 +172,9 @@ class FakeFirmware {
         env.body.telemetry.position_rad[0] = float(time_us_ * 1e-6);
         reply(env);
       }
+      if (replay_last.exchange(false)) meddle_.replayLast();
+      if (hold_next.exchange(false)) meddle_.hold_next = true;
+      if (release_held.exchange(false)) meddle_.releaseHeld();
       {
         std::lock_guard<std::mutex> lock(mu_);
         if (!raw_.empty() && link_->writable() >= raw_.size()) {
@@ -148,6 +188,7 @@ class FakeFirmware {
   }
 
   std::unique_ptr<sim::SimByteLink> link_;
+  MeddlingLink meddle_;
   fw::LinkEndpoint ep_;
   uint32_t claim_hash_;
   bool answer_hello_;
@@ -348,6 +389,84 @@ TEST(LinkClient, MisuseIsRejected) {
   huge.mutable_model_chunk()->set_data(std::string(1000, 'x'));
   EXPECT_THAT([&] { client.send(huge); },
               ::testing::ThrowsMessage<Error>(HasSubstr("over the firmware's bound")));
+}
+
+}  // namespace
+}  // namespace apprentice::link
+
+namespace apprentice::link {
+namespace {
+
+const std::vector<uint8_t> kKey(32, 0x3c);
+
+LinkClientOptions keyed(const std::vector<uint8_t>& key) {
+  LinkClientOptions o;
+  o.link_key = key;
+  return o;
+}
+
+TEST(LinkClientAuthenticated, HandshakeCommandsAndTelemetryUnderTheSessionKey) {
+  FakeFirmware fw("tcp://127.0.0.1:0", proto::kSchemaHash, true, kKey);
+  LinkClient client(keyed(kKey));
+  EXPECT_TRUE(client.open(fw.url()).accepted());
+  EXPECT_EQ(client.command(jointMove(6)).result(), RESULT_OK);
+  Envelope tc;
+  tc.mutable_telemetry_config()->set_telemetry_hz(1000);
+  ASSERT_EQ(client.command(tc).result(), RESULT_OK);
+  client.waitTelemetry([](const Telemetry&) { return true; }, 5.0);
+  const Status st = client.status();
+  EXPECT_EQ(st.link().auth_failed() + st.link().auth_missing() + st.link().replayed(), 0u);
+  const HostLinkCounters c = client.counters();
+  EXPECT_EQ(c.auth_failed + c.auth_missing + c.replayed + c.reordered, 0u);
+  EXPECT_GT(c.telemetry, 0u);
+}
+
+TEST(LinkClientAuthenticated, AReplayedAndAReorderedFrameFromTheFirmwareAreRefusedAndCounted) {
+  FakeFirmware fw("tcp://127.0.0.1:0", proto::kSchemaHash, true, kKey);
+  LinkClient client(keyed(kKey));
+  client.open(fw.url());
+  Envelope tc;
+  tc.mutable_telemetry_config()->set_telemetry_hz(1000);
+  ASSERT_EQ(client.command(tc).result(), RESULT_OK);
+  client.waitTelemetry([](const Telemetry&) { return true; }, 5.0);
+  fw.replay_last = true;
+  EXPECT_TRUE(waitFor([&] { return client.counters().replayed >= 1; }, 5.0));
+  fw.hold_next = true;
+  client.waitTelemetry([](const Telemetry&) { return true; }, 5.0);
+  client.waitTelemetry([](const Telemetry&) { return true; }, 5.0);
+  fw.release_held = true;
+  EXPECT_TRUE(waitFor([&] { return client.counters().reordered >= 1; }, 5.0));
+  EXPECT_EQ(client.counters().auth_failed, 0u);
+}
+
+TEST(LinkClientAuthenticated, AWrongKeyAndAMissingKeyAreClearErrors) {
+  {
+    // The fake firmware does not refuse in plain (that is the session's job, tested in
+    // firmware_tests): a host with another key hears nothing it can authenticate.
+    FakeFirmware fw("tcp://127.0.0.1:0", proto::kSchemaHash, true, kKey);
+    LinkClientOptions o = keyed(std::vector<uint8_t>(32, 0x99));
+    o.hello_timeout_s = 0.5;
+    LinkClient client(o);
+    EXPECT_THROW(client.open(fw.url()), Error);
+    EXPECT_GE(fw.countersSnapshot().auth_failed, 1u);
+  }
+  {
+    // A keyed host against a plain firmware: the firmware counts the frame it cannot read.
+    FakeFirmware fw;
+    LinkClientOptions o = keyed(kKey);
+    o.hello_timeout_s = 0.5;
+    LinkClient client(o);
+    EXPECT_THROW(client.open(fw.url()), Error);
+    EXPECT_GE(fw.countersSnapshot().auth_unexpected, 1u);
+  }
+  EXPECT_THAT([] { LinkClient c(keyed(std::vector<uint8_t>(8, 1))); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("16 to 64 bytes")));
+  // Nothing but a Hello goes out before the session.
+  FakeFirmware fw("tcp://127.0.0.1:0", proto::kSchemaHash, true, kKey);
+  LinkClient client(keyed(kKey));
+  client.connect(fw.url());
+  EXPECT_THAT([&] { client.command(jointMove(6)); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("Hello comes first")));
 }
 
 }  // namespace
