@@ -1,4 +1,4 @@
-// Robot subcommands: sim, status, move, grip, pick, place, telemetry, demo. Without --link
+// Robot subcommands: sim, keygen, status, move, grip, pick, place, telemetry, demo. Without --link
 // each starts its own simulated robot (apprentice-firmware) and stops it when done.
 #include <unistd.h>
 
@@ -17,6 +17,7 @@
 #include "host/cli/report_output.h"
 #include "common/error.h"
 #include "common/files.h"
+#include "common/link_key.h"
 #include "host/link/glove_stream.h"
 #include "host/link/link_client.h"
 #include "host/link/sim_client.h"
@@ -86,6 +87,17 @@ void addSim(CLI::App& root) {
     argv.push_back(nullptr);
     execvp(argv[0], argv.data());
     throw Error("cannot run " + args[0] + ": " + std::strerror(errno));
+  });
+}
+
+void addKeygen(CLI::App& root) {
+  auto* c = root.add_subcommand("keygen", "write a new random pre-shared link key (32 bytes, hex, mode 0600)");
+  auto out = std::make_shared<std::string>();
+  c->add_option("--out", *out, "the key file to create (refused if it exists)")->required();
+  c->callback([out] {
+    writeNewLinkKeyFile(*out);
+    std::printf("wrote a new link key to %s: give it to apprentice-firmware and the host as --key %s\n",
+                out->c_str(), out->c_str());
   });
 }
 
@@ -584,6 +596,7 @@ void addSafety(CLI::App& root) {
 
 CommandRegistrar reg([](CLI::App& root) {
   addSim(root);
+  addKeygen(root);
   addSafety(root);
   addStatus(root);
   addMove(root);
