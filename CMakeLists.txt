@@ -10,6 +10,25 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
+# The Cortex-M7 configuration (docs/target.md): the same tree cross-compiled with
+# cmake/arm-none-eabi.cmake, only the firmware's libraries, the board image and the tests that
+# run on the emulated board.
+option(APPRENTICE_TARGET_M7 "Build only the firmware for the Cortex-M7 (with cmake/arm-none-eabi.cmake)" OFF)
+if(APPRENTICE_TARGET_M7)
+  set(APPRENTICE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+  include(cmake/Warnings.cmake)
+  include(cmake/dependency_rules.cmake)
+  include(cmake/target_m7.cmake)
+  enable_testing()
+  add_subdirectory(proto)     # the nanopb half only
+  add_subdirectory(hal)
+  add_subdirectory(wire)
+  add_subdirectory(firmware)  # with firmware/boards/ (the board image)
+  add_subdirectory(tests/target)
+  apprentice_check_dependency_rules()
+  return()
+endif()
+
 option(APPRENTICE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(APPRENTICE_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 

@@ -4,7 +4,8 @@ file(GLOB APPRENTICE_PROTOS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.prot
 set(GEN ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${GEN}/host/proto ${GEN}/nanopb/proto)
 
-# ---- host: libprotobuf C++ for every schema --------------------------------------------
+# ---- host: libprotobuf C++ for every schema (not in the Cortex-M7 configuration) --------
+if(NOT APPRENTICE_TARGET_M7)
 set(HOST_SRCS)
 foreach(p ${APPRENTICE_PROTOS})
   get_filename_component(name ${p} NAME_WE)
@@ -19,6 +20,7 @@ add_library(apprentice_proto_host STATIC ${HOST_SRCS})
 target_include_directories(apprentice_proto_host PUBLIC ${GEN}/host)
 target_link_libraries(apprentice_proto_host PUBLIC protobuf::libprotobuf)
 set_target_properties(apprentice_proto_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # ---- schema hash: both sides compile in the same 32-bit hash of link.proto + link.options --
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/link.proto LINK_PROTO_TEXT)

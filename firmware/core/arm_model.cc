@@ -5,7 +5,8 @@
 namespace apprentice::fw {
 
 ArmModel ArmModel::ur5() {
-  const double h = M_PI / 2;
+  // M_PI is not standard C++; newlib leaves it out under -std=c++17.
+  const double h = 1.57079632679489661923;
   return ArmModel{
       {{0.0, 0.089159, h}, {-0.425, 0.0, 0.0}, {-0.39225, 0.0, 0.0},
        {0.0, 0.10915, h}, {0.0, 0.09465, -h}, {0.0, 0.0823, 0.0}},
