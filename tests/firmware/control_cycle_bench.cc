@@ -119,22 +119,7 @@ BENCHMARK(BM_ControlCycle_CartesianMove)->MinTime(2.0);
 // the weighted step).
 void BM_FixtureStep_8States256Sv(benchmark::State& state) {
   static apprentice_fixture_FixtureModel m;
-  testing::setModelHeader(m, 8);
-  uint32_t r = 12345;
-  auto rnd = [&r] { r = r * 1664525u + 1013904223u; return (r >> 8) * (1.0f / 16777216.0f) * 2.0f - 1.0f; };
-  for (int i = 0; i < 8; ++i) {
-    auto& st = m.states[i];
-    st.direction_count = 3;
-    const float a = i * 0.7f;
-    st.direction[0] = cosf(a);
-    st.direction[1] = sinf(a);
-    st.direction[2] = 0.0f;
-    st.coefficients_count = 256;
-    st.support_vectors_count = 768;
-    for (int k = 0; k < 768; ++k) st.support_vectors[k] = rnd();
-    for (int k = 0; k < 256; ++k) st.coefficients[k] = rnd();
-    st.bias = 0.0f;
-  }
+  testing::fillLargestModel(m);
   static VirtualFixture vf;
   if (vf.set(m, proto::kFixtureSchemaHash) != hal::Status::kOk) {
     state.SkipWithError("model rejected");

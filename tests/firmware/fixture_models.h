@@ -12,45 +12,21 @@
 #include <gtest/gtest.h>
 
 #include "proto/fixture.npb.h"
+#include "tests/firmware/fixture_model_builders.h"
 #include "proto/link.npb.h"
 #include "proto/schema_hash.h"
 
 namespace apprentice::fw::testing {
 
-/// The parts of a model of n states that are not its SVMs: the tests' kernel and sigmoid
-/// widths, xi and dead zone, A with 0.7 on the diagonal and the rest shared evenly, pi uniform.
-inline void setModelHeader(apprentice_fixture_FixtureModel& m, int n, float xi = 0.8f) {
-  m = apprentice_fixture_FixtureModel_init_zero;
-  m.schema_hash = proto::kFixtureSchemaHash;
-  m.kernel_sigma = 2.0f;
-  m.sigmoid_sigma = 0.5f;
-  m.xi = xi;
-  m.dead_zone_m = 0.02f;
-  m.states_count = static_cast<pb_size_t>(n);
-  m.transition_count = static_cast<pb_size_t>(n * n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) m.transition[i * n + j] = i == j ? 0.7f : 0.3f / (n - 1);
-  m.initial_count = static_cast<pb_size_t>(n);
-  for (int i = 0; i < n; ++i) m.initial[i] = 1.0f / n;
-}
-
 inline std::unique_ptr<apprentice_fixture_FixtureModel> lineStatesModel(
     const std::vector<std::array<float, 3>>& dirs, float xi = 0.8f) {
   auto m = std::make_unique<apprentice_fixture_FixtureModel>();
-  const int n = static_cast<int>(dirs.size());
-  setModelHeader(*m, n, xi);
-  for (int i = 0; i < n; ++i) {
-    auto& s = m->states[i];
-    s.direction_count = 3;
-    for (int k = 0; k < 3; ++k) s.direction[k] = dirs[i][k];
-    s.coefficients_count = static_cast<pb_size_t>(n);
-    s.support_vectors_count = static_cast<pb_size_t>(3 * n);
-    for (int j = 0; j < n; ++j) {
-      s.coefficients[j] = j == i ? 8.0f : -8.0f / (n - 1);
-      for (int k = 0; k < 3; ++k) s.support_vectors[3 * j + k] = dirs[j][k];
-    }
-    s.bias = 0.0f;
-  }
+  constexpr size_t kMaxStates = sizeof(m->states) / sizeof(m->states[0]);
+  float d[kMaxStates][3] = {};
+  const int n = static_cast<int>(std::min(dirs.size(), kMaxStates));
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) d[i][k] = dirs[i][k];
+  fillLineStatesModel(*m, d, n, xi);
   return m;
 }
 

@@ -9,43 +9,17 @@
 #include <vector>
 
 #include "proto/schema_hash.h"
+#include "tests/firmware/fixture_model_builders.h"
 
 namespace apprentice::fw {
 namespace {
 
 constexpr uint32_t kHash = proto::kFixtureSchemaHash;
 
-/// Two line states along +x and +y, each SVM with the given support vectors/coefficients.
+/// Two line states along +x and +y (tests/firmware/fixture_model_builders.h).
 std::unique_ptr<apprentice_fixture_FixtureModel> twoStateModel() {
   auto m = std::make_unique<apprentice_fixture_FixtureModel>();
-  *m = apprentice_fixture_FixtureModel_init_zero;
-  m->schema_hash = kHash;
-  m->kernel_sigma = 2.0f;
-  m->sigmoid_sigma = 0.5f;
-  m->xi = 0.8f;
-  m->dead_zone_m = 0.02f;
-  m->states_count = 2;
-  const float dirs[2][3] = {{1, 0, 0}, {0, 1, 0}};
-  for (int i = 0; i < 2; ++i) {
-    auto& s = m->states[i];
-    s.direction_count = 3;
-    for (int k = 0; k < 3; ++k) s.direction[k] = dirs[i][k];
-    // +1 at the own direction, -1 at the other's.
-    s.coefficients_count = 2;
-    s.coefficients[0] = 4.0f;
-    s.coefficients[1] = -4.0f;
-    s.support_vectors_count = 6;
-    for (int k = 0; k < 3; ++k) {
-      s.support_vectors[k] = dirs[i][k];
-      s.support_vectors[3 + k] = dirs[1 - i][k];
-    }
-    s.bias = 0.1f;
-  }
-  m->transition_count = 4;
-  const float A[4] = {0.7f, 0.3f, 0.3f, 0.7f};
-  for (int k = 0; k < 4; ++k) m->transition[k] = A[k];
-  m->initial_count = 2;
-  m->initial[0] = m->initial[1] = 0.5f;
+  testing::fillTwoStateModel(*m);
   return m;
 }
 

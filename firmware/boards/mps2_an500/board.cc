@@ -9,6 +9,8 @@ volatile uint32_t& reg(uintptr_t address) { return *reinterpret_cast<volatile ui
 // SysTick (ARMv7-M system control space).
 constexpr uintptr_t kSystCsr = 0xE000E010, kSystRvr = 0xE000E014, kSystCvr = 0xE000E018;
 constexpr uint32_t kCsrEnable = 1u << 0, kCsrTickInt = 1u << 1, kCsrProcessorClock = 1u << 2;
+constexpr uintptr_t kIcsr = 0xE000ED04;  // interrupt control and state
+constexpr uint32_t kIcsrSysTickPending = 1u << 26;
 
 // UART0: a CMSDK APB UART.
 constexpr uintptr_t kUart0 = 0x40004000;
@@ -16,6 +18,10 @@ constexpr uintptr_t kUartData = kUart0 + 0x00, kUartState = kUart0 + 0x04, kUart
                     kUartBaudDiv = kUart0 + 0x10;
 constexpr uint32_t kStateTxFull = 1u << 0, kStateRxFull = 1u << 1;
 constexpr uint32_t kCtrlTxEnable = 1u << 0, kCtrlRxEnable = 1u << 1;
+
+// The first timer of the CMSDK APB dual timer.
+constexpr uintptr_t kTimer1Load = 0x40002000, kTimer1Value = 0x40002004, kTimer1Control = 0x40002008;
+constexpr uint32_t kTimerEnable = 1u << 7, kTimer32Bit = 1u << 1;  // free-running, no prescale
 
 volatile uint32_t g_millis = 0;
 
@@ -36,20 +42,31 @@ void startSysTick() {
 }
 
 uint64_t sysTicks() {
-  // SysTick counts down from kSysTicksPerMs - 1; read it between two equal millisecond counts
-  // so a wrap in between (its interrupt taken at once in thread mode) is never half seen.
-  uint32_t ms, value;
+  // SysTick counts down from kSysTicksPerMs - 1 and reloads at zero. Read it between two
+  // equal millisecond counts; if it has reloaded but its interrupt is still pending (not yet
+  // taken), the millisecond it completed is not counted yet: add it.
+  uint32_t ms, value, pending;
   do {
     ms = g_millis;
     value = reg(kSystCvr);
+    pending = reg(kIcsr) & kIcsrSysTickPending;
   } while (ms != g_millis);
+  if (pending && value >= kSysTicksPerMs / 2) ++ms;
   return static_cast<uint64_t>(ms) * kSysTicksPerMs + (kSysTicksPerMs - 1 - value);
 }
 
 uint32_t millis() { return g_millis; }
 
+void startCycleCounter() {
+  reg(kTimer1Control) = 0;
+  reg(kTimer1Load) = 0xFFFFFFFFu;
+  reg(kTimer1Control) = kTimerEnable | kTimer32Bit;
+}
+
+uint32_t cycles() { return 0xFFFFFFFFu - reg(kTimer1Value); }
+
 __attribute__((weak)) void onFault() {
-  for (;;) __asm volatile("bkpt 0");
+  for (;;) __asm volatile("wfi");
 }
 
 UartByteLink::UartByteLink(uint32_t baud) {

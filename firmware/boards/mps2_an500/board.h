@@ -20,6 +20,12 @@ void startSysTick();
 /// SysTick's current value. Under qemu-system-arm -icount shift=0 one instruction advances
 /// the virtual clock 1 ns, so one count is 40 instructions.
 uint64_t sysTicks();
+/// Starts the first timer of the board's CMSDK dual timer free-running at the processor clock.
+void startCycleCounter();
+/// Processor clock cycles since startCycleCounter(), modulo 2^32 (171 s at 25 MHz): one
+/// register read, so the difference of two readings is exact across wraps. Under
+/// qemu-system-arm -icount shift=0 one count is 40 instructions.
+uint32_t cycles();
 /// Milliseconds since startSysTick() (the SysTick interrupt's count).
 uint32_t millis();
 /// What every unhandled exception ends in; the test image replaces it (it is weak) to report

@@ -3,7 +3,7 @@
  * 512 KiB of flash and 128 KiB of RAM. The link fails when the firmware does not fit.
  *   FLASH   0x00000000  ZBT SSRAM1 on the board, where the vector table must be; read-only here
  *   RAM     0x20000000  ZBT SSRAM2/3: .data, .bss, the stack
- *   EXTMEM  0x21000000  the board's 16 MiB PSRAM: what a real board keeps outside the MCU
+ *   EXTMEM  0x60000000  the board's 16 MiB PSRAM: what a real board keeps outside the MCU
  *                       (the non-volatile store, a QSPI flash there) and, in the test image,
  *                       the fake devices the tests drive; not counted against the budget
  */
@@ -11,7 +11,7 @@ MEMORY
 {
   FLASH  (rx)  : ORIGIN = 0x00000000, LENGTH = 512K
   RAM    (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
-  EXTMEM (rw)  : ORIGIN = 0x21000000, LENGTH = 16M
+  EXTMEM (rw)  : ORIGIN = 0x60000000, LENGTH = 16M
 }
 
 /* Stack at the top of RAM; the link fails unless this much is left above .bss. */
