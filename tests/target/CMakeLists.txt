@@ -24,6 +24,14 @@ if(APPRENTICE_TARGET_M7)
         -serial none -icount shift=0 -semihosting-config enable=on,target=native
         -kernel $<TARGET_FILE:firmware_target_tests>)
     set_tests_properties(firmware_target_qemu PROPERTIES TIMEOUT 600)
+    # The firmware image itself: a Hello on its UART is answered.
+    find_package(Python3 COMPONENTS Interpreter)
+    if(Python3_Interpreter_FOUND)
+      add_test(NAME firmware_image_hello_qemu
+        COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/image_hello.py ${APPRENTICE_QEMU_ARM}
+          $<TARGET_FILE:apprentice-m7> ${CMAKE_BINARY_DIR}/proto/gen/common/proto/schema_hash.h)
+      set_tests_properties(firmware_image_hello_qemu PROPERTIES TIMEOUT 60)
+    endif()
   endif()
 else()
   find_program(APPRENTICE_ARM_GXX arm-none-eabi-g++)
