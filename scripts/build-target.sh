@@ -15,14 +15,10 @@ jobs=2  # at most two cores; the machines are shared
 
 # ---- tools ---------------------------------------------------------------------------
 need=""
-command -v arm-none-eabi-g++ >/dev/null 2>&1 || need="$need gcc-arm-none-eabi"
-[ -d /usr/lib/arm-none-eabi/newlib ] || [ -f /usr/lib/arm-none-eabi/lib/libc_nano.a ] || need="$need libnewlib-arm-none-eabi"
-[ -f /usr/lib/arm-none-eabi/include/c++/*/cmath ] 2>/dev/null || need="$need libstdc++-arm-none-eabi-newlib"
-command -v qemu-system-arm >/dev/null 2>&1 || need="$need qemu-system-arm"
-for tool in cmake ninja protoc protoc-gen-nanopb; do
-  command -v $tool >/dev/null 2>&1 || need="$need cmake ninja-build protobuf-compiler nanopb"
+for pkg in gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm \
+    cmake ninja-build protobuf-compiler nanopb libeigen3-dev python3; do
+  dpkg -s "$pkg" >/dev/null 2>&1 || need="$need $pkg"
 done
-[ -f /usr/include/eigen3/Eigen/Core ] || need="$need libeigen3-dev"
 if [ -n "$need" ]; then
   apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $need >/dev/null
@@ -42,8 +38,7 @@ SOURCES
     apt-get update -qq
   fi
   tmp=$(mktemp -d)
-  (cd "$tmp" && apt-get source --download-only -q "nanopb=$nanopb_version-*" >/dev/null 2>&1 ||
-     apt-get source --download-only -q nanopb >/dev/null)
+  (cd "$tmp" && apt-get source --download-only -q nanopb >/dev/null 2>&1)
   orig=$(ls "$tmp"/nanopb_"$nanopb_version".orig.tar.* 2>/dev/null | head -n 1)
   if [ -z "$orig" ]; then
     echo "build-target: Debian's nanopb source is not version $nanopb_version (the generator is)" >&2
@@ -63,14 +58,19 @@ launcher=""
 command -v ccache >/dev/null 2>&1 && launcher="-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache"
 for opt in Os O2; do
   dir="$out/$opt"
-  cmake -S . -B "$dir" -G Ninja --toolchain cmake/arm-none-eabi.cmake -DAPPRENTICE_TARGET_M7=ON \
+  cmake --no-warn-unused-cli -S . -B "$dir" -G Ninja --toolchain cmake/arm-none-eabi.cmake -DAPPRENTICE_TARGET_M7=ON \
     -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-$opt -DNDEBUG" \
     "-DCMAKE_C_FLAGS_RELEASE=-$opt -DNDEBUG" "-DAPPRENTICE_NANOPB_SOURCE_DIR=$PWD/$src" \
     $launcher >/dev/null
   cmake --build "$dir" --parallel $jobs >/dev/null
   if [ "$run_tests" = 1 ]; then
-    ctest --test-dir "$dir" --output-on-failure -V | grep -E "instructions|passed|failed|OK|FAIL" || true
-    ctest --test-dir "$dir" >/dev/null || { echo "build-target: tests failed at -$opt" >&2; exit 1; }
+    if ! ctest --test-dir "$dir" --output-on-failure -V >"$dir/ctest.log" 2>&1; then
+      cat "$dir/ctest.log"
+      echo "build-target: the tests failed at -$opt" >&2
+      exit 1
+    fi
+    echo "== -$opt: the tests on the emulated Cortex-M7 (full output: $dir/ctest.log)"
+    grep -E "instructions|passed, |FAIL|firmware Hello" "$dir/ctest.log" | sed 's/^[0-9]*: //' || true
   fi
 done
 
