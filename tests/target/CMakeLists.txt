@@ -15,6 +15,13 @@ if(APPRENTICE_TARGET_M7)
   apprentice_firmware_flags(firmware_target_tests)
   apprentice_m7_image(firmware_target_tests ${APPRENTICE_ROOT}/firmware/boards/mps2_an500/mps2_an500.ld nosys)
 
+  # Both images link newlib-nano, and neither may pull in its allocator.
+  find_program(APPRENTICE_ARM_NM arm-none-eabi-nm REQUIRED)
+  add_test(NAME firmware_image_no_heap
+    COMMAND ${CMAKE_COMMAND} -DNM=${APPRENTICE_ARM_NM}
+      "-DIMAGES=$<TARGET_FILE:apprentice-m7>;$<TARGET_FILE:firmware_target_tests>"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_image_no_heap.cmake)
+
   find_program(APPRENTICE_QEMU_ARM qemu-system-arm)
   if(APPRENTICE_QEMU_ARM)
     # -icount shift=0: the virtual clock advances 1 ns per instruction, so the board's 25 MHz

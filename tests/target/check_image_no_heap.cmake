@@ -1,0 +1,22 @@
+# Fails if a linked Cortex-M7 image contains an allocator, a heap or exception support:
+#   cmake -DNM=arm-none-eabi-nm -DIMAGES="a.elf;b.elf" -P check_image_no_heap.cmake
+# (the image's own operator delete, a trap that the deleting destructors name, is allowed).
+cmake_minimum_required(VERSION 3.22)
+foreach(image ${IMAGES})
+  execute_process(COMMAND ${NM} --defined-only -j ${image} OUTPUT_VARIABLE out RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${NM} failed on ${image}")
+  endif()
+  string(REPLACE "\n" ";" symbols "${out}")
+  set(bad "")
+  foreach(sym ${symbols})
+    if(sym MATCHES "^(_?malloc(_r)?|_malloc_r|_?calloc_r?|_calloc_r|_?realloc(_r)?|_realloc_r|free|_free_r|_sbrk(_r)?|__cxa_throw|__cxa_allocate_exception|__cxa_begin_catch|__gxx_personality_v0|_Unwind_.*|_Znw.*|_Zna.*|__register_exitproc)$")
+      list(APPEND bad ${sym})
+    endif()
+  endforeach()
+  list(LENGTH symbols n)
+  if(bad)
+    message(FATAL_ERROR "${image} links a heap or exception support: ${bad}")
+  endif()
+  message(STATUS "${image}: ${n} symbols, no allocator, heap or exception support")
+endforeach()
