@@ -1,6 +1,7 @@
 // The firmware image for the MPS2-AN500 board: the firmware in static storage on the board's
 // HAL, ticked at 1 kHz by SysTick. The host talks to it on UART0, e.g.
-//   qemu-system-arm -M mps2-an500 -nographic -serial tcp::5555,server -kernel apprentice-m7.elf
+//   qemu-system-arm -M mps2-an500 -nographic -monitor none -serial tcp:127.0.0.1:5555,server=on
+//     -kernel apprentice-m7.elf
 #include <string.h>
 
 #include "firmware/boards/mps2_an500/board.h"
