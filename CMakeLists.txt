@@ -19,6 +19,7 @@ find_package(nanopb REQUIRED)
 find_package(Simbody 3.7 REQUIRED)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d ml videoio)
 find_package(CLI11 REQUIRED)
+find_package(Qhull 8.0 REQUIRED CONFIG)  # libqhull-dev: the reentrant qhull_r for convex hulls
 find_package(Threads REQUIRED)
 if(APPRENTICE_BUILD_TESTS)
   find_package(GTest REQUIRED)

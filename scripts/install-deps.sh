@@ -3,7 +3,7 @@
 # Idempotent: apt-get skips what is already installed. apt only, nothing downloaded otherwise.
 set -eu
 PACKAGES="build-essential cmake pkg-config ninja-build
-  libeigen3-dev libsimbody-dev
+  libeigen3-dev libsimbody-dev libqhull-dev
   libopencv-dev opencv-doc
   protobuf-compiler libprotobuf-dev nanopb libnanopb-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
