@@ -387,8 +387,7 @@ CommandRegistrar reg([](CLI::App& root) {
   synth_cmd->add_flag("--json", sa->json, "print JSON");
   synth_cmd->callback([sa] { runSynth(*sa); });
 
-  auto* grasp_cmd = root.add_subcommand("grasp", "grasp recognition from the data glove (thesis 4.3)");
-  grasp_cmd->require_subcommand(1);
+  auto* grasp_cmd = subcommandGroup(root, "grasp", kGraspHelp);
   auto ta = std::make_shared<TrainArgs>();
   auto* train = grasp_cmd->add_subcommand("train", "train a grasp recognizer on a folder of recordings");
   train->add_option("dir", ta->dir, "folder of labelled recordings (as glove synth writes)")->required();

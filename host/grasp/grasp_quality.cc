@@ -68,6 +68,25 @@ Eigen::Vector3d vector3(const google::protobuf::RepeatedField<double>& v, const 
   return out;
 }
 
+// The JSON parser's message in the file's terms, on one line: its first line (the rest shows
+// the input around the fault), unknown keys named as such.
+std::string jsonFault(const std::string& parser_message) {
+  std::string m = parser_message.substr(0, parser_message.find('\n'));
+  const std::string unknown = ": Cannot find field.";
+  if (m.size() > unknown.size() && m.compare(m.size() - unknown.size(), unknown.size(), unknown) == 0) {
+    std::string key = m.substr(0, m.size() - unknown.size());  // "key" or "(contacts[1]) key"
+    if (!key.empty() && key[0] == '(') {
+      const size_t close = key.find(") ");
+      if (close != std::string::npos)
+        return "unknown key \"" + key.substr(close + 2) + "\" in " + key.substr(1, close - 1) +
+               " (a contact has position_m and normal)";
+    }
+    return "unknown key \"" + key + "\" (the file has torque_radius_m, contacts and center_m)";
+  }
+  if (m.find("Root element must be a message") != std::string::npos) return "not a JSON object";
+  return m;
+}
+
 }  // namespace
 
 Eigen::Vector3d firstConeEdgeTangent(const PointContact& contact) {
@@ -141,14 +160,15 @@ GraspContacts graspContactsFromFile(const GraspContactsFile& file, const std::st
 }
 
 GraspContacts readGraspContacts(const std::string& path) {
+  const std::string text = readFile(path);
   GraspContactsFile file;
   try {
-    readJsonFile(path, file);
+    parseJson(text, file, path);
   } catch (const Error& e) {
-    // The JSON parser's message goes on with the input around the fault and a caret on lines
-    // of their own; the first line says what is wrong.
-    const std::string what = e.what();
-    throw Error(what.substr(0, what.find('\n')));
+    std::string what = e.what();
+    const std::string prefix = path + ": ";  // parseJson's
+    if (what.compare(0, prefix.size(), prefix) == 0) what.erase(0, prefix.size());
+    throw Error(prefix + jsonFault(what));
   }
   return graspContactsFromFile(file, path);
 }

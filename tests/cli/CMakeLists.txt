@@ -13,3 +13,8 @@ add_dependencies(cli_report_tests apprentice)
 apprentice_test(camera_cli_tests SOURCES camera_cli_test.cc LIBS apprentice_common apprentice_proto_host
   LABELS sim LOCKS robot_with_camera)
 add_dependencies(camera_cli_tests apprentice apprentice-firmware)
+
+# `grasp quality` on the example contacts files and on bad input (ctest names GraspQualityCli.*).
+apprentice_test(grasp_quality_cli_tests SOURCES grasp_quality_cli_test.cc LIBS apprentice_common apprentice_proto_host)
+target_compile_definitions(grasp_quality_cli_tests PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
+add_dependencies(grasp_quality_cli_tests apprentice)
