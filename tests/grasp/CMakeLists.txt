@@ -21,3 +21,11 @@ apprentice_warnings(grasp_link_tests)
 add_dependencies(grasp_link_tests apprentice apprentice-firmware)
 gtest_discover_tests(grasp_link_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "grasp_link_tests."
   PROPERTIES ENVIRONMENT "APPRENTICE_BUILD_DIR=${CMAKE_BINARY_DIR}")
+
+# Google Benchmark of one grasp quality call (not registered with ctest).
+if(APPRENTICE_BUILD_BENCHMARKS)
+  add_executable(grasp_quality_benchmark grasp_quality_benchmark.cc)
+  target_link_libraries(grasp_quality_benchmark PRIVATE apprentice_grasp benchmark::benchmark)
+  target_include_directories(grasp_quality_benchmark PRIVATE ${APPRENTICE_ROOT})
+  apprentice_warnings(grasp_quality_benchmark)
+endif()
