@@ -45,7 +45,7 @@ struct GraspContacts {
 /// The linearized friction cone every contact gets.
 struct FrictionCone {
   /// mu, Coulomb friction between finger and object (>= 0). The thesis names no value; 0.5
-  /// (a rubber fingertip on wood or plastic) is the middle of the reference grasp's three.
+  /// is the middle of the reference grasp's three (docs/grasp_quality.md).
   double friction_coefficient = 0.5;
   /// E, edges per cone (>= 3). The thesis names no value; 8, as in the reference grasp.
   int edges = 8;
