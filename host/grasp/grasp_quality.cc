@@ -46,10 +46,10 @@ void validate(const GraspContacts& grasp, const FrictionCone& cone, const std::s
     const PointContact& c = grasp.contacts[i];
     requireFinite(c.position_m, contactField(i, "position_m"), where);
     requireFinite(c.normal, contactField(i, "normal"), where);
-    if (c.normal.norm() == 0) throw Error(where + ": " + contactField(i, "normal") + " is zero");
+    if (c.normal.stableNorm() == 0) throw Error(where + ": " + contactField(i, "normal") + " is zero");
     if (c.tangent) {
       requireFinite(*c.tangent, contactField(i, "tangent"), where);
-      const Eigen::Vector3d n = c.normal.normalized();
+      const Eigen::Vector3d n = c.normal.stableNormalized();
       const Eigen::Vector3d t = *c.tangent - c.tangent->dot(n) * n;
       if (!(t.norm() > 1e-9 * c.tangent->norm()))
         throw Error(where + ": " + contactField(i, "tangent") + " is zero or along the normal");
@@ -90,8 +90,8 @@ std::string jsonFault(const std::string& parser_message) {
 }  // namespace
 
 Eigen::Vector3d firstConeEdgeTangent(const PointContact& contact) {
-  const Eigen::Vector3d n = contact.normal.normalized();
-  if (contact.tangent) return (*contact.tangent - contact.tangent->dot(n) * n).normalized();
+  const Eigen::Vector3d n = contact.normal.stableNormalized();
+  if (contact.tangent) return (*contact.tangent - contact.tangent->dot(n) * n).stableNormalized();
   Eigen::Index axis = 0;
   n.cwiseAbs().minCoeff(&axis);
   return n.cross(Eigen::Vector3d::Unit(axis)).normalized();
@@ -104,7 +104,7 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> edgeWrenches(const GraspContacts& grasp
   Eigen::Matrix<double, 6, Eigen::Dynamic> w(6, static_cast<Eigen::Index>(grasp.contacts.size()) * e);
   for (size_t i = 0; i < grasp.contacts.size(); ++i) {
     const PointContact& c = grasp.contacts[i];
-    const Eigen::Vector3d n = c.normal.normalized();
+    const Eigen::Vector3d n = c.normal.stableNormalized();
     const Eigen::Vector3d t1 = firstConeEdgeTangent(c);
     const Eigen::Vector3d t2 = n.cross(t1);
     const Eigen::Vector3d arm = c.position_m - grasp.center_m;

@@ -239,6 +239,15 @@ TEST(GraspQuality, EdgeForcesHaveAUnitNormalComponentAndLieOnTheCone) {
   }
 }
 
+TEST(GraspQuality, OnlyTheNormalsDirectionCounts) {
+  const GraspQuality unit = graspQuality(equatorGrasp(3, 0.04), cone(0.5));
+  for (double scale : {1e-300, 1e-3, 7.0, 1e300}) {
+    GraspContacts g = equatorGrasp(3, 0.04);
+    for (PointContact& c : g.contacts) c.normal *= scale;
+    EXPECT_NEAR(graspQuality(g, cone(0.5)).epsilon_l1, unit.epsilon_l1, 1e-9) << scale;
+  }
+}
+
 TEST(GraspQuality, AGivenTangentIsTheFirstEdgesDirection) {
   PointContact c{Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(0, 0, -2), Eigen::Vector3d(1, 1, 0.5)};
   EXPECT_LT((firstConeEdgeTangent(c) - Eigen::Vector3d(1, 1, 0).normalized()).norm(), 1e-12);
