@@ -3,7 +3,8 @@
 add_executable(grasp_tests
   features_test.cc recording_test.cc mapping_test.cc human_hand_test.cc
   recognizer_test.cc evaluation_test.cc segmentation_test.cc intention_test.cc grasp_eval_test.cc
-  handling_segmentation_test.cc styled_users_test.cc time_stamps_test.cc grasp_quality_test.cc)
+  handling_segmentation_test.cc styled_users_test.cc time_stamps_test.cc grasp_quality_test.cc
+  convex_hull_test.cc)
 target_link_libraries(grasp_tests PRIVATE apprentice_grasp apprentice_sim_human_hand apprentice_sim_person
   apprentice_synthetic_sources GTest::gtest GTest::gmock GTest::gtest_main)
 target_include_directories(grasp_tests PRIVATE ${APPRENTICE_ROOT})
