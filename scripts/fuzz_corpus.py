@@ -88,7 +88,8 @@ def main():
         open(os.path.join(gen, "proto", "__init__.py"), "w").close()
         subprocess.check_call(["protoc", "-I.", "--python_out=" + gen, "proto/link.proto", "proto/grasp.proto"])
         env = envelopes(gen)
-        for target in ("link_envelope", "frame_decoder", "firmware_link", "fixture_model", "scenario_json"):
+        for target in ("link_envelope", "frame_decoder", "firmware_link", "link_auth", "fixture_model",
+                       "scenario_json"):
             os.makedirs(os.path.join(a.out, target), exist_ok=True)
         for name, payload in env.items():
             open(os.path.join(a.out, "link_envelope", name), "wb").write(payload)
@@ -99,6 +100,14 @@ def main():
         order = ["teleop", "joint_move", "stop", "cartesian_move", "set_param", "model_chunk", "reset"]
         open(os.path.join(a.out, "firmware_link", "session"), "wb").write(
             b"".join(bytes([len(env[k])]) + env[k] for k in order if k in env and len(env[k]) < 256))
+        # The authenticated link's input: mode, length, bytes; mode 0 sealed with the key, 1 plain,
+        # 2 claiming to be authenticated, 3 the previous frame again.
+        for name, payload in env.items():
+            if len(payload) < 256:
+                open(os.path.join(a.out, "link_auth", name), "wb").write(
+                    bytes([0, len(payload)]) + payload + bytes([3, 0]) + bytes([1, len(payload)]) + payload)
+        open(os.path.join(a.out, "link_auth", "session"), "wb").write(
+            b"".join(bytes([0, len(env[k])]) + env[k] for k in order if k in env and len(env[k]) < 256))
         stream = b"".join(frame(p) for p in env.values())
         open(os.path.join(a.out, "frame_decoder", "stream"), "wb").write(b"\0\0" + stream[:40] + b"\0" + stream)
         # A fixture model: one recorded demonstration of `following`, trained.

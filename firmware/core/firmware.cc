@@ -130,7 +130,10 @@ const char* Firmware::motionRefusal() const {
 }
 
 void Firmware::handle(const apprentice_link_Envelope& env) {
-  const uint32_t seq = env.seq;
+  // A command is known by its first try's seq: a retry (or a late duplicate of the first try)
+  // of one that was answered is answered again, not run again.
+  const uint32_t seq = env.retry_of != 0 ? env.retry_of : env.seq;
+  if (session_.ackAgain(seq)) return;
   if (env.which_body == apprentice_link_Envelope_hello_tag) {
     if (session_.answerHello(env.body.hello)) {
       const uint32_t hz = static_cast<uint32_t>(params_.get(Param::kTelemetryHz));

@@ -70,6 +70,7 @@ bool LinkSession::newPeer() {
   if (endpoint_.connections() == connections_seen_) return false;
   connections_seen_ = endpoint_.connections();
   handshaken_ = false;
+  for (Answer& a : answers_) a.seq = 0;  // seq numbers start again with the new peer
   return true;
 }
 
@@ -99,7 +100,26 @@ bool LinkSession::answerHello(const apprentice_link_Hello& h) {
   return handshaken_;
 }
 
+bool LinkSession::ackAgain(uint32_t seq) {
+  if (seq == 0) return false;
+  for (const Answer& a : answers_) {
+    if (a.seq != seq) continue;
+    auto& m = message(apprentice_link_Envelope_command_ack_tag).body.command_ack;
+    m.command_seq = seq;
+    m.result = a.result;
+    copyText(m.detail, sizeof(m.detail), a.detail);
+    send();
+    return true;
+  }
+  return false;
+}
+
 void LinkSession::ack(uint32_t seq, apprentice_link_Result result, const char* detail) {
+  Answer& log = answers_[next_answer_];
+  next_answer_ = (next_answer_ + 1) % kCommandLog;
+  log.seq = seq;
+  log.result = result;
+  copyText(log.detail, sizeof(log.detail), detail);
   auto& a = message(apprentice_link_Envelope_command_ack_tag).body.command_ack;
   a.command_seq = seq;
   a.result = result;

@@ -50,7 +50,14 @@ class LinkSession {
   /// Firmware time since the last valid envelope arrived (us).
   uint64_t silence_us() const { return clock_.micros() - last_rx_us_; }
 
+  /// Acks the command seq (its first try's seq) and remembers the answer, so a retry of it is
+  /// answered again without running it twice.
   void ack(uint32_t seq, apprentice_link_Result result, const char* detail);
+  /// If the command seq (a first try's seq) was answered in this session, sends that answer
+  /// again and returns true.
+  bool ackAgain(uint32_t seq);
+  /// Answers remembered for retries, newest first over the last kCommandLog commands.
+  static constexpr int kCommandLog = 8;
   /// Reports a fault to a handshaken peer.
   void sendFault(apprentice_link_FaultCode code, int joint, double value, const char* detail);
   /// The outgoing envelope, cleared, with body `tag` to fill in; then send() it.
@@ -76,6 +83,13 @@ class LinkSession {
   uint64_t last_rx_us_ = 0;
   bool refused_before_ = false;
   uint64_t last_refusal_us_ = 0;
+  struct Answer {
+    uint32_t seq;
+    apprentice_link_Result result;
+    char detail[sizeof(apprentice_link_CommandAck{}.detail)];
+  };
+  Answer answers_[kCommandLog] = {};
+  int next_answer_ = 0;
   uint8_t host_nonce_[wire::kNonceSize] = {};
   uint8_t fw_nonce_[wire::kNonceSize] = {};
   void refuse(const char* why);

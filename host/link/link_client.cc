@@ -272,52 +272,67 @@ Hello LinkClient::hello() {
 }
 
 CommandAck LinkClient::command(const Envelope& env_in, double timeout_s) {
-  Envelope env = env_in;
-  if (env.body_case() == Envelope::BODY_NOT_SET)
+  if (env_in.body_case() == Envelope::BODY_NOT_SET)
     throw Error("LinkClient::command: the envelope has no body");
-  uint32_t seq;
-  {
-    std::lock_guard<std::mutex> tx(tx_mu_);
-    // Register before sending: the ack may arrive before writeAll returns.
-    const uint32_t expected = tx_seq_ + 1;
+  const auto deadline = deadlineIn(timeout_s);
+  uint32_t first = 0;
+  for (int attempt = 0;; ++attempt) {
+    Envelope env = env_in;
+    if (attempt > 0) env.set_retry_of(first);
     {
-      std::lock_guard<std::mutex> lock(mu_);
-      pending_acks_[expected];
+      std::lock_guard<std::mutex> tx(tx_mu_);
+      // Register before sending: the ack may arrive before writeAll returns.
+      const uint32_t key = attempt == 0 ? tx_seq_ + 1 : first;
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        pending_acks_[key];
+      }
+      try {
+        const uint32_t seq = sendLocked(env);
+        if (attempt == 0) first = seq;
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu_);
+        pending_acks_.erase(key);
+        throw;
+      }
     }
-    try {
-      seq = sendLocked(env);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mu_);
-      pending_acks_.erase(expected);
-      throw;
+    std::unique_lock<std::mutex> lock(mu_);
+    const auto until = opt_.retry_s > 0 ? std::min(deadline, deadlineIn(opt_.retry_s)) : deadline;
+    cv_.wait_until(lock, until, [&] { return pending_acks_[first].has_value() || failed_ || stopping_; });
+    std::optional<CommandAck> ack = pending_acks_[first];
+    if (ack) {
+      pending_acks_.erase(first);
+      return *ack;
     }
+    if (failed_ || stopping_ || Clock::now() >= deadline) {
+      pending_acks_.erase(first);
+      throwIfFailed(lock);
+      throw Error(url_ + ": no CommandAck for " + bodyName(env_in) + " (seq " + std::to_string(first) +
+                  ", sent " + std::to_string(attempt + 1) + " times) within " + seconds(timeout_s));
+    }
+    ++counters_.retries;
   }
-  std::unique_lock<std::mutex> lock(mu_);
-  const bool got = cv_.wait_until(lock, deadlineIn(timeout_s), [&] {
-    return pending_acks_[seq].has_value() || failed_ || stopping_;
-  });
-  std::optional<CommandAck> ack = pending_acks_[seq];
-  pending_acks_.erase(seq);
-  if (ack) return *ack;
-  throwIfFailed(lock);
-  (void)got;
-  throw Error(url_ + ": no CommandAck for " + bodyName(env) + " (seq " + std::to_string(seq) +
-              ") within " + seconds(timeout_s));
 }
 
 Status LinkClient::status(double timeout_s) {
   Envelope env;
   env.mutable_status_request();
-  const uint32_t seq = send(env);
+  const auto deadline = deadlineIn(timeout_s);
+  const uint32_t first = send(env);
   std::unique_lock<std::mutex> lock(mu_);
-  const bool got = cv_.wait_until(lock, deadlineIn(timeout_s), [&] {
-    return (status_ && status_ack_ >= seq) || failed_ || stopping_;
-  });
-  if (status_ && status_ack_ >= seq) return *status_;
-  throwIfFailed(lock);
-  (void)got;
-  throw Error(url_ + ": no Status from the firmware within " + seconds(timeout_s) +
-              " of StatusRequest seq " + std::to_string(seq));
+  for (;;) {
+    const auto until = opt_.retry_s > 0 ? std::min(deadline, deadlineIn(opt_.retry_s)) : deadline;
+    cv_.wait_until(lock, until, [&] { return (status_ && status_ack_ >= first) || failed_ || stopping_; });
+    if (status_ && status_ack_ >= first) return *status_;
+    throwIfFailed(lock);
+    if (Clock::now() >= deadline)
+      throw Error(url_ + ": no Status from the firmware within " + seconds(timeout_s) +
+                  " of StatusRequest seq " + std::to_string(first));
+    ++counters_.retries;
+    lock.unlock();
+    send(env);  // a read: asking again is harmless
+    lock.lock();
+  }
 }
 
 std::optional<Telemetry> LinkClient::latestTelemetry() const {

@@ -40,6 +40,10 @@ struct LinkClientOptions {
   /// The link's pre-shared key (common/link_key.h reads a key file); empty speaks the plain
   /// link. With a key every frame is authenticated (docs/link.md "Authenticated link").
   std::vector<uint8_t> link_key;
+  /// Wall time command() and status() wait for an answer before they send the request again
+  /// (a command as a retry of its first try, which the firmware answers without running it
+  /// twice), seconds; 0 sends once.
+  double retry_s = 0.25;
   /// How many recent Telemetry messages waitTelemetry() can look back over.
   size_t telemetry_history = 4096;
 };
@@ -60,6 +64,7 @@ struct HostLinkCounters {
   uint64_t seq_gaps = 0;      ///< firmware envelopes missing from its seq sequence (lost)
   uint64_t tx_frames = 0;     ///< frames this host sent
   uint64_t telemetry = 0;     ///< Telemetry messages received
+  uint64_t retries = 0;       ///< commands and status requests sent again for want of an answer
   uint64_t auth_failed = 0;      ///< frames whose tag did not match (another key, altered bytes)
   uint64_t auth_missing = 0;     ///< plain frames on an authenticated link (refusals excepted)
   uint64_t auth_unexpected = 0;  ///< authenticated frames, but this host has no key
@@ -101,8 +106,9 @@ class LinkClient {
   /// apprentice::Error if the link is closed.
   uint32_t send(Envelope env);
   /// Sends a command (env with its body set) and waits up to timeout_s for the CommandAck
-  /// whose command_seq is this envelope's seq. Throws apprentice::Error on timeout or when
-  /// the link fails; the ack's result (OK or not) is returned, not thrown.
+  /// whose command_seq is this envelope's seq, sending it again as a retry (retry_of) every
+  /// retry_s without one. Throws apprentice::Error on timeout or when the link fails; the
+  /// ack's result (OK or not) is returned, not thrown.
   CommandAck command(const Envelope& env, double timeout_s = 2.0);
   /// Sends StatusRequest and returns the first Status the firmware sends after it has
   /// seen the request (Envelope.ack >= the request's seq). Throws on timeout.

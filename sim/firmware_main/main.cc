@@ -5,6 +5,7 @@
 //
 //   apprentice-firmware --link tcp://127.0.0.1:0 [--sim tcp://127.0.0.1:0] [--scene S.json]
 //                       [--speedup 1] [--store nv.bin] [--duration-s 0] [--viewer] [--key FILE]
+//                       [--link-faults loss=0.01,flip=0.001,...]
 // Prints "sim URL" on stderr and then, when ready to serve, the one line "link URL" on stdout.
 #include <signal.h>
 
@@ -21,6 +22,7 @@
 #include "common/files.h"
 #include "common/link_key.h"
 #include "sim/board/simulated_board.h"
+#include "sim/link/faulty_byte_link.h"
 #include "sim/link/open_firmware_link.h"
 #include "sim/link/sim_endpoint_server.h"
 
@@ -57,7 +59,7 @@ int run(int argc, char** argv) {
   CLI::App app{"apprentice-firmware: the Apprentice firmware running on the simulated robot",
                "apprentice-firmware"};
   std::string link_spec = "tcp://127.0.0.1:0", sim_url = "tcp://127.0.0.1:0", scene_path, schema_hash_text,
-              key_path;
+              key_path, faults_spec;
   double duration_s = 0.0;
   sim::BoardOptions options;
   options.static_firmware = true;  // its RAM in .bss, as on the board
@@ -79,6 +81,9 @@ int run(int argc, char** argv) {
   app.add_option("--key", key_path,
                  "pre-shared link key file (hex, mode 0600): authenticate every frame (docs/link.md); "
                  "required to serve a non-loopback address");
+  app.add_option("--link-faults", faults_spec,
+                 "faults injected on the link, both ways, in firmware time: loss, flip, dup, burst (probabilities "
+                 "per byte), burst_bytes, delay_s, stall_every_s, stall_s, seed; e.g. loss=0.01,seed=2");
   app.add_option("--schema-hash", schema_hash_text,
                  "for tests: act as a firmware built from a schema with this hash (hex)");
   try {
@@ -107,6 +112,7 @@ int run(int argc, char** argv) {
     std::copy(key.begin(), key.end(), options.firmware.link_key);
     options.firmware.link_key_size = static_cast<uint8_t>(key.size());
   }
+  const sim::LinkFaults faults = sim::parseLinkFaults(faults_spec);
   if (!scene_path.empty()) apprentice::readJsonFile(scene_path, options.scene);
   options.ground_truth = !no_ground_truth;
 
@@ -114,7 +120,14 @@ int run(int argc, char** argv) {
   const std::string sim_host = parseEndpointHostPort(sim_url, sim_port);
   sim::SimEndpointServer endpoint(sim_host, sim_port);
   std::unique_ptr<sim::SimByteLink> link = sim::openFirmwareLink(link_spec);
+  sim::FaultyByteLink* faulty = nullptr;
+  if (faults.any()) {
+    auto f = std::make_unique<sim::FaultyByteLink>(std::move(link), faults);
+    faulty = f.get();
+    link = std::move(f);
+  }
   sim::SimulatedBoard board(*link, options);
+  if (faulty) faulty->setClock(&board.clock());
 
   // stdout carries exactly one line, "link URL", once the firmware serves; the sim endpoint
   // is announced on stderr first.
@@ -123,6 +136,12 @@ int run(int argc, char** argv) {
   std::printf("link %s\n", link->url().c_str());
   std::fflush(stdout);
   board.run(&endpoint, &g_stop, duration_s);
+  if (faulty) {
+    const sim::LinkFaultCounters& c = faulty->counters();
+    std::fprintf(stderr, "link faults: %llu bytes, %llu lost, %llu flipped, %llu duplicated, %llu bursts, %llu stalls\n",
+                 (unsigned long long)c.bytes, (unsigned long long)c.lost, (unsigned long long)c.flipped,
+                 (unsigned long long)c.duplicated, (unsigned long long)c.bursts, (unsigned long long)c.stalls);
+  }
   return 0;
 }
 

@@ -186,6 +186,69 @@ TEST(Firmware, EStopHoldsAndLatches) {
   EXPECT_EQ(h.ackFor(s2)->result, apprentice_link_Result_RESULT_REJECTED);
 }
 
+TEST(Firmware, ARetryIsAnsweredAgainNotRunTwice) {
+  Harness h;
+  h.start();
+  apprentice_link_Envelope move = apprentice_link_Envelope_init_zero;
+  move.which_body = apprentice_link_Envelope_joint_move_tag;
+  move.body.joint_move.position_rad_count = 6;
+  Vector6d target = home();
+  target[0] += 0.5;
+  for (int i = 0; i < 6; ++i) move.body.joint_move.position_rad[i] = float(target[i]);
+  const uint32_t first = h.send(move);
+  h.tick();
+  ASSERT_EQ(h.ackFor(first)->result, apprentice_link_Result_RESULT_OK);
+  // After an e-stop a new move is refused; a retry of the first one gets its answer again.
+  h.simple(apprentice_link_Envelope_estop_tag);
+  h.tick();
+  apprentice_link_Envelope retry = move;
+  retry.retry_of = first;
+  h.send(retry);
+  h.tick();
+  size_t answers = 0;
+  for (const auto& e : h.received)
+    if (e.which_body == apprentice_link_Envelope_command_ack_tag && e.body.command_ack.command_seq == first) {
+      ++answers;
+      EXPECT_EQ(e.body.command_ack.result, apprentice_link_Result_RESULT_OK);
+    }
+  EXPECT_EQ(answers, 2u);
+  EXPECT_EQ(h.fw->motion(), apprentice_link_MotionState_MOTION_ESTOP) << "the retry did not run the move again";
+}
+
+TEST(Firmware, ARetryOfALostFirstTryRunsOnceUnderTheFirstSeq) {
+  Harness h;
+  h.start();
+  apprentice_link_Envelope e = apprentice_link_Envelope_init_zero;
+  e.which_body = apprentice_link_Envelope_set_param_tag;
+  strcpy(e.body.set_param.name, "watchdog_ms");
+  e.body.set_param.value = 400.0f;
+  const uint32_t lost = ++h.host_seq;  // the first try never arrives
+  e.retry_of = lost;
+  h.send(e);
+  h.tick();
+  ASSERT_NE(h.ackFor(lost), nullptr);
+  EXPECT_EQ(h.ackFor(lost)->result, apprentice_link_Result_RESULT_OK);
+  EXPECT_FLOAT_EQ(h.fw->params().get(Param::kWatchdog_ms), 400.0f);
+  // The first try turns up late (a delayed frame) after the value was changed again: it is
+  // answered as before and not run.
+  apprentice_link_Envelope change = e;
+  change.retry_of = 0;
+  change.body.set_param.value = 300.0f;
+  h.send(change);
+  h.tick();
+  apprentice_link_Envelope late = e;
+  late.retry_of = 0;
+  late.seq = lost;  // as it was numbered when it was sent
+  uint8_t payload[wire::kMaxEnvelopeSize];
+  pb_ostream_t os = pb_ostream_from_buffer(payload, sizeof(payload));
+  ASSERT_TRUE(pb_encode(&os, apprentice_link_Envelope_fields, &late));
+  std::vector<uint8_t> frame(wire::kMaxFrameSize);
+  frame.resize(wire::encodeFrame(payload, os.bytes_written, frame.data(), frame.size()));
+  h.injectRaw(frame);
+  h.tick();
+  EXPECT_FLOAT_EQ(h.fw->params().get(Param::kWatchdog_ms), 300.0f);
+}
+
 TEST(Firmware, TorqueIsClampedAndPersistentSaturationIsAFault) {
   Harness h;
   h.start();

@@ -1,6 +1,6 @@
 # Fuzz targets (libFuzzer's LLVMFuzzerTestOneInput), one per input from outside: the link's
 # frame decoder, the link's Envelope decode, the firmware's handling of whatever a peer sends,
-# a fixture model upload, a scenario file. With
+# a fixture model upload, a scenario file, the authenticated link. With
 # -DAPPRENTICE_LIBFUZZER=ON (a clang build, scripts/fuzz.sh) they are coverage-guided fuzzers
 # under ASan and UBSan (without its vptr check: the firmware has no RTTI) and ctest runs each for 10 s; otherwise they are linked with the replay
 # driver and ctest runs each seed corpus and 20,000 inputs mutated from it.
@@ -33,3 +33,4 @@ apprentice_fuzz_target(link_envelope apprentice_proto_nanopb)
 apprentice_fuzz_target(fixture_model apprentice_firmware apprentice_schema)
 apprentice_fuzz_target(scenario_json apprentice_fixture apprentice_common)
 apprentice_fuzz_target(firmware_link apprentice_firmware apprentice_wire apprentice_schema apprentice_hal)
+apprentice_fuzz_target(link_auth apprentice_firmware apprentice_wire apprentice_schema apprentice_hal)

@@ -4,8 +4,8 @@ apprentice_test(link_fw_tests
   SOURCES endpoint_test.cc
   LIBS apprentice_fw_link apprentice_hal_fake)
 apprentice_test(link_host_tests
-  SOURCES url_test.cc transport_test.cc link_client_test.cc sim_endpoint_test.cc
-  LIBS apprentice_link_host apprentice_sim_board apprentice_sim_link apprentice_fw_link)
+  SOURCES url_test.cc transport_test.cc link_client_test.cc sim_endpoint_test.cc faulty_link_test.cc
+  LIBS apprentice_link_host apprentice_sim_board apprentice_sim_link apprentice_fw_link apprentice_hal_fake)
 if(APPRENTICE_BUILD_BENCHMARKS)
   add_executable(link_bench link_bench.cc)
   target_link_libraries(link_bench PRIVATE apprentice_link_host apprentice_sim_link
@@ -18,3 +18,13 @@ add_executable(link_soak link_soak.cc)
 target_link_libraries(link_soak PRIVATE apprentice_link_host apprentice_report_output CLI11::CLI11)
 target_include_directories(link_soak PRIVATE ${APPRENTICE_ROOT})
 apprentice_warnings(link_soak)
+# A scripted session of commands for the figures of a link with faults (not a test by itself;
+# link_faults_test.sh runs it against apprentice-firmware --link-faults).
+add_executable(link_faults_session link_faults_session.cc)
+target_link_libraries(link_faults_session PRIVATE apprentice_link_host CLI11::CLI11)
+target_include_directories(link_faults_session PRIVATE ${APPRENTICE_ROOT})
+apprentice_warnings(link_faults_session)
+add_test(NAME link_faults_one_percent_loss
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_faults_test.sh $<TARGET_FILE:apprentice-firmware>
+          $<TARGET_FILE:link_faults_session>)
+set_tests_properties(link_faults_one_percent_loss PROPERTIES TIMEOUT 300)

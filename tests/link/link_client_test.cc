@@ -70,6 +70,9 @@ class FakeFirmware {
   std::atomic<int> heartbeats{0};
   std::atomic<int> hellos{0};
   std::atomic<int> commands{0};
+  /// Commands to leave unanswered (as if lost), and retries seen (retry_of set).
+  std::atomic<int> drop_commands{0}, retries{0};
+  std::atomic<uint32_t> last_retry_of{0};
   std::atomic<bool> handshaken{false};
   /// Raw bytes to write to the link from the firmware thread (garbage injection).
   /// What the meddling link does, from the firmware thread at its next tick.
@@ -137,19 +140,28 @@ class FakeFirmware {
       default: break;
     }
     ++commands;
+    if (in.retry_of != 0) {
+      ++retries;
+      last_retry_of = in.retry_of;
+    }
+    const uint32_t id = in.retry_of != 0 ? in.retry_of : in.seq;  // a command is its first try's seq
+    if (drop_commands > 0) {  // "lost": no ack
+      --drop_commands;
+      return;
+    }
     if (!handshaken) {
       ep_.countNotHandshaken();
-      ack(in.seq, apprentice_link_Result_RESULT_NOT_HANDSHAKEN, "send Hello first");
+      ack(id, apprentice_link_Result_RESULT_NOT_HANDSHAKEN, "send Hello first");
       return;
     }
     if (in.which_body == apprentice_link_Envelope_joint_move_tag &&
         in.body.joint_move.position_rad_count != 6) {
-      ack(in.seq, apprentice_link_Result_RESULT_INVALID, "position_rad needs 6 values");
+      ack(id, apprentice_link_Result_RESULT_INVALID, "position_rad needs 6 values");
       return;
     }
     if (in.which_body == apprentice_link_Envelope_telemetry_config_tag)
       telemetry_hz_ = in.body.telemetry_config.telemetry_hz;
-    ack(in.seq, apprentice_link_Result_RESULT_OK);
+    ack(id, apprentice_link_Result_RESULT_OK);
   }
 
   void loop() {
@@ -398,6 +410,31 @@ namespace apprentice::link {
 namespace {
 
 const std::vector<uint8_t> kKey(32, 0x3c);
+
+TEST(LinkClient, ACommandWithoutAnAckIsSentAgainAsARetryOfItsFirstSeq) {
+  FakeFirmware fw;
+  LinkClientOptions o;
+  o.retry_s = 0.05;
+  LinkClient client(o);
+  client.open(fw.url());
+  fw.drop_commands = 2;
+  const CommandAck a = client.command(jointMove(6), 5.0);
+  EXPECT_EQ(a.result(), RESULT_OK);
+  EXPECT_EQ(fw.retries.load(), 2);
+  EXPECT_EQ(client.counters().retries, 2u);
+  EXPECT_EQ(a.command_seq(), fw.last_retry_of.load()) << "answered under the first try's seq";
+}
+
+TEST(LinkClient, WithoutRetriesALostCommandTimesOutNamingItsTries) {
+  FakeFirmware fw;
+  LinkClientOptions o;
+  o.retry_s = 0;
+  LinkClient client(o);
+  client.open(fw.url());
+  fw.drop_commands = 1;
+  EXPECT_THAT([&] { client.command(jointMove(6), 0.3); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("sent 1 times")));
+}
 
 LinkClientOptions keyed(const std::vector<uint8_t>& key) {
   LinkClientOptions o;

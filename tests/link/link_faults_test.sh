@@ -1,0 +1,34 @@
+#!/bin/sh
+# A scripted session over a link that loses 1 % of its bytes both ways: apprentice-firmware
+# --link-faults loss=0.01 and link_faults_session, whose every command must complete through
+# retries and every move end, with no watchdog fault (the heartbeats get through).
+#   link_faults_test.sh FIRMWARE SESSION [SPEC] [ROUNDS]
+set -eu
+fw=$1
+session=$2
+spec=${3:-loss=0.01,seed=1}
+rounds=${4:-4}
+out=$(mktemp -d)
+"$fw" --link tcp://127.0.0.1:0 --speedup 1 --link-faults "$spec" >"$out/stdout" 2>"$out/stderr" &
+pid=$!
+trap 'kill "$pid" 2>/dev/null || true; rm -rf "$out"' EXIT
+i=0
+until grep -q "^link " "$out/stdout"; do
+  i=$((i + 1))
+  if [ "$i" -gt 300 ]; then echo "apprentice-firmware did not start:"; cat "$out/stderr"; exit 1; fi
+  sleep 0.1
+done
+url=$(sed -n 's/^link //p' "$out/stdout")
+"$session" --link "$url" --rounds "$rounds" --json >"$out/session.json" || { cat "$out/session.json"; exit 1; }
+cat "$out/session.json"
+/usr/bin/python3 - "$out/session.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["failed"] == 0 and s["ok"] == s["commands"], s
+assert s["motions_done"] == s["motions"], s
+assert s["watchdog_faults"] == 0, s
+assert s["retries"] > 0, s  # 1 % of the bytes lost: some commands needed a second try
+PY
+kill "$pid"
+wait "$pid" 2>/dev/null || true
+grep "link faults:" "$out/stderr"
