@@ -4,13 +4,13 @@
 # repository's seed corpus, new inputs into build-fuzz/tests/fuzz/new_<target>/ (never into
 # the repository). Prints each target's executions, coverage and corpus size; a crash stops
 # with the input that caused it (crash-*) in build-fuzz/.
-#   scripts/fuzz.sh [SECONDS] [TARGET...]     targets: frame_decoder link_envelope
+#   scripts/fuzz.sh [SECONDS] [TARGET...]     targets: frame_decoder link_envelope link_auth
 #                                             firmware_link fixture_model scenario_json
 set -eu
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 [ "$#" -gt 0 ] && shift
-targets=${*:-frame_decoder link_envelope firmware_link fixture_model scenario_json}
+targets=${*:-frame_decoder link_envelope firmware_link link_auth fixture_model scenario_json}
 command -v clang++-14 >/dev/null && [ -f /usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a ] ||
   apt-get install -y clang-14 libfuzzer-14-dev >/dev/null
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -g"

@@ -164,6 +164,40 @@ TEST(Firmware, WatchdogStopsAMoveWhenTheLinkGoesSilent) {
   EXPECT_EQ(h.fw->faults(), 0u);
 }
 
+TEST(Firmware, ANoisyLineDoesNotKeepTheWatchdogQuiet) {
+  // The host dies mid-move, but the line keeps carrying bytes: garbage, frames with a bad CRC,
+  // and frames that decode to nothing. Only valid envelopes count as a live link, so the
+  // watchdog trips 250 ms after the last one, as on a silent line.
+  Harness h;
+  h.start();
+  Vector6d target = home();
+  target[0] += 2.5;
+  const uint32_t seq = h.jointMove(target);
+  h.tick();
+  ASSERT_EQ(h.ackFor(seq)->result, apprentice_link_Result_RESULT_OK);
+  std::mt19937 rng(4);
+  int ticks_to_trip = 0;
+  while (!(h.fw->faults() & (1u << apprentice_link_FaultCode_FAULT_WATCHDOG)) && ticks_to_trip < 2000) {
+    std::vector<uint8_t> noise(1 + rng() % 40);
+    for (auto& b : noise) b = uint8_t(rng());
+    h.injectRaw(noise);
+    if (ticks_to_trip % 20 == 0) {  // a heartbeat frame with one bit flipped after its CRC
+      apprentice_link_Envelope hb = apprentice_link_Envelope_init_zero;
+      hb.which_body = apprentice_link_Envelope_heartbeat_tag;
+      std::vector<uint8_t> f = h.frame(hb);
+      f[1] ^= 0x04;
+      h.injectRaw(f);
+    }
+    h.tick();
+    ++ticks_to_trip;
+  }
+  EXPECT_GE(ticks_to_trip, 249);
+  EXPECT_LE(ticks_to_trip, 252);
+  ASSERT_TRUE(h.runUntil([&] { return h.fw->motion() != apprentice_link_MotionState_MOTION_STOPPING; }, 3000));
+  EXPECT_EQ(h.fw->motion(), apprentice_link_MotionState_MOTION_FAULT);
+  EXPECT_GT(h.fw->linkCounters().bad_crc + h.fw->linkCounters().bad_cobs, 10u);
+}
+
 TEST(Firmware, EStopHoldsAndLatches) {
   Harness h;
   h.start();

@@ -4,12 +4,15 @@
 // lost, and the faults the firmware raised (a watchdog fault means the link was silent for
 // the watchdog's time while the arm moved).
 //   link_faults_session --link URL [--rounds N] [--json]
-// Each round: SetParam, GetParam (its ParamValue), a joint move out and back with the motion
-// awaited in telemetry, a gripper command, Status.
+// Each round: SetParam, a joint move out and back with the motion awaited in telemetry, a
+// gripper command, Status. When no telemetry gets through (a frame of ~200 bytes survives 5 %
+// byte loss with probability 1e-4), the arm's start is the simulator's home posture and the
+// moves are given 1.5 s each instead of being awaited.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -58,9 +61,16 @@ int main(int argc, char** argv) {
     link::Envelope tc;
     tc.mutable_telemetry_config()->set_telemetry_hz(100);
     timed(tc);
-    const link::Telemetry start =
-        client.waitTelemetry([](const link::Telemetry& t) { return t.position_rad_size() == 6; }, 20.0, "telemetry");
-    std::vector<float> home(start.position_rad().begin(), start.position_rad().end());
+    std::vector<float> home = {0.0f, -1.571f, 1.571f, -1.571f, -1.571f, 0.0f};  // the simulator's
+    bool telemetry_seen = false;
+    try {
+      const link::Telemetry start = client.waitTelemetry(
+          [](const link::Telemetry& t) { return t.position_rad_size() == 6; }, 5.0, "telemetry");
+      home.assign(start.position_rad().begin(), start.position_rad().end());
+      telemetry_seen = true;
+    } catch (const Error&) {
+      std::fprintf(stderr, "link_faults_session: no telemetry gets through; the moves are not awaited\n");
+    }
     int motions_done = 0, statuses = 0;
     for (int r = 0; r < rounds; ++r) {
       link::Envelope sp;
@@ -73,6 +83,10 @@ int main(int argc, char** argv) {
         const link::CommandAck a = timed(jm);
         if (a.result() != link::RESULT_OK) continue;
         const uint32_t seq = a.command_seq();
+        if (!telemetry_seen) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+          continue;
+        }
         try {
           client.waitTelemetry(
               [&](const link::Telemetry& t) { return t.motion_seq() == seq && t.motion() == link::MOTION_IDLE; }, 30.0,
@@ -87,7 +101,7 @@ int main(int argc, char** argv) {
       g.mutable_gripper()->set_width_m(0.04f);
       timed(g);
       try {
-        client.status(20.0);
+        client.status(5.0);
         ++statuses;
       } catch (const Error& e) {
         std::fprintf(stderr, "link_faults_session: %s\n", e.what());
@@ -100,21 +114,29 @@ int main(int argc, char** argv) {
     int watchdog = 0;
     for (const link::Fault& f : client.faults()) watchdog += f.code() == link::FAULT_WATCHDOG;
     const link::HostLinkCounters c = client.counters();
-    const link::Status st = client.status(20.0);
+    link::Status st;  // the firmware's counters, when a Status gets through
+    long fw_bad_crc = -1, fw_bad_cobs = -1;
+    try {
+      st = client.status(20.0);
+      fw_bad_crc = st.link().bad_crc();
+      fw_bad_cobs = st.link().bad_cobs();
+    } catch (const Error& e) {
+      std::fprintf(stderr, "link_faults_session: %s\n", e.what());
+    }
     std::printf(as_json ? "{\"commands\": %d, \"ok\": %d, \"failed\": %d, \"motions_done\": %d, \"motions\": %d, "
-                          "\"statuses\": %d, \"latency_ms\": {\"median\": %.1f, \"p95\": %.1f, \"max\": %.1f}, "
+                          "\"statuses\": %d, \"status_requests\": %d, \"latency_ms\": {\"median\": %.1f, \"p95\": %.1f, \"max\": %.1f}, "
                           "\"retries\": %llu, \"telemetry\": %llu, \"telemetry_lost\": %llu, \"host_bad_crc\": %llu, "
-                          "\"host_bad_cobs\": %llu, \"firmware_bad_crc\": %u, \"firmware_bad_cobs\": %u, "
-                          "\"faults\": %zu, \"watchdog_faults\": %d}\n"
-                        : "commands %d, ok %d, failed %d; motions done %d of %d; status %d; latency median %.1f "
+                          "\"host_bad_cobs\": %llu, \"firmware_bad_crc\": %ld, \"firmware_bad_cobs\": %ld, "
+                          "\"faults\": %zu, \"watchdog_faults\": %d, \"telemetry_seen\": %s}\n"
+                        : "commands %d, ok %d, failed %d; motions done %d of %d; status %d of %d; latency median %.1f "
                           "ms, p95 %.1f, max %.1f; retries %llu; telemetry %llu, lost %llu; host bad crc %llu, "
-                          "bad cobs %llu; firmware bad crc %u, bad cobs %u; faults %zu, watchdog %d\n",
-                commands, ok, failed, motions_done, 2 * rounds, statuses, pct(0.5), pct(0.95),
+                          "bad cobs %llu; firmware bad crc %ld, bad cobs %ld; faults %zu, watchdog %d; telemetry seen %s\n",
+                commands, ok, failed, motions_done, 2 * rounds, statuses, rounds, pct(0.5), pct(0.95),
                 latency_ms.empty() ? 0.0 : latency_ms.back(), (unsigned long long)c.retries,
                 (unsigned long long)c.telemetry, (unsigned long long)c.seq_gaps, (unsigned long long)c.bad_crc,
-                (unsigned long long)c.bad_cobs, st.link().bad_crc(), st.link().bad_cobs(), client.faults().size(),
-                watchdog);
-    return failed == 0 && motions_done == 2 * rounds ? 0 : 1;
+                (unsigned long long)c.bad_cobs, fw_bad_crc, fw_bad_cobs, client.faults().size(),
+                watchdog, telemetry_seen ? "true" : "false");
+    return failed == 0 && (!telemetry_seen || motions_done == 2 * rounds) ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "link_faults_session: %s\n", e.what());
     return 2;
