@@ -10,6 +10,7 @@
 
 #include "firmware/core/link_session.h"
 #include "hal/fake/fake_hal.h"
+#include "tests/firmware/switched_link.h"
 #include "proto/schema_hash.h"
 #include "wire/link_auth.h"
 
@@ -18,14 +19,7 @@ namespace {
 
 using Bytes = std::vector<uint8_t>;
 
-struct SwitchedLink final : hal::ByteLink {
-  hal::fake::FakeByteLink bytes;
-  bool peer = true;
-  size_t read(uint8_t* buf, size_t max) override { return bytes.read(buf, max); }
-  size_t writable() const override { return bytes.writable(); }
-  size_t write(const uint8_t* buf, size_t n) override { return bytes.write(buf, n); }
-  bool connected() const override { return peer; }
-};
+using testing::SwitchedLink;
 
 const Bytes kKey(32, 0x5a);
 

@@ -8,21 +8,14 @@
 #include <cstring>
 
 #include "hal/fake/fake_hal.h"
+#include "tests/firmware/switched_link.h"
 #include "proto/schema_hash.h"
 #include "tests/firmware/host_peer.h"
 
 namespace apprentice::fw {
 namespace {
 
-/// A byte link whose peer can come and go.
-struct SwitchedLink final : hal::ByteLink {
-  hal::fake::FakeByteLink bytes;
-  bool peer = true;
-  size_t read(uint8_t* buf, size_t max) override { return bytes.read(buf, max); }
-  size_t writable() const override { return bytes.writable(); }
-  size_t write(const uint8_t* buf, size_t n) override { return bytes.write(buf, n); }
-  bool connected() const override { return peer; }
-};
+using testing::SwitchedLink;
 
 struct SessionTest : ::testing::Test {
   SwitchedLink link;
