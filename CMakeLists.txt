@@ -31,6 +31,9 @@ endif()
 
 option(APPRENTICE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(APPRENTICE_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+# Set by the asan preset (scripts/sanitize.sh): the instrumented objects are larger than the
+# footprint budget, so that check is left to the plain build.
+option(APPRENTICE_SANITIZERS "built with -fsanitize (the asan preset)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Protobuf 3.21 REQUIRED)

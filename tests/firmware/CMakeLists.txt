@@ -18,8 +18,10 @@ if(APPRENTICE_BUILD_BENCHMARKS)
   apprentice_warnings(firmware_bench)
 endif()
 
+if(NOT APPRENTICE_SANITIZERS)
 # .text and .data + .bss of the firmware objects against a Cortex-M7-class budget.
 add_test(NAME firmware_footprint
   COMMAND ${CMAKE_COMMAND}
     "-DLIBS=$<TARGET_FILE:apprentice_firmware>;$<TARGET_FILE:apprentice_fw_link>;$<TARGET_FILE:apprentice_wire>;$<TARGET_FILE:apprentice_proto_nanopb>;$<TARGET_FILE:nanopb::protobuf-nanopb-static>"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_footprint.cmake)
+endif()

@@ -2,10 +2,14 @@
 // and the host talks to it through the real link client. Every wait is on readiness lines,
 // acknowledgements or firmware time carried in telemetry, never on sleeps.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <cstdio>
 #include <mutex>
+#include <optional>
 #include <random>
 
+#include "wire/crc32.h"
 #include "wire/frame.h"
 #include "common/error.h"
 #include "host/link/link_client.h"
@@ -218,26 +222,29 @@ TEST(HilTcp, GloveSamplesStreamAt30HzWithFourSensors) {
   }
 }
 
-fixture::FixtureModel twoLines(uint32_t schema_hash) {
+/// A fixture model of n straight lines along the first n axes (n <= 3: axes repeat after).
+fixture::FixtureModel lines(int n, uint32_t schema_hash) {
   fixture::FixtureModel m;
   m.set_schema_hash(schema_hash);
   m.set_kernel_sigma(2.0f);
   m.set_sigmoid_sigma(0.5f);
   m.set_xi(0.8f);
   m.set_dead_zone_m(0.02f);
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < n; ++i) {
     auto* s = m.add_states();
-    for (int k = 0; k < 3; ++k) s->add_direction(k == i ? 1.0f : 0.0f);
-    for (int j = 0; j < 2; ++j) {
+    for (int k = 0; k < 3; ++k) s->add_direction(k == i % 3 ? 1.0f : 0.0f);
+    for (int j = 0; j < n; ++j) {
       s->add_coefficients(j == i ? 8.0f : -8.0f);
-      for (int k = 0; k < 3; ++k) s->add_support_vectors(k == j ? 1.0f : 0.0f);
+      for (int k = 0; k < 3; ++k) s->add_support_vectors(k == j % 3 ? 1.0f + float(j / 3) : 0.0f);
     }
   }
-  for (float a : {0.7f, 0.3f, 0.3f, 0.7f}) m.add_transition(a);
-  m.add_initial(0.5f);
-  m.add_initial(0.5f);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) m.add_transition(i == j ? 0.7f : 0.3f / float(n - 1));
+  for (int i = 0; i < n; ++i) m.add_initial(1.0f / float(n));
   return m;
 }
+
+fixture::FixtureModel twoLines(uint32_t schema_hash) { return lines(2, schema_hash); }
 
 TEST(HilTcp, FixtureModelUploadIsCheckedAndRefusalsAreClear) {
   SimProcess sim(options());
@@ -268,6 +275,84 @@ TEST(HilTcp, FixtureModelUploadIsCheckedAndRefusalsAreClear) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("refused"), std::string::npos) << e.what();
   }
+}
+
+/// The value of the firmware's parameter name, by GetParam and its ParamValue.
+float paramValue(link::LinkClient& c, const std::string& name) {
+  std::mutex mu;
+  std::optional<float> value;
+  link::ScopedSubscription sub(c, c.subscribe([&](const link::Envelope& e) {
+    if (e.has_param_value() && e.param_value().name() == name) {
+      std::lock_guard<std::mutex> lock(mu);
+      value = e.param_value().value();
+    }
+  }));
+  link::Envelope g;
+  g.mutable_get_param()->set_name(name);
+  c.send(g);
+  for (int i = 0; i < 200; ++i) {
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      if (value) return *value;
+    }
+    c.status();  // one round trip: the ParamValue was sent before this Status
+  }
+  throw Error("no ParamValue for " + name);
+}
+
+TEST(HilTcp, AFirmwareKilledMidMotionAndMidUploadComesBackWithItsParametersAndModel) {
+  const std::string store = ::testing::TempDir() + "/restart_store_" + std::to_string(::getpid()) + ".bin";
+  std::remove(store.c_str());
+  SimProcessOptions o = options();
+  o.extra_args = {"--store", store};
+  {
+    SimProcess first(o);
+    link::LinkClient c;
+    c.open(first.linkUrl());
+    link::Envelope sp;
+    sp.mutable_set_param()->set_name("watchdog_ms");
+    sp.mutable_set_param()->set_value(400.0f);
+    sp.mutable_set_param()->set_persist(true);
+    ASSERT_EQ(c.command(sp).result(), link::RESULT_OK);
+    robot::uploadFixtureModel(c, twoLines(proto::kFixtureSchemaHash));  // committed
+    // Mid-upload: the first chunk of a four-line model, and no more.
+    std::string image;
+    ASSERT_TRUE(lines(4, proto::kFixtureSchemaHash).SerializeToString(&image));
+    ASSERT_GT(image.size(), 256u) << "the second model must take more than one chunk";
+    link::Envelope chunk;
+    auto* ch = chunk.mutable_model_chunk();
+    ch->set_kind(robot::kFixtureModelKind);
+    ch->set_total_size(uint32_t(image.size()));
+    ch->set_offset(0);
+    ch->set_data(image.substr(0, 256));
+    ch->set_total_crc32(wire::crc32(reinterpret_cast<const uint8_t*>(image.data()), image.size()));
+    ASSERT_EQ(c.command(chunk).result(), link::RESULT_OK);
+    // Mid-motion: a long joint move, killed while the arm moves.
+    const link::Telemetry now = c.waitTelemetry([](const link::Telemetry& t) { return t.position_rad_size() == 6; },
+                                                10.0, "telemetry");
+    link::Envelope jm;
+    for (int j = 0; j < 6; ++j) jm.mutable_joint_move()->add_position_rad(now.position_rad(j) + (j == 0 ? 1.5f : 0.0f));
+    ASSERT_EQ(c.command(jm).result(), link::RESULT_OK);
+    c.waitTelemetry([](const link::Telemetry& t) { return t.motion() == link::MOTION_JOINT_MOVE && t.velocity_rad_s(0) > 0.2f; },
+                    10.0, "the arm moving");
+    first.kill();
+  }
+  SimProcess second(o);  // the same store, as a board powered up again
+  link::LinkClient c;
+  c.open(second.linkUrl());  // the host reconnects to the restarted firmware
+  const link::Status s = c.status();
+  EXPECT_EQ(s.motion(), link::MOTION_IDLE) << "a restarted firmware does not resume a motion";
+  EXPECT_EQ(s.faults(), 0u);
+  EXPECT_FLOAT_EQ(paramValue(c, "watchdog_ms"), 400.0f);
+  // The committed two-line model, not the four-line one that was half uploaded.
+  link::Envelope t;
+  t.mutable_teleop()->set_enable(true);
+  t.mutable_teleop()->set_use_fixture(true);
+  ASSERT_EQ(c.command(t).result(), link::RESULT_OK);
+  const link::Telemetry tel = c.waitTelemetry([](const link::Telemetry& x) { return x.motion() == link::MOTION_TELEOP; },
+                                              10.0, "teleoperation");
+  EXPECT_EQ(tel.state_probability_size(), 2);
+  std::remove(store.c_str());
 }
 
 TEST(HilPty, HandshakeAndMoveOverAPseudoTerminal) {
