@@ -77,6 +77,78 @@ def envelopes(gen):
     return {k: v.SerializeToString() for k, v in out.items()}
 
 
+def small_png(w, h):
+    """An RGB PNG of w x h: a coloured box with a second one inside (zlib, no imaging library)."""
+    rows = b""
+    for y in range(h):
+        row = b"\0"
+        for x in range(w):
+            inner = w // 3 <= x < 2 * w // 3 and h // 3 <= y < 2 * h // 3
+            outer = w // 6 <= x < 5 * w // 6 and h // 6 <= y < 5 * h // 6
+            row += bytes((200, 30, 90) if inner else (40, 160, 220) if outer else (0, 0, 0))
+        rows += row
+    chunk = lambda kind, data: (struct.pack(">I", len(data)) + kind + data +
+                                struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
+
+
+def small_bmp(w, h):
+    """A 24-bit BMP of w x h, a gradient."""
+    stride = (3 * w + 3) // 4 * 4
+    pixels = b"".join(bytes((x * 30 % 256, y * 40 % 256, 128)) * 1 for y in range(h) for x in range(w))
+    rows = b"".join(pixels[3 * w * y:3 * w * (y + 1)] + b"\0" * (stride - 3 * w) for y in range(h))
+    header = struct.pack("<2sIHHI", b"BM", 54 + len(rows), 0, 0, 54)
+    info = struct.pack("<IiiHHIIiiII", 40, w, h, 1, 24, 0, len(rows), 2835, 2835, 0, 0)
+    return header + info + rows
+
+
+def copy(src, out, target, name=None):
+    os.makedirs(os.path.join(out, target), exist_ok=True)
+    data = open(src, "rb").read()
+    open(os.path.join(out, target, name or os.path.basename(src)), "wb").write(data)
+
+
+def file_targets(a, tmp, fixture_model):
+    """Seeds of the host file loaders' targets: the repository's example files, and files the
+    commands write (a glove recording, a fixture run, a camera calibration, an object model,
+    images)."""
+    copy("examples/task/demonstrations_table_5_5.json", a.out, "task_observations")
+    for f in ("scene_5_5_1.json", "scene_5_5_3.json"):
+        copy("examples/task/" + f, a.out, "task_scene")
+    for f in ("sphere_equator_3.json", "sphere_antipodal_2.json"):
+        copy("examples/grasp/" + f, a.out, "grasp_contacts")
+    copy("examples/teaching/script.json", a.out, "teaching_script")
+    copy(fixture_model, a.out, "fixture_model_file")
+    run = lambda *args: subprocess.check_call([a.apprentice, *args], stdout=subprocess.DEVNULL,
+                                              stderr=subprocess.DEVNULL)
+    gloves = os.path.join(tmp, "gloves")
+    run("glove", "synth", "--users", "1", "--per-grasp", "1", "--grasps", "large_diameter,precision_disc", "--out", gloves)
+    for grasp in sorted(os.listdir(gloves)):
+        for f in sorted(os.listdir(os.path.join(gloves, grasp))):
+            copy(os.path.join(gloves, grasp, f), a.out, "glove_recording", grasp + ".pb")
+    runs = os.path.join(tmp, "runs")
+    run("fixture", "record", "--scenario", "following", "--demos", "1", "--out", runs)
+    for f in sorted(os.listdir(runs)):
+        if f.endswith(".pb"):
+            copy(os.path.join(runs, f), a.out, "fixture_run")
+    calibration = os.path.join(tmp, "scene.json")
+    run("camera", "calibrate", "--out", calibration, "--speedup", "0")
+    copy(calibration, a.out, "camera_calibration")
+    os.makedirs(os.path.join(a.out, "image"), exist_ok=True)
+    image = small_png(32, 24)
+    open(os.path.join(a.out, "image", "small.png"), "wb").write(image)
+    open(os.path.join(a.out, "image", "small.bmp"), "wb").write(small_bmp(8, 6))
+    photo = "/usr/share/doc/opencv-doc/examples/data/LinuxLogo.jpg"  # a real JPEG (opencv-doc)
+    if os.path.exists(photo):
+        copy(photo, a.out, "image")
+    png = os.path.join(tmp, "object.png")
+    open(png, "wb").write(image)
+    obj = os.path.join(tmp, "object.pb")
+    run("vision", "train", "--image", png, "--name", "box", "--out", obj, "--descriptors", "4d", "--clusters", "8")
+    copy(obj, a.out, "vision_object")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--apprentice", default="build/bin/apprentice")
@@ -126,6 +198,7 @@ def main():
         }
         for name, sc in scenarios.items():
             open(os.path.join(a.out, "scenario_json", name + ".json"), "w").write(json.dumps(sc))
+        file_targets(a, tmp, model)
     print("corpus written to", a.out)
 
 
