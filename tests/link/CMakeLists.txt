@@ -28,3 +28,12 @@ add_test(NAME link_faults_one_percent_loss
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_faults_test.sh $<TARGET_FILE:apprentice-firmware>
           $<TARGET_FILE:link_faults_session>)
 set_tests_properties(link_faults_one_percent_loss PROPERTIES TIMEOUT 300)
+# The arm's stop when its link stalls (link_stall_test.sh runs it against --link-faults stall).
+add_executable(link_stall_report link_stall_report.cc)
+target_link_libraries(link_stall_report PRIVATE apprentice_link_host CLI11::CLI11)
+target_include_directories(link_stall_report PRIVATE ${APPRENTICE_ROOT})
+apprentice_warnings(link_stall_report)
+add_test(NAME link_stall_stops_the_arm
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_stall_test.sh $<TARGET_FILE:apprentice-firmware>
+          $<TARGET_FILE:link_stall_report>)
+set_tests_properties(link_stall_stops_the_arm PROPERTIES TIMEOUT 300)

@@ -1,0 +1,27 @@
+#!/bin/sh
+# A link that stalls for a second while the arm moves: the watchdog fault comes within 250 ms
+# (plus one heartbeat period) of the stall's start, and the arm comes to rest.
+#   link_stall_test.sh FIRMWARE REPORT
+set -eu
+fw=$1
+report=$2
+out=$(mktemp -d)
+"$fw" --link tcp://127.0.0.1:0 --speedup 1 --link-faults stall_every_s=4,stall_s=1 >"$out/stdout" 2>"$out/stderr" &
+pid=$!
+trap 'kill "$pid" 2>/dev/null || true; rm -rf "$out"' EXIT
+i=0
+until grep -q "^link tcp" "$out/stdout"; do
+  i=$((i + 1))
+  if [ "$i" -gt 300 ]; then echo "apprentice-firmware did not start:"; cat "$out/stderr"; exit 1; fi
+  sleep 0.1
+done
+url=$(sed -n 's/^link //p' "$out/stdout")
+"$report" --link "$url" --stall-every-s 4 --stall-s 1 --json >"$out/report.json" || { cat "$out/report.json"; exit 1; }
+cat "$out/report.json"
+/usr/bin/python3 - "$out/report.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["speed_at_stall_rad_s"] > 0.2, r             # the arm was moving when the link stalled
+assert 0.20 <= r["watchdog_after_s"] <= 0.28, r       # 250 ms after the last heartbeat
+assert 0 < r["stopped_after_s"] < 2.0, r
+PY
