@@ -10,7 +10,7 @@ out=$(mktemp -d)
 pid=$!
 trap 'kill "$pid" 2>/dev/null || true; rm -rf "$out"' EXIT
 i=0
-until grep -q "^link tcp" "$out/stdout"; do
+until grep -qs "^link tcp" "$out/stdout"; do
   i=$((i + 1))
   if [ "$i" -gt 300 ]; then echo "apprentice-firmware did not start:"; cat "$out/stderr"; exit 1; fi
   sleep 0.1
