@@ -1,6 +1,7 @@
 #include "firmware/core/jaw_gripper.h"
 
 #include <math.h>
+#include <string.h>
 
 namespace apprentice::fw {
 
@@ -36,7 +37,12 @@ CommandResult JawGripper::command(uint32_t seq, const apprentice_link_GripperCom
   if (!finite(g.width_m) || !finite(g.force_n) || g.force_n < 0.0f)
     return refused(apprentice_link_Result_RESULT_INVALID, "width and force must be finite, force >= 0");
   const double force = g.force_n == 0.0f ? params.get(Param::kGripForce_n) : g.force_n;
-  switch (g.mode) {
+  // nanopb stores whatever number arrived in the enum field; reading an enum outside its
+  // enumerators' range is undefined, so the number is read as the integer it is.
+  int32_t mode = 0;
+  static_assert(sizeof(mode) == sizeof(g.mode), "the mode is stored as a 32-bit enum");
+  memcpy(&mode, &g.mode, sizeof(mode));
+  switch (mode) {
     case apprentice_link_GripperCommand_Mode_MODE_OPEN:
       control_.open();
       break;

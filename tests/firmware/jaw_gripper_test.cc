@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include "hal/fake/fake_hal.h"
 
 namespace apprentice::fw {
@@ -29,6 +31,21 @@ TEST(FirmwareJawGripper, ABoardWithoutAGripperSaysSo) {
   const CommandResult r = g.command(1, command(apprentice_link_GripperCommand_Mode_MODE_CLOSE), params);
   EXPECT_EQ(r.result, apprentice_link_Result_RESULT_NOT_SUPPORTED);
   g.update(kDt);  // nothing to write to, nothing happens
+}
+
+TEST(FirmwareJawGripper, AModeNumberNoEnumeratorHasIsRefused) {
+  // nanopb puts any number that arrives into the enum field (UBSan flags reading it as the
+  // enum): the gripper reads it as an integer and refuses it.
+  hal::fake::FakeGripper fake;
+  JawGripper g;
+  g.init(&fake);
+  ParamTable params;
+  apprentice_link_GripperCommand c = command(apprentice_link_GripperCommand_Mode_MODE_OPEN);
+  const int32_t nine = 9;
+  memcpy(&c.mode, &nine, sizeof(nine));
+  const CommandResult r = g.command(1, c, params);
+  EXPECT_EQ(r.result, apprentice_link_Result_RESULT_INVALID);
+  EXPECT_STREQ(r.detail, "unknown gripper mode");
 }
 
 TEST(FirmwareJawGripper, CommandsAreChecked) {
