@@ -38,12 +38,13 @@ add_test(NAME link_stall_stops_the_arm
           $<TARGET_FILE:link_stall_report>)
 set_tests_properties(link_stall_stops_the_arm PROPERTIES TIMEOUT 300)
 # The soak: mixed work for a long time, checked for drift (link_mixed_soak_test.sh: a few
-# minutes in ctest; an hour for the README's figure).
+# minutes in ctest; an hour for the README's figure). The watchdog is 1 s there: at 5x its
+# 250 ms would be 50 ms of wall time on a machine running other tests.
 add_executable(link_mixed_soak link_mixed_soak.cc)
 target_link_libraries(link_mixed_soak PRIVATE apprentice_link_host CLI11::CLI11)
 target_include_directories(link_mixed_soak PRIVATE ${APPRENTICE_ROOT})
 apprentice_warnings(link_mixed_soak)
 add_test(NAME link_mixed_soak_three_minutes
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_mixed_soak_test.sh $<TARGET_FILE:apprentice-firmware>
-          $<TARGET_FILE:link_mixed_soak> 180 30)
+          $<TARGET_FILE:link_mixed_soak> 180 30 5 --watchdog-ms 1000)
 set_tests_properties(link_mixed_soak_three_minutes PROPERTIES TIMEOUT 600)

@@ -64,10 +64,20 @@ int main(int argc, char** argv) {
   app.add_option("--window-s", window_s, "wall time per sample window")->check(CLI::Range(2.0, 3600.0));
   app.add_option("--rss-slack-kb", rss_slack_kb, "allowed growth of resident memory after warm-up");
   app.add_flag("--json", as_json, "print the windows and the verdict as JSON");
+  double watchdog_ms = 0;
+  app.add_option("--watchdog-ms", watchdog_ms,
+                 "set the firmware's watchdog first (for an unpaced firmware, whose 250 ms pass faster than "
+                 "the host's heartbeats)");
   CLI11_PARSE(app, argc, argv);
   try {
     link::LinkClient client;
     client.open(url);
+    if (watchdog_ms > 0) {
+      link::Envelope wd;
+      wd.mutable_set_param()->set_name("watchdog_ms");
+      wd.mutable_set_param()->set_value(float(watchdog_ms));
+      if (client.command(wd).result() != link::RESULT_OK) throw Error("the watchdog_ms parameter was refused");
+    }
     link::Envelope tc;
     tc.mutable_telemetry_config()->set_telemetry_hz(100);
     if (client.command(tc).result() != link::RESULT_OK) throw Error("TelemetryConfig refused");
@@ -101,9 +111,22 @@ int main(int argc, char** argv) {
         for (int j = 0; j < 6; ++j)
           jm.mutable_joint_move()->add_position_rad(home[j] + (leg == 0 ? 0.15f * float((j + round) % 3 == 0) : 0.0f));
         const link::CommandAck a = timed(jm);
-        if (a.result() == link::RESULT_OK)
-          client.waitTelemetry([&](const link::Telemetry& t) { return t.motion_seq() == a.command_seq() && t.motion() == link::MOTION_IDLE; },
-                               30.0, "the move's end", true);
+        if (a.result() != link::RESULT_OK) continue;
+        try {
+          client.waitTelemetry(
+              [&](const link::Telemetry& t) { return t.motion_seq() == a.command_seq() && t.motion() == link::MOTION_IDLE; },
+              30.0, "the move's end", true);
+        } catch (const Error& e) {
+          // Counted and described; the soak goes on.
+          ++w.failed;
+          const auto t = client.latestTelemetry();
+          std::fprintf(stderr, "link_mixed_soak: %s; move seq %u, telemetry: motion %d, motion_seq %u, result %d, faults %u\n",
+                       e.what(), a.command_seq(), t ? int(t->motion()) : -1, t ? t->motion_seq() : 0,
+                       t ? int(t->motion_result()) : -1, t ? t->faults() : 0);
+          link::Envelope stop;
+          stop.mutable_stop();
+          timed(stop);
+        }
       }
       link::Envelope g;
       g.mutable_gripper()->set_mode(round % 2 ? link::GripperCommand::MODE_OPEN : link::GripperCommand::MODE_POSITION);
