@@ -110,7 +110,8 @@ TEST(fixture_robot_report, FiguresThatDoNotApplyAreUnset) {
   EXPECT_FALSE(d.has_regain_s());
   EXPECT_FALSE(on.has_agreement());
   // Without the fixture its own figures do not apply.
-  const DetourReport& off = figuresReport(f, false).detour_figures().detour();
+  const RunFiguresReport off_report = figuresReport(f, false);  // kept: off refers into it
+  const DetourReport& off = off_report.detour_figures().detour();
   EXPECT_FALSE(off.has_release_s());
   EXPECT_FALSE(off.has_released_within_0_5_s());
   EXPECT_FALSE(off.has_regained());

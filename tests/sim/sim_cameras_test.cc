@@ -89,7 +89,7 @@ TEST(SimCameras, SceneCameraSeesEachObjectWhereTheWorldHasIt) {
   SimCameras& cameras = rig.cameras;
   ASSERT_EQ(out.bgr.cols, 640);
   ASSERT_EQ(out.bgr.rows, 480);
-  const CameraSpec& spec = named(cameras.truth(world), "scene");
+  const CameraSpec spec = named(cameras.truth(world), "scene");  // a copy: truth() returns a new vector
   for (int i = 0; i < world.scene().objects_size(); ++i) {
     const RigidPose p = world.objectPose(world.scene().objects(i).name());
     const double top_z = p.position_m[2] + world.scene().objects(i).size_m().z() / 2;
