@@ -39,10 +39,11 @@ CommandResult JawGripper::command(uint32_t seq, const apprentice_link_GripperCom
   const double force = g.force_n == 0.0f ? params.get(Param::kGripForce_n) : g.force_n;
   // nanopb stores whatever number arrived in the enum field; reading an enum outside its
   // enumerators' range is undefined, so the number is read as the integer it is.
-  int32_t mode = 0;
-  static_assert(sizeof(mode) == sizeof(g.mode), "the mode is stored as a 32-bit enum");
+  // (Its size is the compiler's: 1 byte with ARM EABI's short enums, 4 on x86-64.)
+  __underlying_type(apprentice_link_GripperCommand_Mode) mode = 0;  // the compiler's builtin: no <type_traits>
+  static_assert(sizeof(mode) == sizeof(g.mode), "the enum's underlying type has the enum's size");
   memcpy(&mode, &g.mode, sizeof(mode));
-  switch (mode) {
+  switch (static_cast<int>(mode)) {
     case apprentice_link_GripperCommand_Mode_MODE_OPEN:
       control_.open();
       break;

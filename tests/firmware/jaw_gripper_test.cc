@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <type_traits>
 
 #include "hal/fake/fake_hal.h"
 
@@ -41,7 +42,8 @@ TEST(FirmwareJawGripper, AModeNumberNoEnumeratorHasIsRefused) {
   g.init(&fake);
   ParamTable params;
   apprentice_link_GripperCommand c = command(apprentice_link_GripperCommand_Mode_MODE_OPEN);
-  const int32_t nine = 9;
+  const std::underlying_type_t<apprentice_link_GripperCommand_Mode> nine = 9;
+  static_assert(sizeof(nine) == sizeof(c.mode), "the enum's underlying type has the enum's size");
   memcpy(&c.mode, &nine, sizeof(nine));
   const CommandResult r = g.command(1, c, params);
   EXPECT_EQ(r.result, apprentice_link_Result_RESULT_INVALID);
