@@ -6,6 +6,7 @@
 Starts qemu-system-arm -M mps2-an500 with the image's UART0 on a local TCP port, sends the
 host's Hello (the frame of docs/link.md: COBS(Envelope || CRC-32 LE) || 0x00, the Envelope
 encoded by hand), and checks the firmware's Hello: accepted, board "mps2-an500"."""
+import os
 import re
 import socket
 import struct
@@ -14,30 +15,9 @@ import sys
 import time
 import zlib
 
-
-def cobs_encode(data):
-    out, block = bytearray(), bytearray()
-    for b in data:
-        if b == 0:
-            out += bytes([len(block) + 1]) + block
-            block = bytearray()
-        else:
-            block.append(b)
-            if len(block) == 254:
-                out += bytes([255]) + block
-                block = bytearray()
-    return bytes(out + bytes([len(block) + 1]) + block)
-
-
-def cobs_decode(data):
-    out, i = bytearray(), 0
-    while i < len(data):
-        code = data[i]
-        out += data[i + 1:i + code]
-        i += code
-        if code < 255 and i < len(data):
-            out.append(0)
-    return bytes(out)
+# The COBS code the project's other Python link scripts use.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from glove_circle import cobs_decode, cobs_encode  # noqa: E402
 
 
 def varint(buf, i):
@@ -106,7 +86,10 @@ def main():
                 pass
             *frames, buf = buf.split(b"\0")
             for f in frames:
-                p = cobs_decode(f)
+                try:
+                    p = cobs_decode(f)
+                except ValueError:  # a broken frame: wait for the next
+                    continue
                 if len(p) < 5 or zlib.crc32(p[:-4]) != struct.unpack("<I", p[-4:])[0]:
                     continue
                 for number, body in fields(p[:-4]):
