@@ -13,26 +13,25 @@ if(APPRENTICE_BUILD_BENCHMARKS)
   target_include_directories(link_bench PRIVATE ${APPRENTICE_ROOT})
   apprentice_warnings(link_bench)
 endif()
-# Measurement tool for the link figures against a running firmware (not a test).
-add_executable(link_soak link_soak.cc)
-target_link_libraries(link_soak PRIVATE apprentice_link_host apprentice_report_output CLI11::CLI11)
-target_include_directories(link_soak PRIVATE ${APPRENTICE_ROOT})
-apprentice_warnings(link_soak)
+# The link's measurement tools: executables run against a running firmware (by hand, or by a
+# test script below).
+function(link_tool name)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE apprentice_link_host CLI11::CLI11 ${ARGN})
+  target_include_directories(${name} PRIVATE ${APPRENTICE_ROOT})
+  apprentice_warnings(${name})
+endfunction()
+# Hello round trips and 1 kHz telemetry loss: the README's link figures.
+link_tool(link_soak apprentice_report_output)
 # A scripted session of commands for the figures of a link with faults (not a test by itself;
 # link_faults_test.sh runs it against apprentice-firmware --link-faults).
-add_executable(link_faults_session link_faults_session.cc)
-target_link_libraries(link_faults_session PRIVATE apprentice_link_host CLI11::CLI11)
-target_include_directories(link_faults_session PRIVATE ${APPRENTICE_ROOT})
-apprentice_warnings(link_faults_session)
+link_tool(link_faults_session)
 add_test(NAME link_faults_one_percent_loss
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_faults_test.sh $<TARGET_FILE:apprentice-firmware>
           $<TARGET_FILE:link_faults_session>)
 set_tests_properties(link_faults_one_percent_loss PROPERTIES TIMEOUT 300)
 # The arm's stop when its link stalls (link_stall_test.sh runs it against --link-faults stall).
-add_executable(link_stall_report link_stall_report.cc)
-target_link_libraries(link_stall_report PRIVATE apprentice_link_host CLI11::CLI11)
-target_include_directories(link_stall_report PRIVATE ${APPRENTICE_ROOT})
-apprentice_warnings(link_stall_report)
+link_tool(link_stall_report)
 add_test(NAME link_stall_stops_the_arm
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_stall_test.sh $<TARGET_FILE:apprentice-firmware>
           $<TARGET_FILE:link_stall_report>)
@@ -40,10 +39,7 @@ set_tests_properties(link_stall_stops_the_arm PROPERTIES TIMEOUT 300)
 # The soak: mixed work for a long time, checked for drift (link_mixed_soak_test.sh: a few
 # minutes in ctest; an hour for the README's figure). The watchdog is 1 s there: at 5x its
 # 250 ms would be 50 ms of wall time on a machine running other tests.
-add_executable(link_mixed_soak link_mixed_soak.cc)
-target_link_libraries(link_mixed_soak PRIVATE apprentice_link_host CLI11::CLI11)
-target_include_directories(link_mixed_soak PRIVATE ${APPRENTICE_ROOT})
-apprentice_warnings(link_mixed_soak)
+link_tool(link_mixed_soak)
 add_test(NAME link_mixed_soak_three_minutes
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_mixed_soak_test.sh $<TARGET_FILE:apprentice-firmware>
           $<TARGET_FILE:link_mixed_soak> 180 30 5 --watchdog-ms 1000)
