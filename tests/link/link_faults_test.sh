@@ -9,16 +9,8 @@ session=$2
 spec=${3:-loss=0.01,seed=1}
 rounds=${4:-4}
 out=$(mktemp -d)
-"$fw" --link tcp://127.0.0.1:0 --speedup 1 --link-faults "$spec" >"$out/stdout" 2>"$out/stderr" &
-pid=$!
-trap 'kill "$pid" 2>/dev/null || true; rm -rf "$out"' EXIT
-i=0
-until grep -qs "^link " "$out/stdout"; do
-  i=$((i + 1))
-  if [ "$i" -gt 300 ]; then echo "apprentice-firmware did not start:"; cat "$out/stderr"; exit 1; fi
-  sleep 0.1
-done
-url=$(sed -n 's/^link //p' "$out/stdout")
+. "$(dirname "$0")/start_firmware.sh"
+start_firmware "$fw" --speedup 1 --link-faults "$spec"
 "$session" --link "$url" --rounds "$rounds" --json >"$out/session.json" || { cat "$out/session.json"; exit 1; }
 cat "$out/session.json"
 /usr/bin/python3 - "$out/session.json" <<'PY'

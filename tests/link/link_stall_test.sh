@@ -6,16 +6,8 @@ set -eu
 fw=$1
 report=$2
 out=$(mktemp -d)
-"$fw" --link tcp://127.0.0.1:0 --speedup 1 --link-faults stall_every_s=4,stall_s=1 >"$out/stdout" 2>"$out/stderr" &
-pid=$!
-trap 'kill "$pid" 2>/dev/null || true; rm -rf "$out"' EXIT
-i=0
-until grep -qs "^link tcp" "$out/stdout"; do
-  i=$((i + 1))
-  if [ "$i" -gt 300 ]; then echo "apprentice-firmware did not start:"; cat "$out/stderr"; exit 1; fi
-  sleep 0.1
-done
-url=$(sed -n 's/^link //p' "$out/stdout")
+. "$(dirname "$0")/start_firmware.sh"
+start_firmware "$fw" --speedup 1 --link-faults stall_every_s=4,stall_s=1
 "$report" --link "$url" --stall-every-s 4 --stall-s 1 --json >"$out/report.json" || { cat "$out/report.json"; exit 1; }
 cat "$out/report.json"
 /usr/bin/python3 - "$out/report.json" <<'PY'
