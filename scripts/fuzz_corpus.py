@@ -147,6 +147,26 @@ def file_targets(a, tmp, fixture_model):
     obj = os.path.join(tmp, "object.pb")
     run("vision", "train", "--image", png, "--name", "box", "--out", obj, "--descriptors", "4d", "--clusters", "8")
     copy(obj, a.out, "vision_object")
+    for f in ("sequences_table_5_4.json", "sequences_table_5_7.json", "task_table_5_6.json"):
+        copy("examples/task/" + f, a.out, "task_document")
+    copy("examples/task_robot/task.json", a.out, "task_document", "task_robot_task.json")
+    copy("host/grasp/grasp_mapping.json", a.out, "grasp_mapping")
+    for method in ("hmm", "trajectory", "baseline"):
+        model = os.path.join(tmp, method + ".pb")
+        run("grasp", "train", gloves, "--method", method, "--out", model)
+        copy(model, a.out, "grasp_recognizer")
+    copy("sim/robot/scenes/tabletop.json", a.out, "sim_scene")
+    copy("examples/teaching/demo_scene.json", a.out, "sim_scene")
+    os.makedirs(os.path.join(a.out, "operator_options"), exist_ok=True)
+    operators = {"thesis_glove": {"glove_noise_m": 0.02},
+                 "no_adaptation": {"adaptation_time_s": 0, "glove_noise_m": 0.01, "remnant_ratio": 0.2}}
+    for name, o in operators.items():
+        open(os.path.join(a.out, "operator_options", name + ".json"), "w").write(json.dumps(o))
+    # A taught object: the scene camera learns the default scene's block (360 kB, most of it
+    # the appearance model's histograms).
+    taught = os.path.join(tmp, "taught")
+    run("teach", "objects", "--out", taught, "--speedup", "0")
+    copy(os.path.join(taught, "block.table.pb"), a.out, "table_object")
 
 
 def main():
