@@ -208,6 +208,15 @@ def main():
                                "--out", demos], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         model = os.path.join(a.out, "fixture_model", "following.pb")
         subprocess.check_call([a.apprentice, "fixture", "train", demos, "--out", model], stdout=subprocess.DEVNULL)
+        # A model upload: the image (2-byte length, bytes), then operations (op, n): op 0 the
+        # next chunk of n + 1 bytes, 6 a power cut after n bytes, 7 a power cycle.
+        image = open(model, "rb").read()
+        head = struct.pack("<H", len(image)) + image
+        os.makedirs(os.path.join(a.out, "model_upload"), exist_ok=True)
+        whole = bytes([0, 255]) * ((len(image) + 255) // 256) + bytes([7, 0])
+        open(os.path.join(a.out, "model_upload", "whole"), "wb").write(head + whole)
+        open(os.path.join(a.out, "model_upload", "cut_then_whole"), "wb").write(
+            head + bytes([0, 255, 6, 64, 0, 255, 0, 255, 7, 0]) + whole + bytes([0, 100, 6, 10, 0, 255, 7, 0]))
         scenarios = {
             "following": {"name": "following", "waypoints": [[0.40, -0.20, 0.10], [0.40, 0.10, 0.10],
                                                               [0.40, 0.10, 0.30], [0.65, 0.10, 0.30],
