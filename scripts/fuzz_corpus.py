@@ -103,6 +103,34 @@ def small_bmp(w, h):
     return header + info + rows
 
 
+def sim_requests(gen, out):
+    """Seeds of sim_requests: series of SimRequests (2-byte length, bytes) as a host sends them."""
+    sys.path.insert(0, gen)
+    from proto import sim_pb2
+    def req(i, **body):
+        r = sim_pb2.SimRequest(id=i)
+        for k, v in body.items():
+            if isinstance(v, dict):
+                getattr(r, k).CopyFrom(sim_pb2.SimRequest.DESCRIPTOR.fields_by_name[k].message_type._concrete_class(**v))
+            else:
+                setattr(r, k, v)
+        b = r.SerializeToString()
+        return struct.pack("<H", len(b)) + b
+    box = {"name": "box", "pose": {"position_m": {"x": -0.45, "y": 0.05, "z": 0.05}, "qw": 1}}
+    series = {
+        "queries": req(1, get_time=True) + req(2, get_poses=True) + req(3, get_cameras=True) + req(4, get_operator=True),
+        "move_object": req(5, move_object=box) + req(6, get_poses=True),
+        "frames": req(7, grab_frame="scene") + req(8, stream_frames={"camera": "scene", "interval_s": 0.004})
+                  + req(9, take_frames=0),
+        "target": req(10, show_target={"squares_x": 7, "squares_y": 5, "square_m": 0.03,
+                                        "pose": {"position_m": {"x": -0.4, "z": 0.3}, "qw": 1}}),
+        "glove": req(11, glove_noise_m=0.01) + req(12, stop_operator=True),
+    }
+    os.makedirs(os.path.join(out, "sim_requests"), exist_ok=True)
+    for name, b in series.items():
+        open(os.path.join(out, "sim_requests", name), "wb").write(b)
+
+
 def copy(src, out, target, name=None):
     os.makedirs(os.path.join(out, target), exist_ok=True)
     data = open(src, "rb").read()
@@ -178,7 +206,8 @@ def main():
         gen = os.path.join(tmp, "gen")
         os.makedirs(os.path.join(gen, "proto"))
         open(os.path.join(gen, "proto", "__init__.py"), "w").close()
-        subprocess.check_call(["protoc", "-I.", "--python_out=" + gen, "proto/link.proto", "proto/grasp.proto"])
+        subprocess.check_call(["protoc", "-I.", "--python_out=" + gen, "proto/link.proto", "proto/grasp.proto",
+                               "proto/sim.proto"])
         env = envelopes(gen)
         for target in ("link_envelope", "frame_decoder", "firmware_link", "link_auth", "fixture_model",
                        "scenario_json"):
@@ -217,6 +246,7 @@ def main():
         open(os.path.join(a.out, "model_upload", "whole"), "wb").write(head + whole)
         open(os.path.join(a.out, "model_upload", "cut_then_whole"), "wb").write(
             head + bytes([0, 255, 6, 64, 0, 255, 0, 255, 7, 0]) + whole + bytes([0, 100, 6, 10, 0, 255, 7, 0]))
+        sim_requests(gen, a.out)
         scenarios = {
             "following": {"name": "following", "waypoints": [[0.40, -0.20, 0.10], [0.40, 0.10, 0.10],
                                                               [0.40, 0.10, 0.30], [0.65, 0.10, 0.30],

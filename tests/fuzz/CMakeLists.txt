@@ -59,3 +59,6 @@ apprentice_fuzz_target(table_object apprentice_vision apprentice_common)
 # The simulator's inputs from files: a scene, a simulated operator's options.
 apprentice_fuzz_target(sim_scene apprentice_sim_board apprentice_common)
 apprentice_fuzz_target(operator_options apprentice_sim_operator apprentice_common)
+# The sim endpoint's requests, served by a board (Simbody and the firmware: slow per input).
+set(FUZZ_MUTATIONS_sim_requests 1000)
+apprentice_fuzz_target(sim_requests apprentice_sim_board apprentice_common)
