@@ -42,7 +42,6 @@ void addSnap(CLI::App* camera) {
       if (!device.grab(frame)) throw Error("camera " + *source + ": no frame (end of the stream)");
       r.set_camera(*source);
     } else {
-      const bool own_robot = con->link_url.empty();
       con->startSimulatorIfNeeded();
       link::SimClient sim = con->sim("the simulator's cameras");
       if (con->process && con->scene_path.empty()) sim.loadScene(robot::demoScene());
