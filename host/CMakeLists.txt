@@ -6,6 +6,6 @@ target_include_directories(apprentice_host_common PUBLIC ${APPRENTICE_ROOT})
 target_link_libraries(apprentice_host_common PUBLIC apprentice_common apprentice_proto_host)
 apprentice_warnings(apprentice_host_common)
 
-foreach(area learning link task vision grasp fixture robot fixture_robot task_robot teaching teleop cli)
+foreach(area learning link task vision grasp fixture robot fixture_robot task_robot teaching teleop mapping cli)
   add_subdirectory(${area})
 endforeach()

@@ -1,0 +1,9 @@
+# Mapping for the service robot (thesis ch. 6): the navigation graph taught by following a
+# person, its doors and rooms, routes on it, the zoom-location cover of the active object
+# search, triangulation of objects and the map file.
+add_library(apprentice_mapping STATIC
+  pose2.cc navigation_graph.cc)
+target_include_directories(apprentice_mapping PUBLIC ${APPRENTICE_ROOT})
+target_link_libraries(apprentice_mapping PUBLIC apprentice_common
+  apprentice_proto_host Eigen3::Eigen)
+apprentice_warnings(apprentice_mapping)
