@@ -1,3 +1,3 @@
 apprentice_test(mapping_tests
-  SOURCES navigation_graph_test.cc route_planner_test.cc
+  SOURCES navigation_graph_test.cc route_planner_test.cc zoom_cover_test.cc
   LIBS apprentice_mapping)
