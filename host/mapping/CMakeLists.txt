@@ -2,7 +2,8 @@
 # person, its doors and rooms, routes on it, the zoom-location cover of the active object
 # search, triangulation of objects and the map file.
 add_library(apprentice_mapping STATIC
-  pose2.cc navigation_graph.cc route_planner.cc zoom_cover.cc triangulation.cc)
+  pose2.cc navigation_graph.cc route_planner.cc zoom_cover.cc triangulation.cc home_map.cc
+  map_file.cc)
 target_include_directories(apprentice_mapping PUBLIC ${APPRENTICE_ROOT})
 target_link_libraries(apprentice_mapping PUBLIC apprentice_common
   apprentice_proto_host Eigen3::Eigen)
