@@ -12,25 +12,14 @@
 
 #include "common/error.h"
 #include "common/files.h"
+#include "tests/common/expect_error.h"
 #include "tests/mapping/walks.h"
 
 namespace apprentice::mapping {
 namespace {
 
-using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 namespace pb = ::apprentice::map;
-
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return "";
-}
 
 // A detection of an object at `object` by a robot at node `node` facing `heading_rad`.
 Detection seen(const NavigationGraph& g, int node, double heading_rad, const Eigen::Vector2d& object,
@@ -101,17 +90,14 @@ TEST(MapFile, AMapOfAnotherHomeIsRefused) {
   const std::string path = dir.file("home.pb");
   saveMap(path, sampleMap());
   EXPECT_EQ(loadMapOfHome(path, "home-7f3a").home_id, "home-7f3a");
-  const std::string what = errorOf([&] { loadMapOfHome(path, "home-0b11"); });
-  EXPECT_THAT(what, HasSubstr(path));
-  EXPECT_THAT(what, HasSubstr("'home-7f3a'"));
-  EXPECT_THAT(what, HasSubstr("'home-0b11'"));
+  test::expectErrorIn([&] { loadMapOfHome(path, "home-0b11"); }, {path, "'home-7f3a'", "'home-0b11'"});
 }
 
 TEST(MapFile, UnreadableFilesNameThePath) {
   TempDir dir;
-  EXPECT_THAT(errorOf([&] { loadMap(dir.file("missing.pb")); }), HasSubstr("missing.pb"));
+  test::expectErrorNaming([&] { loadMap(dir.file("missing.pb")); }, "missing.pb");
   writeFileAtomic(dir.file("junk.pb"), "\xff\xff\xff not a map");
-  EXPECT_THAT(errorOf([&] { loadMap(dir.file("junk.pb")); }), HasSubstr("junk.pb"));
+  test::expectErrorNaming([&] { loadMap(dir.file("junk.pb")); }, "junk.pb");
 }
 
 TEST(MapFile, NodeIdsAreRenumberedInFileOrder) {
@@ -199,9 +185,10 @@ TEST(MapFile, EachFaultIsAClearError) {
   for (const Fault& f : faults) {
     pb::Map bad = good;
     f.mutate(bad);
-    const std::string what = errorOf([&] { fromProto(bad, "home.pb"); });
-    EXPECT_THAT(what, HasSubstr("home.pb")) << f.name;
-    for (const auto& s : f.message) EXPECT_THAT(what, HasSubstr(s)) << f.name;
+    std::vector<std::string> fragments = f.message;
+    fragments.push_back("home.pb");
+    SCOPED_TRACE(f.name);
+    test::expectErrorIn([&] { fromProto(bad, "home.pb"); }, fragments);
   }
 }
 
@@ -212,7 +199,7 @@ TEST(HomeMap, ObjectsAreStoredRoomByRoom) {
   EXPECT_EQ(objectsInRoom(m, "kitchen"), std::vector<int>{0});
   EXPECT_EQ(objectsInRoom(m, "study"), std::vector<int>{1});
   EXPECT_TRUE(objectsInRoom(m, "hall").empty());
-  EXPECT_THAT(errorOf([&] { objectsInRoom(m, "garage"); }), HasSubstr("'garage'"));
+  test::expectErrorNaming([&] { objectsInRoom(m, "garage"); }, "'garage'");
 }
 
 TEST(HomeMap, TriangulatesFromTheDetections) {
@@ -234,10 +221,7 @@ TEST(HomeMap, TriangulatesFromTheDetections) {
 TEST(HomeMap, RequireHomeNamesBothHomes) {
   const HomeMap m = sampleMap();
   EXPECT_NO_THROW(requireHome(m, "home-7f3a", "home.pb"));
-  const std::string what = errorOf([&] { requireHome(m, "other", "home.pb"); });
-  EXPECT_THAT(what, HasSubstr("home.pb"));
-  EXPECT_THAT(what, HasSubstr("'home-7f3a'"));
-  EXPECT_THAT(what, HasSubstr("'other'"));
+  test::expectErrorIn([&] { requireHome(m, "other", "home.pb"); }, {"home.pb", "'home-7f3a'", "'other'"});
 }
 
 }  // namespace

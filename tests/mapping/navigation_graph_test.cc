@@ -8,27 +8,15 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "tests/common/expect_error.h"
 #include "tests/mapping/walks.h"
 
 namespace apprentice::mapping {
 namespace {
 
 using ::testing::ElementsAre;
-using ::testing::HasSubstr;
 using testing::threeRoomsInARow;
 using testing::walk;
-
-// The message of the Error that f throws; fails the test when it throws none.
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return "";
-}
 
 TEST(NavigationGraph, PlacesANodeEveryFixedDistance) {
   const auto straight = walk({{0, 0}, {5, 0}});
@@ -144,31 +132,24 @@ TEST(NavigationGraph, UnnamedRoomsHaveAnEmptyLabel) {
   const NavigationGraph g = NavigationGraph::fromTrajectory(walk(points));
   ASSERT_EQ(g.rooms().size(), 3u);
   EXPECT_EQ(g.rooms()[g.roomOf(g.nearestNode({6, 1}))].label, "");
-  EXPECT_THAT(errorOf([&] { g.room("hall"); }), HasSubstr("unknown room 'hall'"));
+  test::expectErrorNaming([&] { g.room("hall"); }, "unknown room 'hall'");
 }
 
 TEST(NavigationGraph, UnknownRoomIsAnErrorListingTheKnownOnes) {
   const NavigationGraph g = NavigationGraph::fromTrajectory(walk(threeRoomsInARow()));
-  const std::string what = errorOf([&] { g.room("garage"); });
-  EXPECT_THAT(what, HasSubstr("'garage'"));
-  EXPECT_THAT(what, HasSubstr("hall"));
-  EXPECT_THAT(what, HasSubstr("kitchen"));
+  test::expectErrorIn([&] { g.room("garage"); }, {"'garage'", "hall", "kitchen"});
 }
 
 TEST(NavigationGraph, OneLabelInTwoRoomsIsAnError) {
   auto points = threeRoomsInARow();
   points[5].room_label = "kitchen";  // the study called "kitchen" too
-  const std::string what = errorOf([&] { NavigationGraph::fromTrajectory(walk(points)); });
-  EXPECT_THAT(what, HasSubstr("'kitchen'"));
-  EXPECT_THAT(what, HasSubstr("two rooms"));
+  test::expectErrorIn([&] { NavigationGraph::fromTrajectory(walk(points)); }, {"'kitchen'", "two rooms"});
 }
 
 TEST(NavigationGraph, TwoLabelsInOneRoomIsAnError) {
   auto points = threeRoomsInARow();
   points[2].door = false;  // the kitchen's door not marked: kitchen and hall are one room
-  const std::string what = errorOf([&] { NavigationGraph::fromTrajectory(walk(points)); });
-  EXPECT_THAT(what, HasSubstr("'kitchen'"));
-  EXPECT_THAT(what, HasSubstr("'hall'"));
+  test::expectErrorIn([&] { NavigationGraph::fromTrajectory(walk(points)); }, {"'kitchen'", "'hall'"});
 }
 
 TEST(NavigationGraph, RepeatingALabelInTheSameRoomIsFine) {
@@ -186,30 +167,26 @@ TEST(NavigationGraph, NodesAwayFromDoorsSkipTheDoorsNeighbours) {
   const auto away = g.nodesAwayFromDoors(kitchen.id);
   ASSERT_EQ(away.size(), 3u);
   for (int n : away) EXPECT_LT(g.node(n).pose.x_m, 3) << n;
-  EXPECT_THAT(errorOf([&] { g.nodesAwayFromDoors(7); }), HasSubstr("room 7"));
+  test::expectErrorNaming([&] { g.nodesAwayFromDoors(7); }, "room 7");
 }
 
 TEST(NavigationGraph, BuildingRejectsBadInput) {
-  EXPECT_THAT(errorOf([] { NavigationGraph::fromTrajectory({}); }), HasSubstr("empty"));
+  test::expectErrorNaming([] { NavigationGraph::fromTrajectory({}); }, "empty");
   auto bad = walk({{0, 0}, {3, 0}});
   bad[7].pose.y_m = std::numeric_limits<double>::quiet_NaN();
-  const std::string nan = errorOf([&] { NavigationGraph::fromTrajectory(bad); });
-  EXPECT_THAT(nan, HasSubstr("sample 7"));
-  EXPECT_THAT(nan, HasSubstr("y_m"));
+  test::expectErrorIn([&] { NavigationGraph::fromTrajectory(bad); }, {"sample 7", "y_m"});
 
+  const auto short_walk = walk({{0, 0}, {1, 0}});
   GraphBuildParams p;
   p.node_spacing_m = 0;
-  EXPECT_THAT(errorOf([&] { NavigationGraph::fromTrajectory(walk({{0, 0}, {1, 0}}), p); }),
-              HasSubstr("node_spacing_m"));
+  test::expectErrorNaming([&] { NavigationGraph::fromTrajectory(short_walk, p); }, "node_spacing_m");
   p = {};
   p.revisit_radius_m = 1.0;  // not below the spacing
-  EXPECT_THAT(errorOf([&] { NavigationGraph::fromTrajectory(walk({{0, 0}, {1, 0}}), p); }),
-              HasSubstr("revisit_radius_m"));
+  test::expectErrorNaming([&] { NavigationGraph::fromTrajectory(short_walk, p); }, "revisit_radius_m");
   // Samples further apart than the revisit radius could jump over a known node (a door).
-  const std::string sparse =
-      errorOf([] { NavigationGraph::fromTrajectory(walk({{0, 0}, {3, 0}}, 0.8)); });
-  EXPECT_THAT(sparse, HasSubstr("samples 0 and 1"));
-  EXPECT_THAT(sparse, HasSubstr("revisit_radius_m"));
+  const auto sparse = walk({{0, 0}, {3, 0}}, 0.8);
+  test::expectErrorIn([&] { NavigationGraph::fromTrajectory(sparse); },
+                      {"samples 0 and 1", "revisit_radius_m"});
 }
 
 TEST(NavigationGraph, EditingRejectsMisuseAndInvalidatesRooms) {
@@ -219,25 +196,25 @@ TEST(NavigationGraph, EditingRejectsMisuseAndInvalidatesRooms) {
   const int d = g.addNode({2, 0, 0}, true);
   EXPECT_EQ(a, 0);
   EXPECT_EQ(d, 2);
-  EXPECT_THAT(errorOf([&] { g.addEdge(a, 5); }), HasSubstr("node 5"));
-  EXPECT_THAT(errorOf([&] { g.addEdge(a, a); }), HasSubstr("itself"));
-  EXPECT_THAT(errorOf([&] { g.addNode({0, std::nan(""), 0}); }), HasSubstr("y_m"));
+  test::expectErrorNaming([&] { g.addEdge(a, 5); }, "node 5");
+  test::expectErrorNaming([&] { g.addEdge(a, a); }, "itself");
+  test::expectErrorNaming([&] { g.addNode({0, std::nan(""), 0}); }, "y_m");
   g.addEdge(a, b);
   g.addEdge(b, a);  // the same edge: nothing new
   g.addEdge(b, d);
   EXPECT_EQ(g.edges().size(), 2u);
   EXPECT_THAT(g.neighbours(b), ElementsAre(a, d));
 
-  EXPECT_THAT(errorOf([&] { g.rooms(); }), HasSubstr("partitionRooms"));
-  EXPECT_THAT(errorOf([&] { g.partitionRooms({{d, "porch"}}); }), HasSubstr("door node 2"));
-  EXPECT_THAT(errorOf([&] { g.partitionRooms({{9, "porch"}}); }), HasSubstr("node 9"));
+  test::expectErrorNaming([&] { g.rooms(); }, "partitionRooms");
+  test::expectErrorNaming([&] { g.partitionRooms({{d, "porch"}}); }, "door node 2");
+  test::expectErrorNaming([&] { g.partitionRooms({{9, "porch"}}); }, "node 9");
   g.partitionRooms({{a, "porch"}});
   EXPECT_TRUE(g.partitioned());
   EXPECT_EQ(g.room("porch").nodes, (std::vector<int>{a, b}));
   EXPECT_EQ(g.room("porch").doors, (std::vector<int>{d}));
   g.addNode({3, 0, 0});
   EXPECT_FALSE(g.partitioned());
-  EXPECT_THAT(errorOf([&] { g.roomOf(a); }), HasSubstr("partitionRooms"));
+  test::expectErrorNaming([&] { g.roomOf(a); }, "partitionRooms");
 }
 
 TEST(NavigationGraph, NearestNodeCanSkipDoors) {
@@ -247,7 +224,7 @@ TEST(NavigationGraph, NearestNodeCanSkipDoors) {
   EXPECT_EQ(g.nearestNode({0.9, 0}), 1);
   EXPECT_EQ(g.nearestNode({0.9, 0}, false), 0);
   NavigationGraph empty;
-  EXPECT_THAT(errorOf([&] { empty.nearestNode({0, 0}); }), HasSubstr("no node"));
+  test::expectErrorNaming([&] { empty.nearestNode({0, 0}); }, "no node");
 }
 
 }  // namespace

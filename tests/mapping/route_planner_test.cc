@@ -9,24 +9,13 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "tests/common/expect_error.h"
 #include "tests/mapping/walks.h"
 
 namespace apprentice::mapping {
 namespace {
 
 using ::testing::ElementsAre;
-using ::testing::HasSubstr;
-
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return "";
-}
 
 // A 3 x 3 grid of nodes 1 m apart, numbered row by row, joined to their right and upper
 // neighbours:
@@ -132,35 +121,32 @@ TEST(RoutePlanner, RoutesToARoomEndAtItsNearestNode) {
   EXPECT_NEAR(r.length_m, 8.5, 0.1);
   // Already there: the route is the start node alone.
   EXPECT_EQ(planRouteToRoom(g, start, "kitchen").nodes.size(), 1u);
-  EXPECT_THAT(errorOf([&] { planRouteToRoom(g, start, "garage"); }), HasSubstr("'garage'"));
+  test::expectErrorNaming([&] { planRouteToRoom(g, start, "garage"); }, "'garage'");
 }
 
 TEST(RoutePlanner, NoRouteIsAClearError) {
   NavigationGraph g = grid3();
   const int island = g.addNode({10, 10, 0});
-  const std::string what = errorOf([&] { planRoute(g, 0, island); });
-  EXPECT_THAT(what, HasSubstr("no route from node 0 to node 9"));
+  test::expectErrorIn([&] { planRoute(g, 0, island); }, {"no route from node 0 to node 9"});
   RouteOptions all_blocked;
   all_blocked.cost = [](const NavigationGraph&, int, int) { return std::numeric_limits<double>::infinity(); };
-  EXPECT_THAT(errorOf([&] { planRoute(g, 0, 8, all_blocked); }), HasSubstr("no route"));
+  test::expectErrorNaming([&] { planRoute(g, 0, 8, all_blocked); }, "no route");
 }
 
 TEST(RoutePlanner, RejectsMisuse) {
   const NavigationGraph g = grid3();
-  EXPECT_THAT(errorOf([&] { planRoute(g, 0, 42); }), HasSubstr("node 42"));
-  EXPECT_THAT(errorOf([&] { planRoute(g, -1, 3); }), HasSubstr("node -1"));
+  test::expectErrorNaming([&] { planRoute(g, 0, 42); }, "node 42");
+  test::expectErrorNaming([&] { planRoute(g, -1, 3); }, "node -1");
   RouteOptions negative;
   negative.cost = [](const NavigationGraph&, int, int) { return -1.0; };
-  const std::string neg = errorOf([&] { planRoute(g, 0, 8, negative); });
-  EXPECT_THAT(neg, HasSubstr("edge 0-"));
-  EXPECT_THAT(neg, HasSubstr("-1"));
+  test::expectErrorIn([&] { planRoute(g, 0, 8, negative); }, {"edge 0-", "-1"});
   RouteOptions nan_cost;
   nan_cost.cost = [](const NavigationGraph&, int, int) { return std::nan(""); };
-  EXPECT_THAT(errorOf([&] { planRoute(g, 0, 8, nan_cost); }), HasSubstr("nan"));
+  test::expectErrorNaming([&] { planRoute(g, 0, 8, nan_cost); }, "nan");
   RouteOptions bad_heuristic;
   bad_heuristic.heuristic_cost_per_m = -0.5;
-  EXPECT_THAT(errorOf([&] { planRoute(g, 0, 8, bad_heuristic); }), HasSubstr("heuristic_cost_per_m"));
-  EXPECT_THAT(errorOf([&] { planRouteToAny(g, 0, {}); }), HasSubstr("no goal"));
+  test::expectErrorNaming([&] { planRoute(g, 0, 8, bad_heuristic); }, "heuristic_cost_per_m");
+  test::expectErrorNaming([&] { planRouteToAny(g, 0, {}); }, "no goal");
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "tests/common/expect_error.h"
 
 namespace apprentice::mapping {
 namespace {
@@ -108,12 +109,7 @@ TEST(Triangulation, OneRayIsNotEnough) {
 }
 
 TEST(Triangulation, RejectsBadInput) {
-  try {
-    triangulate({{{0, 0}, 0}, {{1, std::nan("")}, 1}});
-    ADD_FAILURE() << "no Error";
-  } catch (const Error& e) {
-    EXPECT_THAT(std::string(e.what()), HasSubstr("ray 1"));
-  }
+  test::expectErrorNaming([] { triangulate({{{0, 0}, 0}, {{1, std::nan("")}, 1}}); }, "ray 1");
   TriangulationParams bad;
   bad.min_crossing_angle_rad = 0;
   EXPECT_THROW(triangulate({{{0, 0}, 0}, {{1, 0}, 1}}, bad), Error);

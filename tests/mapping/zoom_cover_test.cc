@@ -10,25 +10,14 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "tests/common/expect_error.h"
 
 namespace apprentice::mapping {
 namespace {
 
 using ::testing::ElementsAre;
-using ::testing::HasSubstr;
 
 constexpr double kDeg = M_PI / 180;
-
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return "";
-}
 
 bool shows(const ZoomLocation& z, const ViewDirection& h, const FieldOfView& fov, double border) {
   const double half_w = fov.horizontal_rad * (0.5 - border), half_h = fov.vertical_rad * (0.5 - border);
@@ -88,8 +77,8 @@ TEST(ZoomCover, FieldOfViewShrinksWithZoom) {
   EXPECT_NEAR(std::tan(z4.horizontal_rad / 2), std::tan(24 * kDeg) / 4, 1e-12);
   EXPECT_NEAR(std::tan(z4.vertical_rad / 2), std::tan(18 * kDeg) / 4, 1e-12);
   EXPECT_LT(fieldOfViewAtZoom(wide, 16).horizontal_rad, z4.horizontal_rad);
-  EXPECT_THAT(errorOf([&] { fieldOfViewAtZoom(wide, 0.5); }), HasSubstr("zoom"));
-  EXPECT_THAT(errorOf([&] { fieldOfViewAtZoom({0, 1}, 2); }), HasSubstr("horizontal_rad"));
+  test::expectErrorNaming([&] { fieldOfViewAtZoom(wide, 0.5); }, "zoom");
+  test::expectErrorNaming([&] { fieldOfViewAtZoom({0, 1}, 2); }, "horizontal_rad");
 }
 
 TEST(ZoomCover, PixelDirectionsFollowThePinholeModel) {
@@ -105,7 +94,7 @@ TEST(ZoomCover, PixelDirectionsFollowThePinholeModel) {
   // Halfway to the edge is less than half the angle: tan, not linear.
   EXPECT_NEAR(directionOfPixel(480, 240, 640, 480, fov, head).pan_rad,
               0.3 - std::atan(std::tan(24 * kDeg) / 2), 1e-12);
-  EXPECT_THAT(errorOf([&] { directionOfPixel(0, 0, 0, 480, fov, head); }), HasSubstr("width_px"));
+  test::expectErrorNaming([&] { directionOfPixel(0, 0, 0, 480, fov, head); }, "width_px");
 }
 
 TEST(ZoomCover, ThesisExample30HypothesesInFourLocations) {
@@ -202,10 +191,9 @@ TEST(ZoomCover, GreedyIsCloseToOptimalOnRandomSmallCases) {
 
 TEST(ZoomCover, CoverRejectsBadInput) {
   const FieldOfView unit{1.0, 1.0};
-  EXPECT_THAT(errorOf([&] { greedyZoomCover({{0, 0}, {std::nan(""), 0}}, unit); }),
-              HasSubstr("hypothesis 1"));
-  EXPECT_THAT(errorOf([&] { greedyZoomCover({{0, 0}}, {1.0, 4.0}); }), HasSubstr("vertical_rad"));
-  EXPECT_THAT(errorOf([&] { greedyZoomCover({{0, 0}}, unit, 0.5); }), HasSubstr("border_fraction"));
+  test::expectErrorNaming([&] { greedyZoomCover({{0, 0}, {std::nan(""), 0}}, unit); }, "hypothesis 1");
+  test::expectErrorNaming([&] { greedyZoomCover({{0, 0}}, {1.0, 4.0}); }, "vertical_rad");
+  test::expectErrorNaming([&] { greedyZoomCover({{0, 0}}, unit, 0.5); }, "border_fraction");
 }
 
 TEST(ZoomCover, ZoomFromLaserRange) {
@@ -221,11 +209,11 @@ TEST(ZoomCover, ZoomFromLaserRange) {
   EXPECT_NEAR(zoomForRange(1.0, 0.10, 0.5, wide), z / 2, 1e-12);
   EXPECT_EQ(zoomForRange(10.0, 0.10, 0.5, wide), kMaxZoom);
   EXPECT_EQ(zoomForRange(0.2, 0.10, 0.5, wide), kMinZoom);
-  EXPECT_THAT(errorOf([&] { zoomForRange(0, 0.1, 0.5, wide); }), HasSubstr("range_m"));
-  EXPECT_THAT(errorOf([&] { zoomForRange(std::nan(""), 0.1, 0.5, wide); }), HasSubstr("range_m"));
-  EXPECT_THAT(errorOf([&] { zoomForRange(2, -0.1, 0.5, wide); }), HasSubstr("object_size_m"));
-  EXPECT_THAT(errorOf([&] { zoomForRange(2, 0.1, 1.5, wide); }), HasSubstr("image_fraction"));
-  EXPECT_THAT(errorOf([&] { zoomForRange(2, 0.1, 0.5, 0); }), HasSubstr("wide_horizontal_rad"));
+  test::expectErrorNaming([&] { zoomForRange(0, 0.1, 0.5, wide); }, "range_m");
+  test::expectErrorNaming([&] { zoomForRange(std::nan(""), 0.1, 0.5, wide); }, "range_m");
+  test::expectErrorNaming([&] { zoomForRange(2, -0.1, 0.5, wide); }, "object_size_m");
+  test::expectErrorNaming([&] { zoomForRange(2, 0.1, 1.5, wide); }, "image_fraction");
+  test::expectErrorNaming([&] { zoomForRange(2, 0.1, 0.5, 0); }, "wide_horizontal_rad");
 }
 
 }  // namespace
