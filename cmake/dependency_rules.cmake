@@ -6,7 +6,8 @@ set(APPRENTICE_FIRMWARE_MAY_LINK apprentice_firmware apprentice_fw_link apprenti
   apprentice_proto_nanopb apprentice_schema Eigen3::Eigen nanopb::protobuf-nanopb-static)
 set(APPRENTICE_HOST_LIBRARIES apprentice_host_common apprentice_learning apprentice_link_host
   apprentice_task apprentice_vision apprentice_grasp apprentice_fixture apprentice_robot
-  apprentice_fixture_robot apprentice_task_robot apprentice_teaching apprentice_teleop)
+  apprentice_fixture_robot apprentice_task_robot apprentice_teaching apprentice_teleop
+  apprentice_mapping)
 
 function(apprentice_check_dependency_rules)
   set(broken "")
