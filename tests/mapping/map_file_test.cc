@@ -162,6 +162,11 @@ TEST(MapFile, EachFaultIsAClearError) {
            if (n.room() == "study") n.set_room("kitchen");
        },
        {"'kitchen'", "two rooms"}},
+      {"room without nodes", [](pb::Map& m) { m.add_rooms()->set_label("garage"); },
+       {"'garage'", "no node"}},
+      {"detection without a pose",
+       [](pb::Map& m) { m.mutable_objects(0)->mutable_detections(0)->clear_robot_pose(); },
+       {"'mug'", "detection 0", "robot_pose"}},
       {"object without a name", [](pb::Map& m) { m.mutable_objects(1)->clear_name(); },
        {"object 1", "name"}},
       {"detection at a missing node",

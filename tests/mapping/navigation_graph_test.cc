@@ -183,6 +183,10 @@ TEST(NavigationGraph, BuildingRejectsBadInput) {
   p = {};
   p.revisit_radius_m = 1.0;  // not below the spacing
   test::expectErrorNaming([&] { NavigationGraph::fromTrajectory(short_walk, p); }, "revisit_radius_m");
+  // A room named at a door that the walk never goes through.
+  const auto ends_at_door = walk({{0, 0}, {2, 0}, {3, 0, true, "porch"}});
+  test::expectErrorIn([&] { NavigationGraph::fromTrajectory(ends_at_door); },
+                      {"'porch'", "door", "ends"});
   // Samples further apart than the revisit radius could jump over a known node (a door).
   const auto sparse = walk({{0, 0}, {3, 0}}, 0.8);
   test::expectErrorIn([&] { NavigationGraph::fromTrajectory(sparse); },
