@@ -2,6 +2,7 @@
 // camera was along the bearing it saw the object at; the position is the point nearest to all
 // rays in the least-squares sense.
 #pragma once
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,7 @@ BearingRay rayOfDetection(const Pose2& robot_pose, double bearing_in_robot_rad);
 struct TriangulationParams {
   /// Rays closer than this to parallel (as lines) fix no position. Some pair of rays must
   /// cross at least this angle. Radians, in (0, pi/2].
-  double min_crossing_angle_rad = 5.0 * 3.14159265358979323846 / 180.0;
+  double min_crossing_angle_rad = 5.0 * M_PI / 180.0;
 };
 
 /// The outcome of a triangulation.

@@ -36,7 +36,7 @@ HomeMap sampleMap() {
   HomeMap m;
   m.home_id = "home-7f3a";
   m.home_name = "flat, 3rd floor";
-  m.graph = NavigationGraph::fromTrajectory(testing::walk(testing::threeRoomsInARow()));
+  m.graph = NavigationGraph::fromTrajectory(walks::walk(walks::threeRoomsInARow()));
   const Eigen::Vector2d mug(2.0, 2.5), book(10.5, 0.0);
   MapObject mug_obj{"mug", {seen(m.graph, 0, 0.3, mug, 12.5), seen(m.graph, 3, 2.0, mug, 40.0)}, {}};
   EXPECT_TRUE(triangulateObject(mug_obj).valid);

@@ -15,8 +15,8 @@ namespace apprentice::mapping {
 namespace {
 
 using ::testing::ElementsAre;
-using testing::threeRoomsInARow;
-using testing::walk;
+using walks::threeRoomsInARow;
+using walks::walk;
 
 TEST(NavigationGraph, PlacesANodeEveryFixedDistance) {
   const auto straight = walk({{0, 0}, {5, 0}});

@@ -108,7 +108,7 @@ TEST(RoutePlanner, AStarAgreesWithDijkstraAndExpandsLess) {
 }
 
 TEST(RoutePlanner, RoutesToARoomEndAtItsNearestNode) {
-  const NavigationGraph g = NavigationGraph::fromTrajectory(testing::walk(testing::threeRoomsInARow()));
+  const NavigationGraph g = NavigationGraph::fromTrajectory(walks::walk(walks::threeRoomsInARow()));
   const int start = g.nearestNode({0.5, 1});
   const Route r = planRouteToRoom(g, start, "study");
   EXPECT_EQ(g.roomOf(r.nodes.back()), g.room("study").id);

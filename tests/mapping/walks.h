@@ -8,7 +8,7 @@
 
 #include "host/mapping/navigation_graph.h"
 
-namespace apprentice::mapping::testing {
+namespace apprentice::mapping::walks {
 
 /// A corner of a walk and what the person says on reaching it.
 struct Waypoint {
@@ -54,4 +54,4 @@ inline std::vector<Waypoint> threeRoomsInARow() {
           {6, 1, false, "hall"}, {8, 1, true, ""}, {10, 1, false, "study"}, {11.5, 1}};
 }
 
-}  // namespace apprentice::mapping::testing
+}  // namespace apprentice::mapping::walks
