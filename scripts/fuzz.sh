@@ -30,5 +30,5 @@ for t in $targets; do
   echo "== $t, $seconds s"
   (cd build-fuzz && ASAN_OPTIONS=detect_leaks=0 "tests/fuzz/fuzz_$t" -max_total_time="$seconds" -seed=1 \
      -print_final_stats=1 "tests/fuzz/new_$t" "../tests/fuzz/corpus/$t" 2>&1) |
-    grep -E "DONE|stat::number_of_executed_units|stat::peak_rss|ERROR|SUMMARY|Test unit written" || true
+    grep -E "DONE|stat::number_of_executed_units|stat::peak_rss|==[0-9]+==ERROR|ERROR: libFuzzer|SUMMARY|Test unit written" || true
 done

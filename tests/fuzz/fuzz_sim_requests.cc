@@ -1,12 +1,14 @@
 // Fuzz target: the sim endpoint's requests (proto/sim.proto SimRequest) as the simulated board
 // serves them (sim/board/simulated_board.h SimulatedBoard::handle), between control ticks. The
 // input is a series of requests, each a 2-byte length and its bytes; the board starts from the
-// default scene each time. What must hold: every answer carries its request's id; a refused
+// default scene each time, its cameras an eighth of their size (rendering under the sanitizers
+// is slow). What must hold: every answer carries its request's id; a refused
 // request changes no object's pose; the world stays finite.
 #include <cmath>
 #include <string>
 
 #include "hal/fake/fake_hal.h"
+#include "sim/board/sim_cameras.h"
 #include "sim/board/simulated_board.h"
 #include "sim/robot/sim_world.h"
 #include "tests/fuzz/fuzz_check.h"
@@ -25,6 +27,21 @@ struct Bench {
     return o;
   }
 };
+
+/// The default scene with the default cameras at an eighth of their size.
+apprentice::sim::Scene smallCameraScene() {
+  apprentice::sim::Scene scene = apprentice::sim::defaultScene();
+  for (apprentice::sim::CameraSpec c : apprentice::sim::defaultCameras()) {
+    c.set_width(c.width() / 8);
+    c.set_height(c.height() / 8);
+    c.set_fx(c.fx() / 8);
+    c.set_fy(c.fy() / 8);
+    c.set_cx(c.cx() / 8);
+    c.set_cy(c.cy() / 8);
+    *scene.add_cameras() = c;
+  }
+  return scene;
+}
 
 SimResponse poses(apprentice::sim::SimulatedBoard& board) {
   SimRequest r;
@@ -45,7 +62,8 @@ bool samePoses(const SimResponse& a, const SimResponse& b) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static Bench* bench = new Bench;  // Simbody's world and the firmware: built once
   apprentice::sim::SimulatedBoard& board = bench->board;
-  board.loadScene(apprentice::sim::defaultScene());
+  static const apprentice::sim::Scene start = smallCameraScene();
+  board.loadScene(start);
   SimRequest reveal;
   reveal.set_reveal_ground_truth(true);
   board.handle(reveal);
