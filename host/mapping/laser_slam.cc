@@ -1,0 +1,99 @@
+#include "host/mapping/laser_slam.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/error.h"
+
+namespace apprentice::mapping {
+
+LaserSlam::LaserSlam(const SlamParams& params)
+    : params_(params), grid_(Eigen::Vector2d::Zero(), params.grid_size_m, params.grid) {
+  if (params.beam_stride < 1 || params.field_refresh_inserts < 1)
+    throw Error("slam: beam_stride and field_refresh_inserts must be >= 1");
+}
+
+const Pose2& LaserSlam::addScan(const Pose2& odom, const LaserScan& scan) {
+  ++scans_;
+  if (!started_) {
+    started_ = true;
+    last_odom_ = odom;
+    pose_ = {};
+    grid_.insertScan(pose_, scan);
+    field_ = LikelihoodField(grid_, params_.field_sigma_m);
+    last_insert_ = pose_;
+    return pose_;
+  }
+  // Predict with the odometry increment, then correct against the map so far.
+  const Pose2 predicted = compose(pose_, between(last_odom_, odom));
+  last_odom_ = odom;
+  // Endpoints where the map so far has not been seen would pull the pose back towards the
+  // mapped part (they score nothing wherever they land): leave them out.
+  auto points = scanEndpoints(scan, params_.beam_stride);
+  points.erase(std::remove_if(points.begin(), points.end(),
+                              [&](const Eigen::Vector2d& p) { return !field_.known(transformPoint(predicted, p)); }),
+               points.end());
+  const MatchResult m = matchScan(field_, points, predicted, params_.match);
+  last_score_ = m.score;
+  if (m.score >= params_.min_match_score && m.points >= 10) {
+    pose_ = m.pose;
+  } else {
+    pose_ = predicted;
+    ++rejected_;
+  }
+  const Pose2 moved = between(last_insert_, pose_);
+  if (std::hypot(moved.x_m, moved.y_m) >= params_.insert_distance_m ||
+      std::abs(moved.theta_rad) >= params_.insert_angle_rad) {
+    grid_.insertScan(pose_, scan);
+    last_insert_ = pose_;
+    if (++inserts_since_field_ >= params_.field_refresh_inserts) {
+      field_ = LikelihoodField(grid_, params_.field_sigma_m);
+      inserts_since_field_ = 0;
+    }
+  }
+  return pose_;
+}
+
+MapLocalizer::MapLocalizer(const OccupancyGrid& map, const Pose2& initial, const LocalizerParams& params)
+    : params_(params), pose_(initial) {
+  if (map.width() == 0 || map.height() == 0) throw Error("localizer: the map's grid is empty");
+  if (params.beam_stride < 1) throw Error("localizer: beam_stride must be >= 1");
+  field_ = LikelihoodField(map, params.field_sigma_m);
+}
+
+double MapLocalizer::initialize(const Pose2& hint, const Pose2& odom, const LaserScan& scan) {
+  MatchParams wide = params_.match;
+  wide.window_xy_m = params_.init_window_xy_m;
+  wide.window_theta_rad = params_.init_window_theta_rad;
+  wide.step_theta_rad = 0.0175;
+  wide.prior_weight = 0;
+  const auto points = scanEndpoints(scan, std::max(params_.beam_stride, 4));
+  MatchResult m = matchScan(field_, points, hint, wide);
+  // Then the normal fine match from there, with all the tracking's points.
+  m = matchScan(field_, scanEndpoints(scan, params_.beam_stride), m.pose, params_.match);
+  pose_ = m.pose;
+  last_odom_ = odom;
+  started_ = true;
+  last_score_ = m.score;
+  return m.score;
+}
+
+const Pose2& MapLocalizer::update(const Pose2& odom, const LaserScan& scan) {
+  if (!started_) {
+    started_ = true;
+    last_odom_ = odom;
+  }
+  const Pose2 predicted = compose(pose_, between(last_odom_, odom));
+  last_odom_ = odom;
+  const MatchResult m = matchScan(field_, scanEndpoints(scan, params_.beam_stride), predicted, params_.match);
+  last_score_ = m.score;
+  if (m.score >= params_.min_match_score && m.points >= 10) {
+    pose_ = m.pose;
+  } else {
+    pose_ = predicted;
+    ++rejected_;
+  }
+  return pose_;
+}
+
+}  // namespace apprentice::mapping
