@@ -19,6 +19,6 @@ function(apprentice_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()
 
-foreach(area rules common wire learning link firmware sim task vision grasp fixture fixture_robot hil cli robot task_robot teaching operator teleop mapping fuzz target)
+foreach(area rules common wire learning link firmware sim task vision grasp fixture fixture_robot hil cli robot task_robot teaching operator teleop mapping home fuzz target)
   add_subdirectory(${area})
 endforeach()
