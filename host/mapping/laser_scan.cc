@@ -1,6 +1,7 @@
 #include "host/mapping/laser_scan.h"
 
 #include <cmath>
+#include <limits>
 
 #include "common/error.h"
 
@@ -17,6 +18,21 @@ std::vector<Eigen::Vector2d> scanEndpoints(const LaserScan& scan, int stride, do
     out.emplace_back(scan.mount_forward_m + r * std::cos(a), r * std::sin(a));
   }
   return out;
+}
+
+int maskAround(LaserScan& scan, const Eigen::Vector2d& point, double radius_m) {
+  int marked = 0;
+  for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    const double r = scan.ranges_m[i];
+    if (!std::isfinite(r)) continue;
+    const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    const Eigen::Vector2d end(scan.mount_forward_m + r * std::cos(a), r * std::sin(a));
+    if ((end - point).norm() <= radius_m) {
+      scan.ranges_m[i] = std::numeric_limits<double>::quiet_NaN();
+      ++marked;
+    }
+  }
+  return marked;
 }
 
 Pose2 compose(const Pose2& a, const Pose2& b) {

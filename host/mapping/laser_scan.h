@@ -14,7 +14,7 @@ namespace apprentice::mapping {
 /// One scan of a 2-D laser scanner mounted on the base's axis, `mount_forward_m` ahead of its
 /// centre, looking the way the base looks. Beam i points along angle_min_rad + i *
 /// angle_increment_rad relative to the base's heading; a beam that hit nothing reads +infinity
-/// (or any value above max_range_m).
+/// (or any value above max_range_m), a beam without a reading NaN.
 struct LaserScan {
   double angle_min_rad = 0;
   double angle_increment_rad = 0;
@@ -27,6 +27,11 @@ struct LaserScan {
 /// something in [min_range_m, max_range_m], every `stride`-th beam.
 std::vector<Eigen::Vector2d> scanEndpoints(const LaserScan& scan, int stride = 1,
                                            double min_range_m = 0.05);
+
+/// Marks the beams that end within `radius_m` of a point of the base frame (the person, from the
+/// person detector) as no reading (NaN): the person is not part of the map, and their legs
+/// moving with the robot would drag scan matching along. Returns how many beams were marked.
+int maskAround(LaserScan& scan, const Eigen::Vector2d& point_base_m, double radius_m);
 
 /// The composition a ⊕ b: b expressed in a's frame, brought to the frame a is in.
 Pose2 compose(const Pose2& a, const Pose2& b);

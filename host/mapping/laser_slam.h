@@ -14,14 +14,14 @@ namespace apprentice::mapping {
 
 struct SlamParams {
   GridParams grid;
-  double grid_size_m = 30;          ///< the square the map may grow in, centred on the start
-  double field_sigma_m = 0.1;       ///< likelihood-field fall-off
+  double grid_size_m = 24;          ///< the square the map may grow in, centred on the start
+  double field_sigma_m = 0.05;       ///< likelihood-field fall-off
   MatchParams match;
   int beam_stride = 2;              ///< match every n-th beam (all beams enter the map)
   double min_match_score = 0.25;    ///< below this the match is distrusted: odometry is kept
   double insert_distance_m = 0.1;   ///< enter a scan after moving this far ...
   double insert_angle_rad = 0.05;   ///< ... or turning this much since the last entered scan
-  int field_refresh_inserts = 1;    ///< rebuild the likelihood field every n entered scans
+  int field_refresh_inserts = 2;    ///< rebuild the likelihood field every n entered scans
 };
 
 /// Incremental grid SLAM. The map frame is the pose of the first scan.
@@ -51,7 +51,7 @@ class LaserSlam {
 };
 
 struct LocalizerParams {
-  double field_sigma_m = 0.1;
+  double field_sigma_m = 0.05;
   MatchParams match;
   int beam_stride = 2;
   double min_match_score = 0.25;

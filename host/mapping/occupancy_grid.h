@@ -35,7 +35,7 @@ class OccupancyGrid {
 
   /// Enters one scan taken from `base_pose`: cells along each beam become freer, the cell it
   /// ends in more occupied. Beams without a return clear up to `free_range_m` (no further:
-  /// a missing return says little beyond it).
+  /// a missing return says little beyond it); beams reading NaN are skipped.
   void insertScan(const Pose2& base_pose, const LaserScan& scan, double free_range_m = 4.0);
 
   int width() const { return width_; }
@@ -56,6 +56,14 @@ class OccupancyGrid {
   /// Free: seen through (log-odds below minus the occupied threshold).
   bool free(int i, int j) const { return logOdds(i, j) < -params_.occupied_log_odds; }
   const std::vector<float>& cells() const { return cells_; }
+  /// Where in a cell the laser's hits fell on average (the cell's centre when never hit).
+  Eigen::Vector2d hitMean(int i, int j) const;
+  /// Hits per cell and the sums of their offsets from the cell's centre, for the map file.
+  const std::vector<float>& hitCounts() const { return hit_n_; }
+  const std::vector<float>& hitOffsetsX() const { return hit_dx_; }
+  const std::vector<float>& hitOffsetsY() const { return hit_dy_; }
+  /// Restores the hits (from a map file); throws Error when the sizes differ from the cells'.
+  void setHits(std::vector<float> counts, std::vector<float> sum_dx, std::vector<float> sum_dy);
   /// The smallest grid holding every known cell plus `margin_cells`, for storing.
   OccupancyGrid cropped(int margin_cells = 4) const;
 
@@ -66,41 +74,51 @@ class OccupancyGrid {
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   int width_ = 0, height_ = 0;
   std::vector<float> cells_;
+  std::vector<float> hit_n_, hit_dx_, hit_dy_;  // per cell: hits, sums of offsets from the centre
 };
 
-/// For every cell, exp(-d^2 / (2 sigma^2)) where d is the distance to the nearest occupied cell:
-/// near 1 on walls, falling off smoothly. A scan whose endpoints fall on high values fits.
+/// The scan-matching score of a point: exp(-d^2 / (2 sigma^2)), d the distance from the point
+/// to the mean of the laser hits in the nearest occupied cell. Using the hits' mean instead of
+/// the cell's centre keeps the wall where the laser saw it, to well under a cell.
 class LikelihoodField {
  public:
   LikelihoodField() = default;
-  /// Builds the field of a grid (OpenCV's exact Euclidean distance transform).
-  LikelihoodField(const OccupancyGrid& grid, double sigma_m = 0.1);
-  /// Nearest-cell value at a point, 0 outside.
-  float at(const Eigen::Vector2d& p_m) const;
-  /// Bilinear value at a point, 0 outside.
-  double interpolated(const Eigen::Vector2d& p_m) const;
+  /// Builds the field of a grid (OpenCV's exact Euclidean distance transform with labels, for
+  /// the nearest occupied cell of every cell).
+  LikelihoodField(const OccupancyGrid& grid, double sigma_m = 0.05);
+  /// The score of a point, 0 outside the grid or far from every occupied cell.
+  double at(const Eigen::Vector2d& p_m) const {
+    return atCell(static_cast<int>(std::floor((p_m.x() - origin_.x()) / resolution_)),
+                  static_cast<int>(std::floor((p_m.y() - origin_.y()) / resolution_)), p_m);
+  }
+  /// The score of point p_m, which lies in cell (i, j).
+  double atCell(int i, int j, const Eigen::Vector2d& p_m) const {
+    if (i < 0 || j < 0 || i >= width_ || j >= height_) return 0;
+    const size_t k = static_cast<size_t>(j) * width_ + i;
+    if (!near_[k]) return 0;
+    const double dx = p_m.x() - nearest_x_[k], dy = p_m.y() - nearest_y_[k];
+    return std::exp(-(dx * dx + dy * dy) * inv_two_sigma2_);
+  }
   /// True when the grid had seen the cell (or a neighbour) when the field was built: endpoints
   /// falling where the map has not been seen yet say nothing about the pose.
   bool known(const Eigen::Vector2d& p_m) const {
     const int i = static_cast<int>(std::floor((p_m.x() - origin_.x()) / resolution_));
     const int j = static_cast<int>(std::floor((p_m.y() - origin_.y()) / resolution_));
-    return i >= 0 && j >= 0 && i < width_ && j < height_ && known_[j * width_ + i] != 0;
-  }
-  /// Value of a cell, 0 outside.
-  float cell(int i, int j) const {
-    return (i >= 0 && j >= 0 && i < width_ && j < height_) ? values_[j * width_ + i] : 0.f;
+    return i >= 0 && j >= 0 && i < width_ && j < height_ && known_[static_cast<size_t>(j) * width_ + i] != 0;
   }
   int width() const { return width_; }
   int height() const { return height_; }
   double resolution_m() const { return resolution_; }
   const Eigen::Vector2d& origin_m() const { return origin_; }
-  bool empty() const { return values_.empty(); }
+  bool empty() const { return near_.empty(); }
 
  private:
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   double resolution_ = 0.05;
+  double inv_two_sigma2_ = 200;
   int width_ = 0, height_ = 0;
-  std::vector<float> values_;
+  std::vector<float> nearest_x_, nearest_y_;  // mean hit of the nearest occupied cell
+  std::vector<uint8_t> near_;                 // an occupied cell within 4 sigma
   std::vector<uint8_t> known_;
 };
 

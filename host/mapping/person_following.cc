@@ -19,7 +19,7 @@ PersonFollower::PersonFollower(const FollowParams& params) : params_(params) {
     throw Error("person follower: distances and speeds must be > 0");
 }
 
-BaseCommand PersonFollower::update(const Pose2& robot, const PersonSighting& s) {
+BaseCommand PersonFollower::update(const Pose2& robot, const PersonSighting& s, double dt_s) {
   const Eigen::Vector2d here = robot.position_m();
   if (s.seen) {
     // Smooth the detector's noise, so that a person standing still lays no zig-zag of points.
@@ -27,8 +27,17 @@ BaseCommand PersonFollower::update(const Pose2& robot, const PersonSighting& s) 
     smoothed_ = (!has_smoothed_ || (seen - smoothed_).norm() > 0.5) ? seen
                                                                      : smoothed_ + 0.3 * (seen - smoothed_);
     has_smoothed_ = true;
-    if (crumbs_.empty() || (smoothed_ - crumbs_.back()).norm() >= params_.crumb_spacing_m)
+    if (crumbs_.empty() || (smoothed_ - crumbs_.back()).norm() >= params_.crumb_spacing_m) {
+      if (!crumbs_.empty()) walked_since_ += (smoothed_ - crumbs_.back()).norm();
       crumbs_.push_back(smoothed_);
+    }
+  }
+  // The person's speed along their path, over half-second windows, fed forward so that the
+  // distance kept does not grow with the walking speed.
+  time_since_ += std::max(0.0, dt_s);
+  if (time_since_ >= 0.5) {
+    person_speed_mps_ = 0.5 * person_speed_mps_ + 0.5 * walked_since_ / time_since_;
+    walked_since_ = time_since_ = 0;
   }
   // Path points up to the nearest one the robot has reached are behind it (keep the last: it is
   // the person). The nearest, not the first: a path that comes back past the robot is cut short.
@@ -69,7 +78,8 @@ BaseCommand PersonFollower::update(const Pose2& robot, const PersonSighting& s) 
     return cmd;
   }
   if (std::abs(alpha) < params_.turn_in_place_rad)
-    cmd.speed_mps = std::min(params_.max_speed_mps, params_.speed_gain * excess) * std::cos(alpha);
+    cmd.speed_mps = std::min(params_.max_speed_mps, (s.seen ? person_speed_mps_ : 0.0) + params_.speed_gain * excess) *
+                    std::cos(alpha);
   return cmd;
 }
 

@@ -33,7 +33,8 @@ struct FollowParams {
   double lookahead_m = 0.5;        ///< pure-pursuit look-ahead on the path
   double max_speed_mps = 0.6;
   double max_turn_rate_radps = 1.2;
-  double speed_gain = 1.2;         ///< per metre of path beyond the follow distance
+  double speed_gain = 1.5;         ///< per metre of path beyond the follow distance, on top of
+                                   ///< the person's own speed
   double turn_gain = 2.0;          ///< per radian of heading error
   double turn_in_place_rad = 1.0;  ///< heading errors above this turn on the spot
   double crumb_spacing_m = 0.15;   ///< a path point is kept every this far
@@ -48,7 +49,10 @@ class PersonFollower {
   /// One control step: the robot's pose (any frame that is consistent over a few metres, e.g.
   /// odometry or the SLAM estimate) and the latest sighting. When the person is out of sight
   /// (round a corner) it drives on to where they were last seen, and stops there.
-  BaseCommand update(const Pose2& robot, const PersonSighting& sighting);
+  /// `dt_s` is the time since the last call (for the person's walking speed, fed forward).
+  BaseCommand update(const Pose2& robot, const PersonSighting& sighting, double dt_s);
+  /// The person's walking speed along their path as estimated, m/s.
+  double personSpeed_mps() const { return person_speed_mps_; }
   /// Path length from the robot to the person, metres (0 when no path).
   double pathLength_m() const { return path_length_m_; }
   /// The path point the last command steered at, and the path's points (for plots and traces).
@@ -61,6 +65,9 @@ class PersonFollower {
   Eigen::Vector2d target_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d smoothed_ = Eigen::Vector2d::Zero();
   bool has_smoothed_ = false;
+  double person_speed_mps_ = 0;
+  double walked_since_ = 0;   // path laid since the speed was last updated
+  double time_since_ = 0;
   double path_length_m_ = 0;
 };
 
