@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "host/mapping/navigation_graph.h"
+#include "host/mapping/occupancy_grid.h"
 #include "host/mapping/pose2.h"
 #include "host/mapping/triangulation.h"
 
@@ -36,6 +37,7 @@ struct HomeMap {
   std::string home_name;  ///< for people, e.g. "flat, 3rd floor"
   NavigationGraph graph;  ///< partitioned into rooms
   std::vector<MapObject> objects;
+  std::optional<OccupancyGrid> grid;  ///< the laser map from SLAM, to localize against
 };
 
 /// Throws Error unless `map` is the map of the home `home_id`: "map home.pb is of home 'a'

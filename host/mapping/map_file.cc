@@ -36,11 +36,44 @@ class Reader {
     readEdges(out.graph);
     readRooms(out.graph);
     for (int i = 0; i < msg_.objects_size(); ++i) out.objects.push_back(readObject(i));
+    if (msg_.has_grid()) out.grid = readGrid();
     return out;
   }
 
  private:
   [[noreturn]] void fail(const std::string& what) const { throw Error(prefix_ + what); }
+
+  OccupancyGrid readGrid() const {
+    const pb::OccupancyGrid& g = msg_.grid();
+    if (!(g.resolution_m() > 0) || !std::isfinite(g.resolution_m()))
+      fail("grid resolution_m is " + std::to_string(g.resolution_m()) + " (must be > 0)");
+    if (!std::isfinite(g.origin().x_m()) || !std::isfinite(g.origin().y_m())) fail("grid origin is not finite");
+    const uint64_t cells = static_cast<uint64_t>(g.width()) * g.height();
+    if (g.width() == 0 || g.height() == 0 || cells > 100000000ull)
+      fail("grid is " + std::to_string(g.width()) + " x " + std::to_string(g.height()) + " cells");
+    if (static_cast<uint64_t>(g.log_odds_size()) != cells)
+      fail("grid has " + std::to_string(g.log_odds_size()) + " log_odds for " + std::to_string(g.width()) +
+           " x " + std::to_string(g.height()) + " cells");
+    const bool hits = g.hit_count_size() > 0 || g.hit_sum_dx_m_size() > 0 || g.hit_sum_dy_m_size() > 0;
+    if (hits && (static_cast<uint64_t>(g.hit_count_size()) != cells ||
+                 static_cast<uint64_t>(g.hit_sum_dx_m_size()) != cells ||
+                 static_cast<uint64_t>(g.hit_sum_dy_m_size()) != cells))
+      fail("grid hit_count, hit_sum_dx_m and hit_sum_dy_m must each have " + std::to_string(cells) +
+           " values or none");
+    auto finite = [&](const google::protobuf::RepeatedField<float>& v, const char* name) {
+      for (int i = 0; i < v.size(); ++i)
+        if (!std::isfinite(v[i])) fail(std::string("grid ") + name + "[" + std::to_string(i) + "] is not finite");
+      return std::vector<float>(v.begin(), v.end());
+    };
+    GridParams params;
+    params.resolution_m = g.resolution_m();
+    OccupancyGrid out(Eigen::Vector2d(g.origin().x_m(), g.origin().y_m()), static_cast<int>(g.width()),
+                      static_cast<int>(g.height()), finite(g.log_odds(), "log_odds"), params);
+    if (hits)
+      out.setHits(finite(g.hit_count(), "hit_count"), finite(g.hit_sum_dx_m(), "hit_sum_dx_m"),
+                  finite(g.hit_sum_dy_m(), "hit_sum_dy_m"));
+    return out;
+  }
 
   void readNodes(NavigationGraph& g) {
     for (int i = 0; i < msg_.nodes_size(); ++i) {
@@ -204,6 +237,19 @@ pb::Map toProto(const HomeMap& map) {
       x->mutable_position()->set_x_m(o.position_m->x());
       x->mutable_position()->set_y_m(o.position_m->y());
     }
+  }
+  if (map.grid) {
+    const OccupancyGrid& g = *map.grid;
+    pb::OccupancyGrid* x = out.mutable_grid();
+    x->set_resolution_m(g.resolution_m());
+    x->mutable_origin()->set_x_m(g.origin_m().x());
+    x->mutable_origin()->set_y_m(g.origin_m().y());
+    x->set_width(static_cast<uint32_t>(g.width()));
+    x->set_height(static_cast<uint32_t>(g.height()));
+    x->mutable_log_odds()->Add(g.cells().begin(), g.cells().end());
+    x->mutable_hit_count()->Add(g.hitCounts().begin(), g.hitCounts().end());
+    x->mutable_hit_sum_dx_m()->Add(g.hitOffsetsX().begin(), g.hitOffsetsX().end());
+    x->mutable_hit_sum_dy_m()->Add(g.hitOffsetsY().begin(), g.hitOffsetsY().end());
   }
   return out;
 }

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "host/mapping/map_file.h"
 #include "tests/mapping/tour_run.h"
 
 namespace apprentice::mapping {
@@ -178,6 +179,53 @@ TEST(HomeTour, RoomsPartitionAtTheDoorsWhenFollowedThroughThreeRooms) {
     EXPECT_EQ(g.rooms()[g.roomOf(n)].label, plan.roomAt(home)) << "node " << n << " at " << home.transpose();
   }
   EXPECT_EQ(doors, 3);  // living room - corridor, bedroom - corridor (passed twice), corridor - kitchen
+
+  // The map file keeps the grid: localizing against the reloaded map gives the same poses.
+  HomeMap map;
+  map.home_id = plan.id();
+  map.graph = g;
+  map.grid = out.grid;
+  const std::string path = ::testing::TempDir() + "/three_rooms_map.pb";
+  saveMap(path, map);
+  const HomeMap loaded = loadMapOfHome(path, plan.id());
+  ASSERT_TRUE(loaded.grid.has_value());
+  EXPECT_EQ(loaded.grid->cells(), out.grid->cells());
+  EXPECT_EQ(loaded.graph.rooms().size(), 4u);
+  cfg.duration_s = 20;
+  cfg.seed = 12;
+  const auto a = tour::runTour(plan, cfg, &*out.grid);
+  const auto b = tour::runTour(plan, cfg, &*loaded.grid);
+  ASSERT_EQ(a.estimate.size(), b.estimate.size());
+  for (size_t i = 0; i < a.estimate.size(); ++i) {
+    ASSERT_EQ(a.estimate[i].x_m, b.estimate[i].x_m) << i;
+    ASSERT_EQ(a.estimate[i].theta_rad, b.estimate[i].theta_rad) << i;
+  }
+}
+
+TEST(MapFile, RefusesABadGrid) {
+  apprentice::map::Map msg;
+  msg.set_home_id("h");
+  auto* g = msg.mutable_grid();
+  g->set_resolution_m(0.05);
+  g->set_width(3);
+  g->set_height(2);
+  for (int i = 0; i < 5; ++i) g->add_log_odds(0);
+  try {
+    fromProto(msg, "m.pb");
+    FAIL() << "accepted a short grid";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "map m.pb: grid has 5 log_odds for 3 x 2 cells");
+  }
+  g->add_log_odds(std::numeric_limits<float>::quiet_NaN());
+  try {
+    fromProto(msg, "m.pb");
+    FAIL() << "accepted a NaN";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "map m.pb: grid log_odds[5] is not finite");
+  }
+  g->set_log_odds(5, 1.f);
+  g->set_resolution_m(0);
+  EXPECT_THROW(fromProto(msg, "m.pb"), Error);
 }
 
 // SLAM on a short tour, then localization against its map while the tour is walked again:
