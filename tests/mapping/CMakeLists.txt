@@ -10,7 +10,7 @@ apprentice_test(mapping_slam_tests
   LIBS apprentice_mapping apprentice_sim_home)
 target_compile_definitions(mapping_slam_tests PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
 add_executable(home_slam_eval home_slam_eval.cc)
-target_link_libraries(home_slam_eval PRIVATE apprentice_mapping apprentice_sim_home)
+target_link_libraries(home_slam_eval PRIVATE apprentice_mapping apprentice_sim_home opencv_imgcodecs)
 target_include_directories(home_slam_eval PRIVATE ${APPRENTICE_ROOT})
 target_compile_definitions(home_slam_eval PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
 apprentice_warnings(home_slam_eval)

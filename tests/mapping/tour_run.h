@@ -30,6 +30,7 @@ namespace mp = apprentice::mapping;
 struct TourConfig {
   std::string route = "patrol";
   double duration_s = 0;        ///< 0: walk the route once; else walk it over and over this long
+                                ///< (each lap from where the last ended)
   uint64_t seed = 1;            ///< seeds the encoders, the laser and the person detector
   double dt_s = 0.02;           ///< control period (50 Hz)
   int ticks_per_scan = 5;       ///< laser at 10 Hz
@@ -123,7 +124,11 @@ inline TourOutcome runTour(const hm::FloorPlan& plan, const TourConfig& cfg,
       } else {
       walked_before += person->walked_m();
       ++out.laps;
-      person.emplace(route, hm::PersonParams{});
+      // The next lap starts where the last ended, towards the route's second waypoint.
+      apprentice::home::Route lap = route;
+      lap.mutable_waypoints(0)->mutable_position()->set_x_m(person->position_m().x());
+      lap.mutable_waypoints(0)->mutable_position()->set_y_m(person->position_m().y());
+      person.emplace(lap, hm::PersonParams{});
       }
     } else if (cfg.duration_s > 0 && t >= cfg.duration_s) {
       out.finished = true;
