@@ -126,7 +126,12 @@ int main(int argc, char** argv) {
       if (graph.node(n).door) continue;
       ++room_nodes;
       const Eigen::Vector2d home_p = tour::toHome(start, graph.node(n).pose);
-      if (graph.rooms()[graph.roomOf(n)].label != plan.roomAt(home_p)) continue;
+      if (graph.rooms()[graph.roomOf(n)].label != plan.roomAt(home_p)) {
+        if (!json)
+          std::printf("graph: node %d at (%.2f, %.2f) is labelled '%s' but lies in '%s'\n", n, home_p.x(),
+                      home_p.y(), graph.rooms()[graph.roomOf(n)].label.c_str(), plan.roomAt(home_p).c_str());
+        continue;
+      }
       ++right;
       double to_door = 1e9;
       for (const auto& d : plan.description().doors())
