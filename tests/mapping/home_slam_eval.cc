@@ -174,6 +174,16 @@ int main(int argc, char** argv) {
                   run.bumps);
       std::printf("localization: %d laps, the person walked %.1f m, %d matches distrusted\n",
                   run.laps, run.walked_m, run.rejected_matches);
+      size_t worst = 0;
+      for (size_t i = 0; i < run.truth.size(); ++i)
+        if (run.positionError_m(i) > run.positionError_m(worst)) worst = i;
+      if (!run.truth.empty()) {
+        const auto& st = plan.description().robot_start();
+        const Eigen::Vector2d w = tour::toHome({st.x_m(), st.y_m(), st.theta_rad()}, run.truth[worst]);
+        std::printf("localization: the largest error, %.3f m, at %.1f s, the robot at (%.2f, %.2f) in '%s'\n",
+                    run.positionError_m(worst), worst * cfg.dt_s * cfg.ticks_per_scan, w.x(), w.y(),
+                    plan.roomAt(w).c_str());
+      }
       std::printf("graph: %d nodes, %zu rooms:", graph.nodeCount(), graph.rooms().size());
       for (const auto& r : graph.rooms()) std::printf(" '%s' (%zu nodes)", r.label.c_str(), r.nodes.size());
       std::printf("\ngraph: %d of %d room nodes (%d more than 0.3 m from a door) lie in the room their "
