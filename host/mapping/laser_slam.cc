@@ -15,6 +15,8 @@ LaserSlam::LaserSlam(const SlamParams& params)
 
 const Pose2& LaserSlam::addScan(const Pose2& odom, const LaserScan& scan) {
   ++scans_;
+  odometry_.push_back(odom);
+  scans_kept_.push_back(scan);
   if (!started_) {
     started_ = true;
     last_odom_ = odom;
@@ -22,6 +24,7 @@ const Pose2& LaserSlam::addScan(const Pose2& odom, const LaserScan& scan) {
     grid_.insertScan(pose_, scan);
     field_ = LikelihoodField(grid_, params_.field_sigma_m);
     last_insert_ = pose_;
+    trajectory_.push_back(pose_);
     return pose_;
   }
   // Predict with the odometry increment, then correct against the map so far.
@@ -41,6 +44,7 @@ const Pose2& LaserSlam::addScan(const Pose2& odom, const LaserScan& scan) {
     pose_ = predicted;
     ++rejected_;
   }
+  trajectory_.push_back(pose_);
   const Pose2 moved = between(last_insert_, pose_);
   if (std::hypot(moved.x_m, moved.y_m) >= params_.insert_distance_m ||
       std::abs(moved.theta_rad) >= params_.insert_angle_rad) {
@@ -52,6 +56,32 @@ const Pose2& LaserSlam::addScan(const Pose2& odom, const LaserScan& scan) {
     }
   }
   return pose_;
+}
+
+std::vector<Pose2> LaserSlam::refine(int passes, const LocalizerParams* lp) {
+  const LocalizerParams params = lp ? *lp : LocalizerParams{};
+  for (int pass = 0; pass < passes && !scans_kept_.empty(); ++pass) {
+    MapLocalizer again(grid_, trajectory_.front(), params);
+    std::vector<Pose2> poses;
+    poses.reserve(scans_kept_.size());
+    for (size_t i = 0; i < scans_kept_.size(); ++i) poses.push_back(again.update(odometry_[i], scans_kept_[i]));
+    // The same map from the new poses, entered by the same rule as while mapping.
+    grid_ = OccupancyGrid(Eigen::Vector2d::Zero(), params_.grid_size_m, params_.grid);
+    Pose2 last = poses.front();
+    grid_.insertScan(last, scans_kept_.front());
+    for (size_t i = 1; i < poses.size(); ++i) {
+      const Pose2 moved = between(last, poses[i]);
+      if (std::hypot(moved.x_m, moved.y_m) >= params_.insert_distance_m ||
+          std::abs(moved.theta_rad) >= params_.insert_angle_rad) {
+        grid_.insertScan(poses[i], scans_kept_[i]);
+        last = poses[i];
+      }
+    }
+    trajectory_ = poses;
+  }
+  field_ = LikelihoodField(grid_, params_.field_sigma_m);
+  pose_ = trajectory_.back();
+  return trajectory_;
 }
 
 MapLocalizer::MapLocalizer(const OccupancyGrid& map, const Pose2& initial, const LocalizerParams& params)

@@ -24,6 +24,16 @@ struct SlamParams {
   int field_refresh_inserts = 2;    ///< rebuild the likelihood field every n entered scans
 };
 
+struct LocalizerParams {
+  double field_sigma_m = 0.05;
+  MatchParams match;
+  int beam_stride = 2;
+  double min_match_score = 0.25;
+  /// The window of a search for the pose anywhere near a hint (initialize()).
+  double init_window_xy_m = 1.0;
+  double init_window_theta_rad = 0.5;
+};
+
 /// Incremental grid SLAM. The map frame is the pose of the first scan.
 class LaserSlam {
  public:
@@ -40,8 +50,21 @@ class LaserSlam {
   int rejectedMatches() const { return rejected_; }
   int scans() const { return scans_; }
 
+  /// Refines the map once the tour is over: every scan is matched again, in order, against the
+  /// whole map (it was matched against the map so far when it came), and the grid is rebuilt
+  /// from those poses; `passes` times. Early scans gain from what was seen later, which takes
+  /// distortion out of the map. Returns the refined trajectory, one pose per scan. The scans
+  /// are kept for this (about 3 kB each).
+  std::vector<Pose2> refine(int passes = 1, const LocalizerParams* params = nullptr);
+  /// The poses the scans were entered at, one per scan (refined after refine()).
+  const std::vector<Pose2>& trajectory() const { return trajectory_; }
+
  private:
+  void insert(const Pose2& pose, const LaserScan& scan);
+
   SlamParams params_;
+  std::vector<Pose2> odometry_, trajectory_;
+  std::vector<LaserScan> scans_kept_;
   OccupancyGrid grid_;
   LikelihoodField field_;
   Pose2 pose_, last_odom_, last_insert_;
@@ -50,15 +73,6 @@ class LaserSlam {
   double last_score_ = 0;
 };
 
-struct LocalizerParams {
-  double field_sigma_m = 0.05;
-  MatchParams match;
-  int beam_stride = 2;
-  double min_match_score = 0.25;
-  /// The window of a search for the pose anywhere near a hint (initialize()).
-  double init_window_xy_m = 1.0;
-  double init_window_theta_rad = 0.5;
-};
 
 /// Tracks the robot's pose against a stored grid: odometry predicts, a scan match corrects.
 class MapLocalizer {

@@ -87,9 +87,16 @@ TourRecorder::TourRecorder(double pass_radius_m) : pass_radius_m_(pass_radius_m)
   if (!(pass_radius_m > 0)) throw Error("tour recorder: pass_radius_m must be > 0");
 }
 
+void TourRecorder::saw(const Pose2& robot, const PersonSighting& s) {
+  if (!s.seen) return;
+  seen_ever_ = true;
+  last_seen_ = personPosition(robot, s);
+}
+
 void TourRecorder::heard(bool door, const std::string& room, const Pose2& robot, const PersonSighting& s) {
-  // Unseen, the remark is taken to be about where the robot is.
-  const Eigen::Vector2d at = s.seen ? personPosition(robot, s) : robot.position_m();
+  saw(robot, s);
+  const Eigen::Vector2d at = s.seen ? personPosition(robot, s) : seen_ever_ ? last_seen_ : robot.position_m();
+  last_anchor_ = at;
   pending_.push_back({door, room, at, std::numeric_limits<double>::infinity()});
 }
 

@@ -84,12 +84,18 @@ class TourRecorder {
   /// `pass_radius_m`: the robot passes an anchor when its distance, after coming within this,
   /// starts to grow again.
   explicit TourRecorder(double pass_radius_m = 0.5);
-  /// The person said something; `robot` is the estimate at that moment.
+  /// The person detector's latest sighting (call at the control rate): where the person was
+  /// last seen anchors a remark made out of sight (round the door frame, say).
+  void saw(const Pose2& robot, const PersonSighting& sighting);
+  /// The person said something; `robot` is the estimate at that moment. Anchored at the
+  /// person's position from the sighting, else where they were last seen, else at the robot.
   void heard(bool door, const std::string& room, const Pose2& robot, const PersonSighting& sighting);
   /// One pose of the estimated trajectory (call at the scan rate).
   void addPose(const Pose2& robot);
   /// The samples so far (remarks not yet reached are left out).
   const std::vector<TrajectorySample>& samples() const { return samples_; }
+  /// Where the latest remark was anchored (for traces).
+  Eigen::Vector2d lastAnchor_m() const { return last_anchor_; }
   /// Remarks heard but not yet attached.
   int pending() const { return static_cast<int>(pending_.size()); }
 
@@ -101,6 +107,9 @@ class TourRecorder {
     double closest_m;
   };
   double pass_radius_m_;
+  bool seen_ever_ = false;
+  Eigen::Vector2d last_seen_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d last_anchor_ = Eigen::Vector2d::Zero();
   std::deque<Remark> pending_;
   std::vector<TrajectorySample> samples_;
 };

@@ -169,6 +169,16 @@ int main(int argc, char** argv) {
       std::printf("%-14s %8.1f %7zu %9.4f %9.4f %9.4f %9.4f %9.3f %9.3f %6d\n", "mapping (SLAM)",
                   mapped.time_s, mapped.truth.size(), mpos.mean, mpos.rms, mpos.p95, mpos.max,
                   mh.mean, mh.max, mapped.bumps);
+      if (!mapped.refined.empty()) {
+        std::vector<double> rp, rh;
+        for (size_t i = 0; i < mapped.refined.size(); ++i) {
+          rp.push_back(std::hypot(mapped.refined[i].x_m - mapped.truth[i].x_m, mapped.refined[i].y_m - mapped.truth[i].y_m));
+          rh.push_back(std::abs(mapping::wrapToPi_rad(mapped.refined[i].theta_rad - mapped.truth[i].theta_rad)) * 180 / M_PI);
+        }
+        const Stats a = stats(rp), b = stats(rh);
+        std::printf("%-14s %8.1f %7zu %9.4f %9.4f %9.4f %9.4f %9.3f %9.3f %6s\n", "map refined", mapped.time_s,
+                    mapped.refined.size(), a.mean, a.rms, a.p95, a.max, b.mean, b.max, "");
+      }
       std::printf("%-14s %8.1f %7zu %9.4f %9.4f %9.4f %9.4f %9.3f %9.3f %6d\n", "localization",
                   run.time_s, run.truth.size(), lp.mean, lp.rms, lp.p95, lp.max, lh.mean, lh.max,
                   run.bumps);

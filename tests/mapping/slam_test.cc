@@ -145,6 +145,12 @@ TEST(TourRecorder, AttachesRemarksWhereThePersonSpoke) {
   EXPECT_NEAR(rec.samples()[door].pose.x_m, 1.5, 0.1);
   EXPECT_NEAR(rec.samples()[label].pose.x_m, 2.5, 0.1);
   EXPECT_EQ(rec.pending(), 0);
+
+  // Said out of sight (round a door frame): anchored where the person was last seen.
+  TourRecorder round_corner;
+  round_corner.saw({0, 0, 0}, {true, 1.0, 0.0});
+  round_corner.heard(false, "hall", {0.2, 0, 0}, {false, 0, 0});
+  EXPECT_NEAR(round_corner.lastAnchor_m().x(), 1.0, 1e-12);
 }
 
 // The robot follows the person through the living room, the corridor, the bedroom and the

@@ -36,6 +36,7 @@ struct TourConfig {
   int ticks_per_scan = 5;       ///< laser at 10 Hz
   bool person_in_laser = true;  ///< the person's legs show in the scans
   bool mask_person = true;      ///< the host drops the beams ending near the detected person
+  int refine_passes = 1;        ///< LaserSlam::refine after a mapping tour
   hm::BaseParams base;
   hm::LaserParams laser;
   mp::SlamParams slam;
@@ -48,6 +49,7 @@ struct TourOutcome {
   std::vector<mp::Pose2> estimate;            ///< per scan, map frame
   std::vector<mp::Pose2> truth;               ///< per scan, the true pose in the map frame
   std::optional<mp::OccupancyGrid> grid;      ///< the SLAM map (mapping runs only)
+  std::vector<mp::Pose2> refined;             ///< the trajectory after LaserSlam::refine
   double time_s = 0;
   double walked_m = 0;   ///< by the person
   int bumps = 0;
@@ -69,6 +71,12 @@ struct TourOutcome {
   double maxHeadingError_rad() const {
     double m = 0;
     for (size_t i = 0; i < truth.size(); ++i) m = std::max(m, headingError_rad(i));
+    return m;
+  }
+  double maxRefinedError_m() const {
+    double m = 0;
+    for (size_t i = 0; i < refined.size(); ++i)
+      m = std::max(m, std::hypot(refined[i].x_m - truth[i].x_m, refined[i].y_m - truth[i].y_m));
     return m;
   }
   double rmsPositionError_m() const {
@@ -139,8 +147,16 @@ inline TourOutcome runTour(const hm::FloorPlan& plan, const TourConfig& cfg,
     const mp::PersonSighting sighting{seen.seen, seen.range_m, seen.bearing_rad};
     // The estimate between scans: the last scan's estimate moved on by odometry.
     const mp::Pose2 now = mp::compose(estimate, mp::between(odom_at_scan, odometry.pose()));
+    recorder.saw(now, sighting);
     for (const auto& u : person->step(cfg.dt_s, base.truePose().position_m()))
-      recorder.heard(u.door, u.room, now, sighting);
+      {
+        recorder.heard(u.door, u.room, now, sighting);
+        if (trace)
+          std::fprintf(stderr, "heard t %.1f door %d room '%s' person %.2f %.2f seen %d anchor(home) %.2f %.2f\n", t, u.door,
+                       u.room.c_str(), u.position_m.x(), u.position_m.y(), sighting.seen,
+                       mp::transformPoint(toMapping(start), recorder.lastAnchor_m()).x(),
+                       mp::transformPoint(toMapping(start), recorder.lastAnchor_m()).y());
+      }
     if (tick % cfg.ticks_per_scan == 0) {
       std::vector<hm::LaserTarget> legs;
       if (cfg.person_in_laser) legs.push_back({person->position_m(), person->params().leg_radius_m});
@@ -175,6 +191,7 @@ inline TourOutcome runTour(const hm::FloorPlan& plan, const TourConfig& cfg,
   out.bumps = base.bumpCount();
   out.samples = recorder.samples();
   if (slam) {
+    if (cfg.refine_passes > 0) out.refined = slam->refine(cfg.refine_passes, &cfg.localizer);
     out.grid = slam->grid().cropped();
     out.rejected_matches = slam->rejectedMatches();
   } else {
