@@ -4,6 +4,7 @@
 // kept beside the estimate for scoring. Used by the mapping tests and home_slam_eval; it joins
 // sim/ and host/, so it lives with the tests, never in either library.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -30,13 +31,14 @@ namespace mp = apprentice::mapping;
 struct TourConfig {
   std::string route = "patrol";
   double duration_s = 0;        ///< 0: walk the route once; else walk it over and over this long
-                                ///< (each lap from where the last ended)
+                                ///< (a closed route from where the last lap ended, an open one
+                                ///< back and forth)
   uint64_t seed = 1;            ///< seeds the encoders, the laser and the person detector
   double dt_s = 0.02;           ///< control period (50 Hz)
   int ticks_per_scan = 5;       ///< laser at 10 Hz
   bool person_in_laser = true;  ///< the person's legs show in the scans
   bool mask_person = true;      ///< the host drops the beams ending near the detected person
-  int refine_passes = 1;        ///< LaserSlam::refine after a mapping tour
+  int refine_passes = 0;        ///< LaserSlam::refine after a mapping tour (off: see docs/mapping.md)
   hm::BaseParams base;
   hm::LaserParams laser;
   mp::SlamParams slam;
@@ -132,8 +134,14 @@ inline TourOutcome runTour(const hm::FloorPlan& plan, const TourConfig& cfg,
       } else {
       walked_before += person->walked_m();
       ++out.laps;
-      // The next lap starts where the last ended, towards the route's second waypoint.
+      // The next lap: a closed route (ending within a metre of its start) again from where the
+      // last lap ended; an open one walked back the way it came. Never a leg the route lacks.
       apprentice::home::Route lap = route;
+      const auto& first = route.waypoints(0).position();
+      const bool closed = std::hypot(person->position_m().x() - first.x_m(),
+                                     person->position_m().y() - first.y_m()) < 1.0;
+      if (!closed && out.laps % 2 == 1)
+        std::reverse(lap.mutable_waypoints()->begin(), lap.mutable_waypoints()->end());
       lap.mutable_waypoints(0)->mutable_position()->set_x_m(person->position_m().x());
       lap.mutable_waypoints(0)->mutable_position()->set_y_m(person->position_m().y());
       person.emplace(lap, hm::PersonParams{});
