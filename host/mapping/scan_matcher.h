@@ -24,7 +24,7 @@ struct MatchParams {
   double prior_weight = 0.02;      ///< prior penalty per unit of squared Mahalanobis distance
   /// Position directions along which the score's curvature at the best pose is below this keep
   /// the prediction (a corridor seen without its ends). 0 turns it off. Per square metre.
-  double min_curvature = 20;
+  double min_curvature = 80;
   double curvature_step_m = 0.02;  ///< finite-difference step for the curvature
 };
 
