@@ -329,8 +329,11 @@ TEST(WalkingPerson, WalksTheRouteSaysDoorsAndRoomsWaitsForTheRobot) {
   }
   EXPECT_EQ(doors, 4);
   EXPECT_EQ(rooms, (std::vector<std::string>{"living room", "corridor", "bedroom", "kitchen"}));
-  for (const auto& u : said)
-    if (u.door) EXPECT_LT(plan.clearance_m(u.position_m), 0.55);  // said in a doorway
+  for (const auto& u : said) {
+    if (u.door) {
+      EXPECT_LT(plan.clearance_m(u.position_m), 0.55);  // said in a doorway
+    }
+  }
 
   // A robot left far behind: the person stops and waits.
   WalkingPerson waiting(route, PersonParams{});
