@@ -119,6 +119,16 @@ const Pose2& MapLocalizer::update(const Pose2& odom, const LaserScan& scan) {
   last_score_ = m.score;
   if (m.score >= params_.min_match_score && m.points >= 10) {
     pose_ = m.pose;
+    // Limit the correction one scan may make.
+    const Eigen::Vector2d d = pose_.position_m() - predicted.position_m();
+    if (params_.max_correction_m > 0 && d.norm() > params_.max_correction_m) {
+      const Eigen::Vector2d p = predicted.position_m() + d * (params_.max_correction_m / d.norm());
+      pose_.x_m = p.x();
+      pose_.y_m = p.y();
+    }
+    const double dth = wrapToPi_rad(pose_.theta_rad - predicted.theta_rad);
+    if (params_.max_correction_rad > 0 && std::abs(dth) > params_.max_correction_rad)
+      pose_.theta_rad = wrapToPi_rad(predicted.theta_rad + std::copysign(params_.max_correction_rad, dth));
   } else {
     pose_ = predicted;
     ++rejected_;

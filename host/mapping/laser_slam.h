@@ -29,6 +29,12 @@ struct LocalizerParams {
   MatchParams match;
   int beam_stride = 2;
   double min_match_score = 0.25;
+  /// The most a single scan may move the pose away from the odometric prediction, in position
+  /// and heading (0: no limit). Odometry drifts by well under a millimetre per scan, so larger
+  /// corrections in one scan are mostly a poor match (a doorway, the person in the way); a
+  /// real offset is still taken out within a few scans.
+  double max_correction_m = 0.005;
+  double max_correction_rad = 0.005;
   /// The window of a search for the pose anywhere near a hint (initialize()).
   double init_window_xy_m = 1.0;
   double init_window_theta_rad = 0.5;
