@@ -120,6 +120,7 @@ int main(int argc, char** argv) {
     // Scoring the rooms against the truth: the home position of each node (the map frame is the
     // robot's start pose) and the plan's room there.
     int right = 0, room_nodes = 0, right_away = 0;
+    std::string mismatches;
     const auto& st = plan.description().robot_start();
     const sim::home::Pose2 start{st.x_m(), st.y_m(), st.theta_rad()};
     for (int n = 0; n < graph.nodeCount(); ++n) {
@@ -127,9 +128,10 @@ int main(int argc, char** argv) {
       ++room_nodes;
       const Eigen::Vector2d home_p = tour::toHome(start, graph.node(n).pose);
       if (graph.rooms()[graph.roomOf(n)].label != plan.roomAt(home_p)) {
-        if (!json)
-          std::printf("graph: node %d at (%.2f, %.2f) is labelled '%s' but lies in '%s'\n", n, home_p.x(),
-                      home_p.y(), graph.rooms()[graph.roomOf(n)].label.c_str(), plan.roomAt(home_p).c_str());
+        char line[256];
+        std::snprintf(line, sizeof line, "graph: node %d at (%.2f, %.2f) is labelled '%s' but lies in '%s'\n", n,
+                      home_p.x(), home_p.y(), graph.rooms()[graph.roomOf(n)].label.c_str(), plan.roomAt(home_p).c_str());
+        mismatches += line;
         continue;
       }
       ++right;
@@ -198,6 +200,7 @@ int main(int argc, char** argv) {
       for (const auto& r : graph.rooms()) std::printf(" '%s' (%zu nodes)", r.label.c_str(), r.nodes.size());
       std::printf("\ngraph: %d of %d room nodes (%d more than 0.3 m from a door) lie in the room their "
                   "label names\n", right, room_nodes, right_away);
+      std::printf("%s", mismatches.c_str());
     }
     return 0;
   } catch (const std::exception& e) {
