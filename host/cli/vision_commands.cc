@@ -175,7 +175,7 @@ void addTrain(CLI::App& vision) {
 
 void addDetect(CLI::App& vision) {
   auto* c = vision.add_subcommand("detect", "search an image for a learned object (3.3.4)");
-  struct Opts { std::string model, image, votes, overlay, intrinsics; bool json = false, verify = false, integral = false; int window = 40, hyps = 5; double phi = 0.45; };
+  struct Opts { std::string model, image, votes, overlay, intrinsics; bool json = false, verify = false, integral = false; int window = 40, hyps = 5, repeat = 1; double phi = 0.45; };
   auto o = std::make_shared<Opts>();
   c->add_option("--model", o->model, "model file from `vision train`")->required();
   c->add_option("--image", o->image, "image to search")->required();
@@ -187,9 +187,14 @@ void addDetect(CLI::App& vision) {
   c->add_option("--window", o->window, "search window side, px (stride = half)")->capture_default_str();
   c->add_option("--hypotheses", o->hyps, "ranked hypotheses to report")->capture_default_str();
   c->add_option("--phi", o->phi, "segmentation threshold Phi")->capture_default_str();
+  c->add_option("--repeat", o->repeat,
+                "search this many times: time_ms is the first search, warm_ms the median of the others")
+      ->capture_default_str();
   c->add_flag("--json", o->json, "JSON output");
   c->callback([o] {
     if (o->window < 8 || o->window % 2 || o->window > 1000) throw Error("--window must be an even number of pixels in [8, 1000]");
+    if (o->repeat < 1 || o->repeat > 1000) throw Error("--repeat must be in [1, 1000]");
+    const auto t_setup = Clock::now();
     if (o->hyps < 1 || o->hyps > 100) throw Error("--hypotheses must be in [1, 100]");
     if (!(o->phi > 0 && o->phi < 1)) throw Error("--phi must be in (0, 1)");
     auto obj = v::loadObject(o->model);
@@ -199,9 +204,17 @@ void addDetect(CLI::App& vision) {
     p.stride_px = o->window / 2;
     p.phi = o->phi;
     p.max_hypotheses = o->hyps;
+    v::prepareSearch();
+    const double setup_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_setup).count();
     auto t0 = Clock::now();
     auto d = v::detectObject(img, obj, p);
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    std::vector<double> warm;
+    for (int k = 1; k < o->repeat; ++k) {
+      const auto tk = Clock::now();
+      v::detectObject(img, obj, p);
+      warm.push_back(std::chrono::duration<double, std::milli>(Clock::now() - tk).count());
+    }
     VisionDetectReport j;
     const auto& best = d.hypotheses.front();
     j.set_object(obj.name);
@@ -219,7 +232,13 @@ void addDetect(CLI::App& vision) {
     j.set_vote_matrix_rows(static_cast<uint32_t>(d.vote_matrix.votes.rows));
     j.set_vote_matrix_cols(static_cast<uint32_t>(d.vote_matrix.votes.cols));
     j.set_time_ms(ms);
-    text += "  search " + fmt("%.2f", ms) + " ms\n";
+    j.set_setup_ms(setup_ms);
+    text += "  search " + fmt("%.2f", ms) + " ms (set-up: model, image, " + fmt("%.2f", setup_ms) + " ms)\n";
+    if (!warm.empty()) {
+      std::nth_element(warm.begin(), warm.begin() + warm.size() / 2, warm.end());
+      j.mutable_warm_ms()->set_value(warm[warm.size() / 2]);
+      text += "  warm search (median of " + std::to_string(warm.size()) + ") " + fmt("%.2f", warm[warm.size() / 2]) + " ms\n";
+    }
     if (o->integral) {
       auto h = v::integralImageSearch(d.labels, obj);
       *j.mutable_integral() = rectReport(h.window, h.score);

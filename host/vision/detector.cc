@@ -8,6 +8,7 @@
 #endif
 
 #include <opencv2/core/hal/intrin.hpp>
+#include <opencv2/core/ocl.hpp>
 
 #include "common/error.h"
 #include "host/vision/cluster_scheme.h"
@@ -370,6 +371,8 @@ std::vector<Hypothesis> rankedHypotheses(const VoteMatrix& vm, const DetectionPa
   }
   return out;
 }
+
+void prepareSearch() { cv::ocl::setUseOpenCL(false); }
 
 Detection detectObject(const cv::Mat& image, const LearnedObject& object, const DetectionParams& p) {
   Detection d;

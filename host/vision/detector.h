@@ -66,6 +66,11 @@ cv::Rect growSegment(const VoteMatrix& vm, cv::Point peak, double phi, cv::Size 
 std::vector<Hypothesis> rankedHypotheses(const VoteMatrix& vm, const DetectionParams& params,
                                          cv::Size image_size);
 
+/// Does the one-time work a process's first search would otherwise pay inside it (OpenCV's
+/// lazy initialization; the search uses no OpenCL: cv::Mat only), so that a command times the
+/// search itself and reports this apart. Idempotent.
+void prepareSearch();
+
 /// Full search of one object in one image: quantize with the object's scheme, cell
 /// histograms, vote matrix, hypotheses. Throws Error for unusable images.
 struct Detection {

@@ -9,6 +9,7 @@
 
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
+#include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <opencv2/imgcodecs.hpp>
@@ -82,6 +83,31 @@ TEST_F(vision_cli, TrainDetectVerifyTheBox) {
   // A still object: the filtered position stays at the measured one.
   const auto& f1 = fr.values(1).struct_value().fields();
   EXPECT_NEAR(f1.at("filtered").list_value().values(0).number_value(), f1.at("measurement").list_value().values(0).number_value(), 1e-9);
+}
+
+TEST_F(vision_cli, DetectReportsTheSetUpApartAndTheWarmSearchOnRepeat) {
+  const std::string model = tmp("vision_cli_repeat.pb");
+  ASSERT_EQ(run("vision train --image " + kData + "box.png --name box --clusters 40 --out " + model).status, 0);
+  const std::string detect = "vision detect --model " + model + " --image " + kData + "box_in_scene.png --json";
+  auto fields = [](const CliRun& r) {
+    google::protobuf::Struct s;
+    EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &s).ok()) << r.out;
+    return s.fields();
+  };
+  CliRun once = run(detect);
+  ASSERT_EQ(once.status, 0) << once.err;
+  auto f = fields(once);
+  EXPECT_GT(f.at("setup_ms").number_value(), 0.0);
+  EXPECT_GT(f.at("time_ms").number_value(), 0.0);
+  EXPECT_TRUE(f.at("warm_ms").has_null_value());  // one search: nothing warm to report
+  CliRun thrice = run(detect + " --repeat 3");
+  ASSERT_EQ(thrice.status, 0) << thrice.err;
+  f = fields(thrice);
+  ASSERT_TRUE(f.at("warm_ms").has_number_value());
+  EXPECT_GT(f.at("warm_ms").number_value(), 0.0);
+  // The repeats search the same image: the report is the first search's, the same as once.
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(f.at("best"), fields(once).at("best")));
+  expectCleanError(run(detect + " --repeat 0"), "--repeat");
 }
 
 TEST_F(vision_cli, AGrayscaleTrainingImageGetsIntensityDescriptors) {
