@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "firmware/core/grasp_map_net.h"
 #include "firmware/core/virtual_fixture.h"
 #include "tests/firmware/fixture_models.h"
 #include "tests/firmware/fw_harness.h"
@@ -127,6 +128,48 @@ TEST(FirmwareAllocation, FixtureStepDoesNotAllocate) {
   g_counting = false;
   EXPECT_EQ(g_allocations, 0);
   EXPECT_GT(out[0], 0.0f);
+}
+
+}  // namespace
+}  // namespace apprentice::fw
+
+namespace apprentice::fw {
+namespace {
+
+// The grasp mapping network's forward pass (thesis 4.1.2) at every glove sample: a network of
+// the largest size the firmware holds, loaded and run 10,000 times without touching the heap.
+TEST(FirmwareAllocation, GraspMapForwardPassDoesNotAllocate) {
+  static GraspMapNetParams p;
+  p.inputs = GraspMapNetParams::kMaxInputs;
+  p.hidden = GraspMapNetParams::kMaxHidden;
+  p.joints = GraspMapNetParams::kMaxJoints;
+  for (int i = 0; i < p.inputs; ++i) {
+    p.input_min[i] = -0.1f;
+    p.input_max[i] = 0.1f;
+  }
+  for (int j = 0; j < p.joints; ++j) {
+    p.joint_min_rad[j] = 0.0f;
+    p.joint_max_rad[j] = 1.5f;
+  }
+  for (int k = 0; k < (p.inputs + 1) * p.hidden; ++k) p.hidden_weights[k] = 0.01f * static_cast<float>(k % 17 - 8);
+  for (int k = 0; k < (p.hidden + 1) * p.joints; ++k) p.output_weights[k] = 0.02f * static_cast<float>(k % 13 - 6);
+  p.alpha = 2.0f / 3.0f;
+  p.beta = 1.7159f;
+  static GraspMapNet net;
+  float x[GraspMapNetParams::kMaxInputs], q[GraspMapNetParams::kMaxJoints] = {};
+  float sum = 0;
+  g_allocations = 0;
+  g_counting = true;
+  const hal::Status loaded = net.load(p);
+  for (int i = 0; i < 10000; ++i) {
+    for (int k = 0; k < p.inputs; ++k) x[k] = 0.0001f * static_cast<float>((i * 7 + k * 13) % 2000 - 1000);
+    net.forward(x, q);
+    sum += q[i % p.joints];
+  }
+  g_counting = false;
+  EXPECT_EQ(loaded, hal::Status::kOk);
+  EXPECT_EQ(g_allocations, 0);
+  EXPECT_GT(sum, 0.0f);  // the network ran
 }
 
 }  // namespace
