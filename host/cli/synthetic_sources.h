@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "host/grasp/grasp_eval.h"
+#include "host/grasp/neural_grasp_map.h"
 #include "host/grasp/recognizer.h"
 #include "host/vision/vision_bench.h"
 #include "proto/grasp_report.pb.h"
@@ -46,6 +47,19 @@ vision::BenchmarkSource codidSource(const std::string& texture_dir);
 /// users 901-903 (10 trials of every grasp type each), people other than the demonstrating
 /// person. Throws apprentice::Error for a bad model file.
 std::unique_ptr<grasp::GraspRecognizer> teachingGraspRecognizer(const std::string& model_path);
+
+/// The human side of the grasp mapping's finger correspondence (4.1.2): each glove finger's
+/// base and its fingertip sensor open and closed, on sim/human_hand's nominal hand.
+grasp::HumanHandReference mappingHumanReference();
+
+/// Hand postures of the emulated user of user_seed for the grasp mapping network, as the glove
+/// sees them (noise-free fingertip sensors, eq. 4.1): when `seven`, the thesis's seven training
+/// postures (4.1.3: open hand, each finger closed, each finger half closed); then `random`
+/// postures with each finger closed by its own random amount (so several fingers are often
+/// closed at once), each joint a few degrees off the finger's mean curl; then `grasps` final
+/// postures of the emulator's ten grasp types on random object sizes (4.1.4). All randomness
+/// comes from user_seed.
+std::vector<grasp::GraspMapSample> mappingPostures(uint64_t user_seed, bool seven, int random, int grasps);
 
 /// Where OpenCV's sample photographs are on Debian (opencv-doc), the textures' default.
 inline constexpr const char* kCodidTextures = "/usr/share/doc/opencv-doc/examples/data";

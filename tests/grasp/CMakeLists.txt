@@ -30,3 +30,13 @@ if(APPRENTICE_BUILD_BENCHMARKS)
   target_include_directories(grasp_quality_benchmark PRIVATE ${APPRENTICE_ROOT})
   apprentice_warnings(grasp_quality_benchmark)
 endif()
+
+# The neural grasp mapping (thesis 4.1.2-4.1.4): the robot hands' kinematics, the training pairs,
+# the network, and the firmware's forward pass against OpenCV's (ctest names grasp_map_tests.*).
+add_executable(grasp_map_tests robot_hand_kinematics_test.cc neural_grasp_map_test.cc)
+target_link_libraries(grasp_map_tests PRIVATE apprentice_grasp apprentice_synthetic_sources apprentice_firmware
+  GTest::gtest GTest::gtest_main)
+target_include_directories(grasp_map_tests PRIVATE ${APPRENTICE_ROOT})
+apprentice_warnings(grasp_map_tests)
+gtest_discover_tests(grasp_map_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "grasp_map_tests."
+  PROPERTIES ENVIRONMENT "APPRENTICE_BUILD_DIR=${CMAKE_BINARY_DIR}")
