@@ -17,7 +17,7 @@ target_link_libraries(apprentice_synthetic_sources PUBLIC apprentice_grasp appre
 apprentice_warnings(apprentice_synthetic_sources)
 
 add_executable(apprentice
-  main.cc robot_connection.cc bench_link_commands.cc camera_commands.cc perception_commands.cc fixture_commands.cc grasp_commands.cc grasp_quality_command.cc robot_commands.cc
+  main.cc robot_connection.cc bench_link_commands.cc camera_commands.cc perception_commands.cc fixture_commands.cc grasp_commands.cc grasp_quality_command.cc grasp_map_commands.cc robot_commands.cc
   teleop_command.cc
   task_commands.cc task_run_commands.cc teach_commands.cc vision_commands.cc)
 target_link_libraries(apprentice PRIVATE

@@ -22,8 +22,10 @@ struct CommandRegistrar {
 /// has added it yet: for groups several areas share, such as `bench`.
 CLI::App* subcommandGroup(CLI::App& parent, const std::string& name, const std::string& help);
 
-/// The help of the `grasp` group, to which grasp_commands.cc and grasp_quality_command.cc add.
+/// The help of the `grasp` group, to which grasp_commands.cc, grasp_quality_command.cc and
+/// grasp_map_commands.cc add.
 inline constexpr const char* kGraspHelp =
-    "grasps: recognition from the data glove (thesis 4.3), grasp quality (4.4.4.1)";
+    "grasps: recognition from the data glove (thesis 4.3), grasp quality (4.4.4.1), the neural "
+    "grasp mapping to robot hands (4.1.2)";
 
 }  // namespace apprentice::cli

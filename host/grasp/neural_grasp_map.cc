@@ -162,6 +162,12 @@ int thesisHiddenNeurons(const std::string& hand) {
   throw Error("unknown robot hand '" + hand + "' (known: barrett, dlr, robonaut)");
 }
 
+int defaultHiddenNeurons(const std::string& hand) {
+  if (hand == "barrett") return 16;
+  if (hand == "dlr" || hand == "robonaut") return 24;
+  throw Error("unknown robot hand '" + hand + "' (known: barrett, dlr, robonaut)");
+}
+
 double thesisRmsDeg(const std::string& hand) {
   if (hand == "barrett") return 1.47;
   if (hand == "dlr") return 1.15;
@@ -173,7 +179,7 @@ TrainedGraspMap trainGraspMap(const RobotHandModel& hand, const GraspMapPairs& p
   const std::vector<int> mapped = hand.mappedDofs();
   const int n = static_cast<int>(pairs.inputs.rows()), n_in = static_cast<int>(pairs.inputs.cols());
   const int n_out = static_cast<int>(mapped.size());
-  const int hidden = o.hidden > 0 ? o.hidden : thesisHiddenNeurons(hand.name);
+  const int hidden = o.hidden > 0 ? o.hidden : defaultHiddenNeurons(hand.name);
   if (n < 2) throw Error("grasp map training needs at least 2 pairs, got " + std::to_string(n));
   if (n_in != 9 && n_in != 10) throw Error("grasp map inputs must be 9 or 10 columns, got " + std::to_string(n_in));
   if (pairs.joints_rad.rows() != n || pairs.joints_rad.cols() != n_out)

@@ -97,11 +97,14 @@ GraspMapPairs makeGraspMapPairs(const HumanToRobotCorrespondence& correspondence
 
 /// The thesis's hidden-layer size for a hand (4.1.3: 4, 11 and 12 hidden neurons).
 int thesisHiddenNeurons(const std::string& hand);
+/// The hidden-layer size the project trains with by default: 16, 24 and 24, chosen like the
+/// thesis's by the RMS error, on the validation users 501-505 (docs/grasp_mapping_net.md).
+int defaultHiddenNeurons(const std::string& hand);
 /// The thesis's RMS joint error for a hand (degrees: 1.47, 1.15, 1.11).
 double thesisRmsDeg(const std::string& hand);
 
 struct GraspMapTrainOptions {
-  int hidden = 0;                 ///< hidden neurons; 0: thesisHiddenNeurons(hand)
+  int hidden = 0;                 ///< hidden neurons; 0: defaultHiddenNeurons(hand)
   std::string method = "rprop";   ///< "rprop" (resilient back-propagation) or "backprop"
   int max_iterations = 20000;     ///< epochs
   double epsilon = 1e-12;         ///< stop when the error changes less than this

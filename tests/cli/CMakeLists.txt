@@ -18,3 +18,9 @@ add_dependencies(camera_cli_tests apprentice apprentice-firmware)
 apprentice_test(grasp_quality_cli_tests SOURCES grasp_quality_cli_test.cc LIBS apprentice_common apprentice_proto_host)
 target_compile_definitions(grasp_quality_cli_tests PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
 add_dependencies(grasp_quality_cli_tests apprentice)
+
+# `grasp map train|eval` (thesis 4.1.2-4.1.4) on a quickly trained model and on bad input
+# (ctest names GraspMapCli.*).
+apprentice_test(grasp_map_cli_tests SOURCES grasp_map_cli_test.cc LIBS apprentice_common apprentice_proto_host)
+target_compile_definitions(grasp_map_cli_tests PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
+add_dependencies(grasp_map_cli_tests apprentice)

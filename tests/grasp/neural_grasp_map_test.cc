@@ -78,7 +78,9 @@ TEST(GraspMapCorrespondence, EachHumanFingerDrivesItsBarrettFinger) {
     EXPECT_GT(half(j), open(j) + 0.3) << "finger " << f;
     EXPECT_LT(half(j), full(j) - 0.3) << "finger " << f;
     for (int other = 1; other <= 3; ++other) {
-      if (other != j) EXPECT_NEAR(full(other), open(other), 1e-4) << "finger " << f << " moved joint " << other;
+      if (other != j) {
+        EXPECT_NEAR(full(other), open(other), 1e-4) << "finger " << f << " moved joint " << other;
+      }
     }
   }
 }
@@ -109,7 +111,7 @@ TEST(GraspMapNetwork, InputsAndJointsAreScaledToMinusOneOne) {
     EXPECT_EQ(m.joint_min_rad(j), c.hand().dofs[static_cast<size_t>(mapped[static_cast<size_t>(j)])].mapping_min_rad);
     EXPECT_EQ(m.joint_max_rad(j), c.hand().dofs[static_cast<size_t>(mapped[static_cast<size_t>(j)])].mapping_max_rad);
   }
-  EXPECT_EQ(m.hidden(), 11u);  // the thesis's DLR network
+  EXPECT_EQ(m.hidden(), 24u);  // the default DLR network (the thesis's had 11)
 }
 
 // Trained briefly (3000 epochs on 3 users), the network is several times better on its training
