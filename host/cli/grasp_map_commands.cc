@@ -55,15 +55,18 @@ struct TrainArgs {
   std::string hand, out;
   uint64_t seed = 1;
   GraspMapTrainOptions options;
+  bool object_size = false;  // the 10th input (4.1.4)
   bool json = false;
 };
 
-// Trains the hand's network on the training users of seed.
-GraspMapNetwork train(const std::string& hand_name, uint64_t seed, const GraspMapTrainOptions& options, double* train_s) {
+// Trains the hand's network on the training users of seed; with object_size, the object's size
+// (0 for a free posture) is a 10th input (4.1.4).
+GraspMapNetwork train(const std::string& hand_name, uint64_t seed, const GraspMapTrainOptions& options,
+                      bool object_size, double* train_s) {
   const RobotHandModel hand = robotHand(hand_name);
   const std::vector<uint64_t> users = trainingUsers(seed);
   const HumanToRobotCorrespondence correspondence(hand, mappingHumanReference());
-  const GraspMapPairs pairs = makeGraspMapPairs(correspondence, postures(users, kTrainingRandomPostures), false);
+  const GraspMapPairs pairs = makeGraspMapPairs(correspondence, postures(users, kTrainingRandomPostures), object_size);
   const auto t0 = std::chrono::steady_clock::now();
   TrainedGraspMap t = trainGraspMap(hand, pairs, options);
   if (train_s) *train_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -73,7 +76,7 @@ GraspMapNetwork train(const std::string& hand_name, uint64_t seed, const GraspMa
 
 void runTrain(const TrainArgs& a) {
   double train_s = 0;
-  const GraspMapNetwork model = train(a.hand, a.seed, a.options, &train_s);
+  const GraspMapNetwork model = train(a.hand, a.seed, a.options, a.object_size, &train_s);
   writeProtoFile(a.out, model);
   GraspMapTrainReport r;
   r.set_hand(model.hand());
@@ -86,9 +89,9 @@ void runTrain(const TrainArgs& a) {
   r.set_train_s(train_s);
   char text[256];
   std::snprintf(text, sizeof text,
-                "trained the %s grasp map (9 inputs, %u hidden, %d joints) on %u postures of users %llu..%llu in "
+                "trained the %s grasp map (%d inputs, %u hidden, %d joints) on %u postures of users %llu..%llu in "
                 "%.2f s: training RMS %.3f deg -> %s",
-                model.hand().c_str(), model.hidden(), model.joints_size(), model.training().samples(),
+                model.hand().c_str(), model.inputs_size(), model.hidden(), model.joints_size(), model.training().samples(),
                 static_cast<unsigned long long>(a.seed), static_cast<unsigned long long>(a.seed + kTrainingUsers - 1),
                 train_s, model.training().train_rms_deg(), a.out.c_str());
   printReport(r, a.json, text);
@@ -98,6 +101,7 @@ struct EvalArgs {
   std::string hand, model;
   uint64_t seed = 1;
   GraspMapTrainOptions options;
+  bool object_size = false;
   bool json = false;
 };
 
@@ -105,7 +109,7 @@ void runEval(const EvalArgs& a) {
   const RobotHandModel hand = robotHand(a.hand);  // an unknown hand first, before any work
   GraspMapNetwork model;
   if (a.model.empty()) {
-    model = train(a.hand, a.seed, a.options, nullptr);
+    model = train(a.hand, a.seed, a.options, a.object_size, nullptr);
   } else {
     model = loadGraspMapNetwork(a.model, a.hand);
     for (uint32_t u : model.training().user_seeds())
@@ -113,11 +117,10 @@ void runEval(const EvalArgs& a) {
         throw Error(a.model + ": trained on user " + std::to_string(u) + ", one of the held-out users " +
                     std::to_string(kHeldOutFirst) + ".." + std::to_string(kHeldOutLast));
   }
-  if (model.object_size_input()) throw Error(a.model + ": grasp map eval scores 9-input networks (no object size)");
   std::vector<uint64_t> users;
   for (uint64_t u = kHeldOutFirst; u <= kHeldOutLast; ++u) users.push_back(u);
   const HumanToRobotCorrespondence correspondence(hand, mappingHumanReference());
-  const GraspMapPairs pairs = makeGraspMapPairs(correspondence, postures(users, kHeldOutRandomPostures), false);
+  const GraspMapPairs pairs = makeGraspMapPairs(correspondence, postures(users, kHeldOutRandomPostures), model.object_size_input());
   const GraspMapError e = graspMapError(model, pairs);
   GraspMapEvalReport r;
   r.set_hand(a.hand);
@@ -165,6 +168,7 @@ CommandRegistrar reg([](CLI::App& root) {
   train_cmd->add_option("--out", ta->out, "model file (.pb)")->required();
   train_cmd->add_option("--seed", ta->seed, "training users S .. S+19")->capture_default_str();
   addTrainOptions(train_cmd, ta->options);
+  train_cmd->add_flag("--object-size", ta->object_size, "a 10th input: the grasped object's size (thesis 4.1.4)");
   train_cmd->add_flag("--json", ta->json, "print JSON");
   train_cmd->callback([ta] { runTrain(*ta); });
 
@@ -174,6 +178,8 @@ CommandRegistrar reg([](CLI::App& root) {
   auto* model = eval->add_option("--model", ea->model, "model file from grasp map train (default: train one now)");
   eval->add_option("--seed", ea->seed, "without --model: training users S .. S+19")->excludes(model);
   addTrainOptions(eval, ea->options);
+  eval->add_flag("--object-size", ea->object_size, "without --model: train with the object size as a 10th input")
+      ->excludes(model);
   eval->add_flag("--json", ea->json, "print JSON");
   eval->callback([ea] { runEval(*ea); });
 });

@@ -75,6 +75,16 @@ TEST(GraspMapCli, TextNamesTheFigure) {
   EXPECT_NE(r.out.find("f3_close"), std::string::npos) << r.out;
 }
 
+TEST(GraspMapCli, TheObjectSizeIsATenthInput) {
+  const std::string path = ::testing::TempDir() + "/grasp_map_cli_object_size.pb";
+  const auto t = runCli("grasp map train --hand barrett --out " + path + " --iterations 50 --object-size");
+  ASSERT_EQ(t.status, 0) << t.err;
+  EXPECT_NE(t.out.find("(10 inputs, 16 hidden, 3 joints)"), std::string::npos) << t.out;
+  const auto s = json("grasp map eval --hand barrett --model " + path + " --json");
+  EXPECT_EQ(s.fields().at("postures").number_value(), 570);
+  EXPECT_GT(s.fields().at("rms_deg").number_value(), 0.0);
+}
+
 TEST(GraspMapCli, EachBadInputGetsOneClearError) {
   const std::string out = ::testing::TempDir() + "/bad.pb";
   expectRefusedInOneLine("grasp map train --hand shadow --out " + out, "unknown robot hand 'shadow'");

@@ -3,6 +3,7 @@
 // firmware's forward pass against OpenCV's predict.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -163,6 +164,39 @@ TEST(GraspMapNetwork, FirmwareForwardPassEqualsOpenCvPredictWithin1e5) {
     }
     EXPECT_LT(worst, 1e-5) << name;
   }
+}
+
+// 4.1.4: the object size as a 10th input, through to the firmware.
+TEST(GraspMapNetwork, TheObjectSizeIsATenthInput) {
+  const HumanToRobotCorrespondence c(barrettHand(), cli::mappingHumanReference());
+  const auto samples = trainingPostures(1, 2);
+  const GraspMapPairs pairs = makeGraspMapPairs(c, samples, true);
+  ASSERT_EQ(pairs.inputs.cols(), 10);
+  double largest = 0;
+  for (int r = 0; r < pairs.inputs.rows(); ++r) {
+    EXPECT_EQ(pairs.inputs(r, 9), samples[static_cast<size_t>(r)].object_size_m);
+    largest = std::max(largest, pairs.inputs(r, 9));
+  }
+  EXPECT_GT(largest, 0.02);  // the grasp postures hold objects
+  GraspMapTrainOptions o;
+  o.max_iterations = 500;
+  const TrainedGraspMap t = trainGraspMap(c.hand(), pairs, o);
+  EXPECT_TRUE(t.model.object_size_input());
+  ASSERT_EQ(t.model.inputs_size(), 10);
+  EXPECT_EQ(t.model.inputs(9), "object_size_m");
+  fw::GraspMapNet net;
+  ASSERT_EQ(net.load(test::firmwareParams(t.model)), hal::Status::kOk);
+  EXPECT_EQ(net.inputs(), 10);
+  float x[10], q[fw::GraspMapNetParams::kMaxJoints];
+  Eigen::VectorXd xd(10);
+  for (int i = 0; i < 10; ++i) {
+    x[i] = static_cast<float>(0.3 * t.model.input_min(i) + 0.7 * t.model.input_max(i));
+    xd(i) = x[i];
+  }
+  ASSERT_EQ(net.forward(x, q), hal::Status::kOk);
+  const Eigen::VectorXd want = predictGraspMapOpenCv(t, xd);
+  for (int j = 0; j < 3; ++j) EXPECT_NEAR(q[j], want(j), 1e-5);
+  EXPECT_THROW(predictGraspMap(t.model, Eigen::VectorXd::Zero(9)), Error);  // 9 inputs for a 10-input network
 }
 
 TEST(GraspMapNetwork, ModelFileRoundTripsAndAnotherHandsModelIsRefused) {
