@@ -7,9 +7,9 @@
 // couplings and joint limits come from the hands' literature and from the GraspIt! models the
 // thesis used; docs/grasp_mapping_net.md lists them and their sources.
 //
-// Frames: every hand has a palm frame with z out of the palm (the side the fingers close
-// towards) and y from the thumb side... see each hand's factory for its own layout. Lengths
-// in metres, angles in radians.
+// Frames: each hand's palm frame is described with its factory; in all three z is the back of
+// the hand and the fingers close on the -z side (DLR and Robonaut: x distal, y towards the
+// thumb). Lengths in metres, angles in radians.
 #pragma once
 #include <string>
 #include <vector>
