@@ -6,6 +6,7 @@
 #pragma once
 #include <stdint.h>
 
+#include "hal/glove.h"
 #include "hal/status.h"
 
 namespace apprentice::fw {
@@ -31,6 +32,12 @@ struct GraspMapNetParams {
   float beta = 0;
 };
 
+/// Eq. 4.1 on the board: the thumb, index and little fingertip sensors relative to the
+/// back-of-hand sensor, in its frame (m; p = M (x - x_r), M the back sensor's orientation
+/// transposed), into inputs[0..8] in the network's order. kInvalid (inputs untouched) for a
+/// non-finite position or a back-of-hand quaternion that is not close to unit length.
+hal::Status gloveInputs(const hal::GloveReading& reading, float inputs[9]);
+
 class GraspMapNet {
  public:
   /// Takes a network: kInvalid (and the previous one kept) unless its sizes are in range, its
@@ -42,6 +49,9 @@ class GraspMapNet {
   /// The joint values (rad, joints() of them, each clamped to its range) for inputs() inputs (m).
   /// kNoData without a network, kInvalid (joints untouched) for a non-finite input.
   hal::Status forward(const float* inputs, float* joints_rad) const;
+  /// gloveInputs() and forward() for one glove sample; object_size_m is the 10th input of a
+  /// network that takes one (4.1.4) and ignored otherwise.
+  hal::Status mapGlove(const hal::GloveReading& reading, float object_size_m, float* joints_rad) const;
   const GraspMapNetParams& params() const { return params_; }
 
  private:

@@ -137,7 +137,8 @@ namespace apprentice::fw {
 namespace {
 
 // The grasp mapping network's forward pass (thesis 4.1.2) at every glove sample: a network of
-// the largest size the firmware holds, loaded and run 10,000 times without touching the heap.
+// the largest size the firmware holds, loaded and run 10,000 times on inputs and 10,000 times on
+// glove samples without touching the heap.
 TEST(FirmwareAllocation, GraspMapForwardPassDoesNotAllocate) {
   static GraspMapNetParams p;
   p.inputs = GraspMapNetParams::kMaxInputs;
@@ -157,6 +158,8 @@ TEST(FirmwareAllocation, GraspMapForwardPassDoesNotAllocate) {
   p.beta = 1.7159f;
   static GraspMapNet net;
   float x[GraspMapNetParams::kMaxInputs], q[GraspMapNetParams::kMaxJoints] = {};
+  hal::GloveReading glove{};
+  for (auto& s : glove.sensor) s.quaternion[0] = 1.0;
   float sum = 0;
   g_allocations = 0;
   g_counting = true;
@@ -165,6 +168,9 @@ TEST(FirmwareAllocation, GraspMapForwardPassDoesNotAllocate) {
     for (int k = 0; k < p.inputs; ++k) x[k] = 0.0001f * static_cast<float>((i * 7 + k * 13) % 2000 - 1000);
     net.forward(x, q);
     sum += q[i % p.joints];
+    glove.sensor[1 + i % 3].position_m[i % 3] = 0.00001 * (i % 100);
+    net.mapGlove(glove, 0.05f, q);  // eq. 4.1 from a glove sample, then the network
+    sum += q[0];
   }
   g_counting = false;
   EXPECT_EQ(loaded, hal::Status::kOk);

@@ -14,6 +14,7 @@
 #include "common/files.h"
 #include "firmware/core/grasp_map_net.h"
 #include "host/cli/synthetic_sources.h"
+#include "host/grasp/features.h"
 #include "host/grasp/neural_grasp_map.h"
 #include "tests/grasp/grasp_map_params.h"
 
@@ -258,6 +259,38 @@ TEST(GraspMapNetwork, BadTrainingOptionsAreErrors) {
   o.method = "adam";
   EXPECT_THROW(trainGraspMap(c.hand(), pairs, o), Error);
   EXPECT_THROW(trainGraspMap(dlrHand(), pairs, {}), Error);  // 3 joint columns for the 12 of the DLR hand
+}
+
+// The board's eq. 4.1 against the host's, on emulated glove samples (with tracker noise and a
+// turning wrist), and mapGlove() as gloveInputs() then forward().
+TEST(GraspMapFirmware, GloveInputsAreTheHostsEquation41) {
+  const auto recs = cli::emulatedRecordings(3, {"medium_wrap", "precision_disc"}, 0, 2);
+  fw::GraspMapNet net;
+  ASSERT_EQ(net.load(test::firmwareParams(trained("dlr").model)), hal::Status::kOk);
+  int frames = 0;
+  for (const auto& rec : recs)
+    for (const auto& f : rec.frames()) {
+      hal::GloveReading r{};
+      for (int k = 0; k < 4; ++k) {
+        const auto& s = f.sensors(k);
+        r.sensor[k] = {{s.x_m(), s.y_m(), s.z_m()}, {s.qw(), s.qx(), s.qy(), s.qz()}};
+      }
+      float in[9];
+      ASSERT_EQ(fw::gloveInputs(r, in), hal::Status::kOk);
+      const auto want = fingertipFeatures(f);
+      for (int i = 0; i < 9; ++i) EXPECT_NEAR(in[i], want(i), 1e-6) << i;
+      float a[fw::GraspMapNetParams::kMaxJoints], b[fw::GraspMapNetParams::kMaxJoints];
+      ASSERT_EQ(net.mapGlove(r, 0.0f, a), hal::Status::kOk);
+      ASSERT_EQ(net.forward(in, b), hal::Status::kOk);
+      for (int j = 0; j < net.joints(); ++j) EXPECT_EQ(a[j], b[j]);
+      ++frames;
+    }
+  EXPECT_GT(frames, 60);
+  hal::GloveReading bad{};
+  bad.sensor[0].quaternion[0] = 0.5;  // not a unit quaternion
+  float in[9] = {7};
+  EXPECT_EQ(fw::gloveInputs(bad, in), hal::Status::kInvalid);
+  EXPECT_EQ(in[0], 7);
 }
 
 TEST(GraspMapFirmware, RefusesBadNetworksAndKeepsThePreviousOne) {
