@@ -54,6 +54,9 @@ apprentice_fuzz_target(image apprentice_vision apprentice_common)
 apprentice_fuzz_target(task_document apprentice_task apprentice_common)
 apprentice_fuzz_target(grasp_mapping apprentice_grasp apprentice_common)
 apprentice_fuzz_target(grasp_recognizer apprentice_grasp apprentice_common)
+# A passing network is run on five inputs per mutation: fewer mutations.
+set(FUZZ_MUTATIONS_grasp_map_network 3000)
+apprentice_fuzz_target(grasp_map_network apprentice_grasp apprentice_common)
 set(FUZZ_MUTATIONS_table_object 2000)
 apprentice_fuzz_target(table_object apprentice_vision apprentice_common)
 # The simulator's inputs from files: a scene, a simulated operator's options.
