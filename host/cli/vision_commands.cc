@@ -348,6 +348,14 @@ std::string benchText(const VisionBenchReport& r) {
             ", with quantization " + fmt("%.2f", sp.quantize_ms()) + ", pair counts + votes " + fmt("%.2f", sp.votes_ms()) +
             " ms); baseline matchTemplate " + fmt("%.2f", sp.baseline_match_template_ms()) + " ms; ratio " +
             fmt("%.2f", sp.ratio_to_baseline()) + "\n";
+  if (r.has_frame()) {
+    const auto& f = r.frame();
+    text += "one " + std::to_string(f.width()) + "x" + std::to_string(f.height()) + " frame searched for all " +
+            std::to_string(f.objects()) + " objects (6d shared, N=80, window 40, " + std::to_string(f.threads()) +
+            " threads): " + fmt("%.2f", f.ms_per_frame()) + " ms wall; baseline matchTemplate of the " +
+            std::to_string(f.objects()) + " objects " + fmt("%.2f", f.baseline_ms()) + " ms; ratio " +
+            fmt("%.2f", f.ratio_to_baseline()) + "\n";
+  }
   return text;
 }
 
@@ -365,6 +373,8 @@ void addBench(CLI::App& vision) {
   c->add_option("--speed-reps", o->bench.speed_repetitions, "repetitions of the speed measurement")->capture_default_str();
   c->add_option("--window", o->bench.window_px, "search window side of the histogram methods, px (stride = half)")
       ->capture_default_str();
+  c->add_option("--frame-size", o->bench.frame_size,
+                "WxH, e.g. 640x480: also search one frame of that size for all objects at once (\"frame\" in --json)");
   c->add_flag("--json", o->json, "JSON output");
   c->callback([o] {
     const VisionBenchReport r = v::runVisionBenchmark(o->bench, codidSource(o->textures));

@@ -5,6 +5,7 @@
 #include <random>
 
 #include <opencv2/core/hal/intrin.hpp>
+#include <opencv2/core/utility.hpp>
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 #endif
@@ -224,20 +225,31 @@ void nearestAt(const float* x, int m, const cv::Mat& centers, int level, int* la
   nearestSse<kD>(x, m, centers, label, dist2);
 }
 
+void nearestInto(const float* x, int m, const cv::Mat& centers, int level, int* label, float* dist2) {
+  // Compile-time dimensions for the descriptor combinations of Table 3.1.
+  switch (centers.cols) {
+    case 2: return nearestAt<2>(x, m, centers, level, label, dist2);
+    case 4: return nearestAt<4>(x, m, centers, level, label, dist2);
+    case 5: return nearestAt<5>(x, m, centers, level, label, dist2);
+    case 6: return nearestAt<6>(x, m, centers, level, label, dist2);
+    case 10: return nearestAt<10>(x, m, centers, level, label, dist2);
+    default: return nearestAt<0>(x, m, centers, level, label, dist2);
+  }
+}
+
+/// The nearest centre of each of the m points x (m x D, row-major); with parallel, stripes of
+/// points on all cores (the same results).
 void nearest(const float* x, int m, const cv::Mat& centers, int level, std::vector<int>& label,
-             std::vector<float>& dist2) {
+             std::vector<float>& dist2, bool parallel = false) {
   label.assign(m, 0);
   dist2.assign(m, 0.0f);
   if (centers.cols > 16) throw Error("nearest centre: more than 16 dimensions");
-  // Compile-time dimensions for the descriptor combinations of Table 3.1.
-  switch (centers.cols) {
-    case 2: return nearestAt<2>(x, m, centers, level, label.data(), dist2.data());
-    case 4: return nearestAt<4>(x, m, centers, level, label.data(), dist2.data());
-    case 5: return nearestAt<5>(x, m, centers, level, label.data(), dist2.data());
-    case 6: return nearestAt<6>(x, m, centers, level, label.data(), dist2.data());
-    case 10: return nearestAt<10>(x, m, centers, level, label.data(), dist2.data());
-    default: return nearestAt<0>(x, m, centers, level, label.data(), dist2.data());
-  }
+  if (!parallel) return nearestInto(x, m, centers, level, label.data(), dist2.data());
+  const int d = centers.cols;
+  cv::parallel_for_(cv::Range(0, m), [&](const cv::Range& r) {
+    nearestInto(x + static_cast<size_t>(r.start) * d, r.end - r.start, centers, level, label.data() + r.start,
+                dist2.data() + r.start);
+  }, 16);
 }
 
 }  // namespace
@@ -349,7 +361,7 @@ ClusterScheme ClusterScheme::train(const std::vector<cv::Mat>& descriptors,
   return ClusterScheme(centers, avg, alpha);
 }
 
-cv::Mat ClusterScheme::quantize(const cv::Mat& descriptors, const cv::Mat& mask) const {
+cv::Mat ClusterScheme::quantize(const cv::Mat& descriptors, const cv::Mat& mask, bool parallel) const {
   if (centers_.empty()) throw Error("quantize: empty cluster scheme");
   if (descriptors.depth() != CV_32F || descriptors.channels() != dims())
     throw Error("quantize: descriptor image has " + std::to_string(descriptors.channels()) +
@@ -360,7 +372,7 @@ cv::Mat ClusterScheme::quantize(const cv::Mat& descriptors, const cv::Mat& mask)
   const int m = cont.rows * cont.cols;
   std::vector<int> lab;
   std::vector<float> d2;
-  nearest(cont.ptr<float>(), m, centers_, detail::searchSimdLevel(), lab, d2);
+  nearest(cont.ptr<float>(), m, centers_, detail::searchSimdLevel(), lab, d2, parallel);
   cv::Mat out(cont.size(), CV_16S);
   std::vector<float> r2(avg_.size());
   for (size_t k = 0; k < avg_.size(); ++k) r2[k] = static_cast<float>(alpha_ * avg_[k] * alpha_ * avg_[k]);

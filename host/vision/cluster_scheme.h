@@ -33,7 +33,8 @@ class ClusterScheme {
 
   /// Quantizes a CV_32FC(D) descriptor image to CV_16S labels in [0, N) or kBackgroundLabel
   /// when d > alpha * d_avg of the nearest centre. Pixels where `mask` is zero are background.
-  cv::Mat quantize(const cv::Mat& descriptors, const cv::Mat& mask = cv::Mat()) const;
+  /// With parallel, stripes of pixels on all cores (OpenCV's thread pool; the same labels).
+  cv::Mat quantize(const cv::Mat& descriptors, const cv::Mat& mask = cv::Mat(), bool parallel = false) const;
 
   int clusters() const { return centers_.rows; }
   int dims() const { return centers_.cols; }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/core/utility.hpp>
+
 #include "common/error.h"
 #include "host/vision/cluster_scheme.h"
 
@@ -143,7 +145,7 @@ double chiSquare(const std::vector<float>& h1, const std::vector<float>& h2) {
 }
 
 CellHistograms computeCellHistograms(const cv::Mat& labels, const CooccurrenceLayout& layout,
-                                     int cell_px) {
+                                     int cell_px, bool parallel) {
   if (cell_px < 1) throw Error("cell histograms: cell size must be >= 1 px");
   const int pad = layout.dMaxPx();
   cv::Mat padded = padLabels(labels, layout.clusters(), pad);
@@ -159,21 +161,27 @@ CellHistograms computeCellHistograms(const cv::Mat& labels, const CooccurrenceLa
                 " bins exceed 400 MB; use larger cells (window) or fewer clusters");
   c.counts.assign(static_cast<size_t>(c.rows) * c.cols * c.bins, 0.0f);
   c.totals.assign(static_cast<size_t>(c.rows) * c.cols, 0.0);
-  std::vector<int32_t> acc(c.bins + 1);
-  for (int r = 0; r < c.rows; ++r)
-    for (int q = 0; q < c.cols; ++q) {
-      std::fill(acc.begin(), acc.end(), 0);
-      cv::Rect rect(q * cell_px, r * cell_px, cell_px, cell_px);
-      rect &= cv::Rect(0, 0, labels.cols, labels.rows);
-      accumulate(padded, pad, layout, rect, rel, acc.data());
-      float* out = c.counts.data() + (static_cast<size_t>(r) * c.cols + q) * c.bins;
-      long long total = 0;
-      for (int b = 0; b < c.bins; ++b) {
-        out[b] = static_cast<float>(acc[b]);
-        total += acc[b];
+  auto count_rows = [&](const cv::Range& rows) {
+    std::vector<int32_t> acc(c.bins + 1);
+    for (int r = rows.start; r < rows.end; ++r)
+      for (int q = 0; q < c.cols; ++q) {
+        std::fill(acc.begin(), acc.end(), 0);
+        cv::Rect rect(q * cell_px, r * cell_px, cell_px, cell_px);
+        rect &= cv::Rect(0, 0, labels.cols, labels.rows);
+        accumulate(padded, pad, layout, rect, rel, acc.data());
+        float* out = c.counts.data() + (static_cast<size_t>(r) * c.cols + q) * c.bins;
+        long long total = 0;
+        for (int b = 0; b < c.bins; ++b) {
+          out[b] = static_cast<float>(acc[b]);
+          total += acc[b];
+        }
+        c.totals[static_cast<size_t>(r) * c.cols + q] = static_cast<double>(total);
       }
-      c.totals[static_cast<size_t>(r) * c.cols + q] = static_cast<double>(total);
-    }
+  };
+  if (parallel)
+    cv::parallel_for_(cv::Range(0, c.rows), count_rows);
+  else
+    count_rows(cv::Range(0, c.rows));
   return c;
 }
 

@@ -63,9 +63,10 @@ struct CellHistograms {
   const float* cell(int r, int c) const { return counts.data() + (static_cast<size_t>(r) * cols + c) * bins; }
 };
 
-/// Throws Error when cell_px < 1 or the labels are not CV_16S.
+/// Throws Error when cell_px < 1 or the labels are not CV_16S. With parallel, rows of cells
+/// are counted on all cores (OpenCV's thread pool); the counts are the same.
 CellHistograms computeCellHistograms(const cv::Mat& labels, const CooccurrenceLayout& layout,
-                                     int cell_px);
+                                     int cell_px, bool parallel = false);
 
 /// Pair counts restricted to a few bins, for searching one object: only the bins where the
 /// object's histogram is non-zero can add to eq. 3.1 (and for eq. 3.2 the others add just

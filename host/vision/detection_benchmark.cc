@@ -1,10 +1,12 @@
 #include "host/vision/detection_benchmark.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <ctime>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -236,6 +238,58 @@ SearchSpeedReport measureSearchSpeed(const BenchObject& object, const cv::Mat& s
   s.set_ratio_to_baseline(s.baseline_match_template_ms() > 0 ? s.rfch_ms() / s.baseline_match_template_ms() : 0);
   s.set_repetitions(static_cast<uint32_t>(reps));
   return s;
+}
+
+FrameSpeedReport measureFrameSpeed(const std::vector<BenchObject>& objects, const cv::Mat& frame, int reps,
+                                   int window, uint64_t seed) {
+  if (reps < 1) throw Error("frame speed: repetitions must be >= 1");
+  if (objects.empty()) throw Error("frame speed: no objects");
+  std::vector<cv::Mat> imgs, masks;
+  std::vector<std::string> names;
+  for (const auto& o : objects) {
+    if (o.bgr.cols > frame.cols || o.bgr.rows > frame.rows)
+      throw Error("frame speed: object '" + o.name + "' is larger than the frame");
+    imgs.push_back(o.bgr);
+    masks.push_back(o.mask);
+    names.push_back(o.name);
+  }
+  TrainOptions opt;
+  opt.seed = seed;
+  opt.with_sift = false;
+  opt.clusters = 80;
+  const std::vector<LearnedObject> learned = trainObjectsShared(imgs, masks, names, parseDescriptorSpec("6d"), opt);
+  DetectionParams p;
+  p.window_px = window;
+  p.stride_px = window / 2;
+  p.max_hypotheses = 1;
+  using Wall = std::chrono::steady_clock;
+  auto msSinceWall = [](Wall::time_point t0) { return std::chrono::duration<double, std::milli>(Wall::now() - t0).count(); };
+  std::vector<double> search, base;
+  cv::Mat out;
+  for (int i = 0; i <= reps; ++i) {
+    auto t0 = Wall::now();
+    detectObjectsShared(frame, learned, p, true);
+    if (i > 0) search.push_back(msSinceWall(t0));
+    t0 = Wall::now();
+    for (const auto& o : objects) {
+      cv::matchTemplate(frame, o.bgr, out, cv::TM_CCOEFF_NORMED);
+      double mx;
+      cv::Point loc;
+      cv::minMaxLoc(out, nullptr, &mx, nullptr, &loc);
+    }
+    if (i > 0) base.push_back(msSinceWall(t0));
+  }
+  auto median = [](std::vector<double> v) { std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end()); return v[v.size() / 2]; };
+  FrameSpeedReport f;
+  f.set_width(static_cast<uint32_t>(frame.cols));
+  f.set_height(static_cast<uint32_t>(frame.rows));
+  f.set_objects(static_cast<uint32_t>(objects.size()));
+  f.set_ms_per_frame(median(search));
+  f.set_baseline_ms(median(base));
+  f.set_ratio_to_baseline(f.baseline_ms() > 0 ? f.ms_per_frame() / f.baseline_ms() : 0);
+  f.set_repetitions(static_cast<uint32_t>(reps));
+  f.set_threads(static_cast<uint32_t>(cv::getNumThreads()));
+  return f;
 }
 
 }  // namespace apprentice::vision

@@ -44,4 +44,13 @@ DetectionRateReport runDetectionBenchmark(const std::string& method, const std::
 SearchSpeedReport measureSearchSpeed(const BenchObject& object, const cv::Mat& scene, int repetitions,
                                 const std::string& method = "6d", int window_px = 40, int clusters = 0);
 
+/// Speed of searching one frame for all `objects` at once, as a camera loop does: one shared 6d
+/// scheme (N = 80, trainObjectsShared with `seed`), the frame quantized and its cell histograms
+/// built once, the objects' vote matrices on all cores (detectObjectsShared, parallel), against
+/// a baseline in the same run: cv::matchTemplate (TM_CCOEFF_NORMED) of every object's training
+/// image on the same frame, one after another. Medians of wall time over the repetitions (both
+/// cores work, so thread CPU time would not tell). The first search of each is left out.
+FrameSpeedReport measureFrameSpeed(const std::vector<BenchObject>& objects, const cv::Mat& frame, int repetitions,
+                                   int window_px = 40, uint64_t seed = 1);
+
 }  // namespace apprentice::vision

@@ -9,6 +9,7 @@
 
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/core/ocl.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include "common/error.h"
 #include "host/vision/cluster_scheme.h"
@@ -383,7 +384,7 @@ Detection detectObject(const cv::Mat& image, const LearnedObject& object, const 
 }
 
 std::vector<Detection> detectObjectsShared(const cv::Mat& image, const std::vector<LearnedObject>& objects,
-                                           const DetectionParams& p) {
+                                           const DetectionParams& p, bool parallel) {
   if (objects.empty()) return {};
   const auto& s0 = objects[0].scheme;
   for (const auto& o : objects) {
@@ -391,16 +392,22 @@ std::vector<Detection> detectObjectsShared(const cv::Mat& image, const std::vect
         cv::norm(o.scheme.centers(), s0.centers(), cv::NORM_INF) != 0 || !(o.spec.channels == objects[0].spec.channels))
       throw Error("shared detection: '" + o.name + "' has another cluster scheme than '" + objects[0].name + "'");
   }
-  cv::Mat labels = objects[0].quantize(image);
-  CellHistograms cells = computeCellHistograms(labels, objects[0].layout(), p.stride_px);
-  std::vector<Detection> out;
-  for (const auto& o : objects) {
-    Detection d;
-    d.labels = labels;
-    d.vote_matrix = computeVoteMatrix(cells, o.histogram, p, image.size());
-    d.hypotheses = rankedHypotheses(d.vote_matrix, p, image.size());
-    out.push_back(std::move(d));
-  }
+  cv::Mat labels = objects[0].scheme.quantize(computeDescriptors(image, objects[0].spec), cv::Mat(), parallel);
+  CellHistograms cells = computeCellHistograms(labels, objects[0].layout(), p.stride_px, parallel);
+  std::vector<Detection> out(objects.size());
+  auto search = [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) {
+      Detection& d = out[size_t(i)];
+      d.labels = labels;
+      d.vote_matrix = computeVoteMatrix(cells, objects[size_t(i)].histogram, p, image.size());
+      d.hypotheses = rankedHypotheses(d.vote_matrix, p, image.size());
+    }
+  };
+  const cv::Range all(0, int(objects.size()));
+  if (parallel)
+    cv::parallel_for_(all, search);
+  else
+    search(all);
   return out;
 }
 

@@ -82,10 +82,11 @@ Detection detectObject(const cv::Mat& image, const LearnedObject& object,
                        const DetectionParams& params = {});
 
 /// Searches several objects that share one cluster scheme (trainObjectsShared): the image is
-/// quantized and its cell histograms built once, then one vote matrix per object. Throws
-/// Error when the objects' schemes or d_max differ.
+/// quantized and its cell histograms built once, then one vote matrix per object; with
+/// parallel, the objects' vote matrices on all cores (OpenCV's thread pool; the results are
+/// the same). Throws Error when the objects' schemes or d_max differ.
 std::vector<Detection> detectObjectsShared(const cv::Mat& image, const std::vector<LearnedObject>& objects,
-                                           const DetectionParams& params = {});
+                                           const DetectionParams& params = {}, bool parallel = false);
 
 /// The integral image of cell histograms (3.4.3.1): I(r, c) = sum of cells above and left, so
 /// the histogram of any block of cells is A + D - B - C.

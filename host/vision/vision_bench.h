@@ -36,7 +36,18 @@ struct VisionBenchOptions {
   /// Vector width of the search kernels: auto (the widest this CPU runs), sse2, avx2 or
   /// avx512; the results are the same. Sets it for the whole process.
   std::string simd = "auto";
+  /// "WxH" (e.g. 640x480): also search one frame of that size (a mosaic of the first four test
+  /// images, resized) for all objects at once against matchTemplate (measureFrameSpeed).
+  /// Empty: no frame measurement. Each side in [64, 4096].
+  std::string frame_size;
 };
+
+/// The frame of `size` that --frame-size searches: the benchmark's first four test images as a
+/// 2 x 2 mosaic (repeated when there are fewer), resized to size.
+cv::Mat benchmarkFrame(const DetectionBenchmark& benchmark, cv::Size size);
+
+/// Parses "WxH" (each side 64 to 4096 pixels); throws apprentice::Error naming --frame-size.
+cv::Size parseFrameSize(const std::string& text);
 
 /// Runs every method on the benchmark and measures the speed of one 6d search at these
 /// settings (N = 130) and at the thesis's (N = 80, 40 px windows). Throws apprentice::Error

@@ -29,6 +29,8 @@ TEST(vision_ClusterScheme, KMeansFindsTheThreeColoursAndQuantizesByThem) {
   ASSERT_EQ(s.clusters(), 3);
   ASSERT_EQ(s.dims(), 2);
   cv::Mat q = s.quantize(d);
+  // On all cores, in stripes of pixels: the same labels.
+  EXPECT_EQ(cv::countNonZero(s.quantize(d, cv::Mat(), true) != q), 0);
   // Each vertical band is one label, the three labels differ.
   const int a = q.at<int16_t>(5, 5), b = q.at<int16_t>(5, 15), c = q.at<int16_t>(5, 25);
   EXPECT_NE(a, b); EXPECT_NE(b, c); EXPECT_NE(a, c);

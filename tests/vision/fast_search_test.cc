@@ -206,6 +206,16 @@ TEST(vision_FastSearch, SharedSchemeSearchFindsEachObjectWithTheReferenceVotes) 
   const CellHistograms cells = computeCellHistograms(ds[0].labels, objs[0].layout(), p.stride_px);
   for (size_t i = 0; i < 2; ++i)
     EXPECT_LE(cv::norm(ds[i].vote_matrix.votes, computeVoteMatrix(cells, objs[i].histogram, p, s.size()).votes, cv::NORM_INF), 1e-6);
+  // On all cores: the same cell counts and the same votes, exactly.
+  const CellHistograms on_all = computeCellHistograms(ds[0].labels, objs[0].layout(), p.stride_px, true);
+  EXPECT_EQ(on_all.counts, cells.counts);
+  EXPECT_EQ(on_all.totals, cells.totals);
+  auto dp = detectObjectsShared(s, objs, p, true);
+  ASSERT_EQ(dp.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(cv::norm(dp[i].vote_matrix.votes, ds[i].vote_matrix.votes, cv::NORM_INF), 0.0);
+    EXPECT_EQ(dp[i].hypotheses.at(0).window, ds[i].hypotheses.at(0).window);
+  }
 }
 
 }  // namespace

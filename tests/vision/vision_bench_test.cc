@@ -3,6 +3,7 @@
 #include "host/vision/vision_bench.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "host/cli/synthetic_sources.h"
 #include "tests/common/expect_error.h"
@@ -54,6 +55,36 @@ TEST(vision_Bench, OneArrangementGivesRatesAndSpeedsAndIsRepeatable) {
   }
 }
 
+TEST(vision_Bench, AFrameIsSearchedForAllObjectsAgainstMatchTemplate) {
+  VisionBenchOptions o = small();
+  EXPECT_FALSE(runVisionBenchmark(o, codid).has_frame());  // only when asked
+  o.frame_size = "640x480";
+  const VisionBenchReport r = runVisionBenchmark(o, codid);
+  ASSERT_TRUE(r.has_frame());
+  const FrameSpeedReport& f = r.frame();
+  EXPECT_EQ(f.width(), 640u);
+  EXPECT_EQ(f.height(), 480u);
+  EXPECT_EQ(f.objects(), 10u);
+  EXPECT_GT(f.ms_per_frame(), 0.0);
+  EXPECT_GT(f.baseline_ms(), 0.0);
+  EXPECT_NEAR(f.ratio_to_baseline(), f.ms_per_frame() / f.baseline_ms(), 1e-12);
+  EXPECT_GE(f.threads(), 1u);
+  // The frame is the first four test images, 2 x 2, at the asked size.
+  const DetectionBenchmark b = codid(1, 2);
+  const cv::Mat frame = benchmarkFrame(b, {640, 480});
+  EXPECT_EQ(frame.size(), cv::Size(640, 480));
+  cv::Mat top_left;
+  cv::resize(b.scenes[0].bgr, top_left, {320, 240}, 0, 0, cv::INTER_AREA);
+  EXPECT_LT(cv::norm(frame(cv::Rect(0, 0, 320, 240)), top_left, cv::NORM_L1) / (320.0 * 240 * 3), 8.0);
+}
+
+TEST(vision_Bench, FrameSizesAreParsedAndBadOnesNamed) {
+  EXPECT_EQ(parseFrameSize("640x480"), cv::Size(640, 480));
+  EXPECT_EQ(parseFrameSize("64x4096"), cv::Size(64, 4096));
+  for (const char* bad : {"640", "640x", "x480", "640x480x3", "640*480", "32x480", "640x5000", "-640x480", "640x480 "})
+    test::expectErrorNaming([&] { parseFrameSize(bad); }, "--frame-size");
+}
+
 TEST(vision_Bench, BadOptionsAreRefusedBeforeTheBenchmarkIsMade) {
   const BenchmarkSource never = [](uint64_t, int) -> DetectionBenchmark {
     ADD_FAILURE() << "the benchmark was made";
@@ -75,6 +106,9 @@ TEST(vision_Bench, BadOptionsAreRefusedBeforeTheBenchmarkIsMade) {
   o.simd = "auto";
   o.methods = {"6d", "nothing"};
   expectErrorNaming([&] { runVisionBenchmark(o, never); }, "nothing");
+  o.methods = {};
+  o.frame_size = "640by480";
+  expectErrorNaming([&] { runVisionBenchmark(o, never); }, "--frame-size");
 }
 
 }  // namespace
