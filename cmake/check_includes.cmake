@@ -11,7 +11,8 @@
 #   common/    only common/ (and system and library headers)
 #   sim/       nothing of host/; firmware/ only in sim/board/ (the one place it is assembled)
 #   host/      nothing of sim/, hal/ or firmware/; host/cli/ may include the synthetic-data
-#              generators it offers as commands (sim/human_hand/, sim/camera/)
+#              generators it offers as commands (sim/human_hand/, sim/camera/) and the
+#              simulated home that map follow tours (sim/home/)
 cmake_minimum_required(VERSION 3.22)
 if(NOT ROOT)
   message(FATAL_ERROR "usage: cmake -DROOT=<source tree> -P check_includes.cmake")
@@ -49,7 +50,7 @@ function(allowed_quoted area file inc out)
   elseif(area STREQUAL "host")
     if(inc MATCHES "^(host|common|wire)/" OR (inc MATCHES "^proto/" AND NOT inc MATCHES "\\.npb\\.h$"))
       set(ok TRUE)
-    elseif(file MATCHES "^host/cli/" AND inc MATCHES "^sim/(human_hand|camera)/")
+    elseif(file MATCHES "^host/cli/" AND inc MATCHES "^sim/(human_hand|camera|home)/")
       set(ok TRUE)
     endif()
   endif()

@@ -1,7 +1,8 @@
 # The apprentice executable: main.cc plus one <area>_commands.cc per area, each linked to its
 # area's library. host/cli is the one host folder that may link the simulator's
 # synthetic-data generators it offers as commands (glove synth, grasp eval's emulated users,
-# vision make-benchmark/bench), through apprentice_synthetic_sources.
+# vision make-benchmark/bench), through apprentice_synthetic_sources, and the simulated home
+# that the map tours, through apprentice_home_tour.
 
 # How every command prints its report message (JSON or text); tests print reports with it too.
 add_library(apprentice_report_output STATIC report_output.cc)
@@ -15,6 +16,13 @@ target_include_directories(apprentice_synthetic_sources PUBLIC ${APPRENTICE_ROOT
 target_link_libraries(apprentice_synthetic_sources PUBLIC apprentice_grasp apprentice_vision
   apprentice_sim_human_hand apprentice_sim_camera apprentice_common)
 apprentice_warnings(apprentice_synthetic_sources)
+
+# The tour of the simulated home (sim/home) joined to the host's SLAM, following and graph
+# (host/mapping): map follow, and the mapping tests and home_slam_eval, use this one copy.
+add_library(apprentice_home_tour STATIC home_tour.cc)
+target_include_directories(apprentice_home_tour PUBLIC ${APPRENTICE_ROOT})
+target_link_libraries(apprentice_home_tour PUBLIC apprentice_mapping apprentice_sim_home apprentice_common)
+apprentice_warnings(apprentice_home_tour)
 
 add_executable(apprentice
   main.cc robot_connection.cc bench_link_commands.cc camera_commands.cc perception_commands.cc fixture_commands.cc grasp_commands.cc grasp_quality_command.cc robot_commands.cc

@@ -1,18 +1,18 @@
-// Runs a tour in the simulated home: the person walks a route, the base follows, the host's
-// SLAM (or localizer against a given grid) estimates the pose from the encoders and the laser
-// only, and the recorder collects the samples of the navigation graph. The simulator's truth is
-// kept beside the estimate for scoring. Used by the mapping tests and home_slam_eval; it joins
-// sim/ and host/, so it lives with the tests, never in either library.
+// A tour of the simulated home: the person walks a route, the base follows, the host's SLAM
+// (or localizer against a given grid) estimates the pose from the encoders, the laser and the
+// person detector only, and the recorder collects the samples of the navigation graph. The
+// simulator's truth is kept beside the estimate, for scoring only. It joins sim/home and
+// host/mapping, which no library below the command line may: `apprentice map follow`, the
+// mapping tests and home_slam_eval all use this one copy (library apprentice_home_tour).
 #pragma once
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "host/mapping/home_map.h"
 #include "host/mapping/laser_scan.h"
 #include "host/mapping/laser_slam.h"
 #include "host/mapping/navigation_graph.h"
@@ -46,6 +46,8 @@ struct TourConfig {
   double max_time_s = 1800;     ///< gives up a tour the base cannot finish (stuck)
 };
 
+/// What a tour produced: the robot's own estimate and the samples of the graph, and beside them
+/// the simulator's truth, which only scoring reads.
 struct TourOutcome {
   std::vector<mp::TrajectorySample> samples;  ///< the estimated trajectory with remarks, map frame
   std::vector<mp::Pose2> estimate;            ///< per scan, map frame
@@ -59,9 +61,11 @@ struct TourOutcome {
   bool finished = false;
   int rejected_matches = 0;
 
+  /// Scan i's position error against the truth, metres (scoring).
   double positionError_m(size_t i) const {
     return std::hypot(estimate[i].x_m - truth[i].x_m, estimate[i].y_m - truth[i].y_m);
   }
+  /// Scan i's heading error against the truth, radians (scoring).
   double headingError_rad(size_t i) const {
     return std::abs(mp::wrapToPi_rad(estimate[i].theta_rad - truth[i].theta_rad));
   }
@@ -88,124 +92,67 @@ struct TourOutcome {
   }
 };
 
+/// A simulator pose as a host pose (the same numbers; the frames are the caller's business).
 inline mp::Pose2 toMapping(const hm::Pose2& p) { return {p.x_m, p.y_m, p.theta_rad}; }
+
+/// Where the robot starts in the home: the origin of the map frame of every tour.
+hm::Pose2 robotStart(const hm::FloorPlan& plan);
 
 /// Home-frame pose of a map-frame pose: the map frame is the robot's start pose.
 inline Eigen::Vector2d toHome(const hm::Pose2& start, const mp::Pose2& p) {
   return mp::transformPoint(toMapping(start), p.position_m());
 }
 
+
+/// Length of a path through the poses, metres.
+double pathLength_m(const std::vector<mp::Pose2>& poses);
+
 /// Walks a tour. With `map` the robot localizes against it (MapLocalizer, starting at the map
-/// frame's origin, i.e. the home's robot_start); without, it maps (LaserSlam).
-inline TourOutcome runTour(const hm::FloorPlan& plan, const TourConfig& cfg,
-                           const mp::OccupancyGrid* map = nullptr) {
-  const auto& d = plan.description();
-  const hm::Pose2 start{d.robot_start().x_m(), d.robot_start().y_m(), d.robot_start().theta_rad()};
-  hm::DiffDriveBase base(plan, start, cfg.base, cfg.seed * 3 + 1);
-  hm::LaserScanner laser(plan, cfg.laser, cfg.seed * 3 + 2);
-  hm::PersonTracker tracker(plan, cfg.seed * 3 + 3);
-  const auto& route = plan.route(cfg.route);
-  std::optional<hm::WalkingPerson> person(std::in_place, route, hm::PersonParams{});
+/// frame's origin, i.e. the home's robot_start); without, it maps (LaserSlam). `plan` must hold
+/// the route `cfg.route` (FloorPlan::route throws Error naming the known routes otherwise).
+/// APPRENTICE_TOUR_TRACE=1 in the environment prints a line a second and every remark on stderr.
+TourOutcome runTour(const hm::FloorPlan& plan, const TourConfig& cfg,
+                    const mp::OccupancyGrid* map = nullptr);
 
-  mp::WheelOdometry odometry({cfg.base.wheel_radius_m, cfg.base.track_m, cfg.base.ticks_per_rev});
-  mp::PersonFollower follower;
-  mp::TourRecorder recorder;
-  std::optional<mp::LaserSlam> slam;
-  std::optional<mp::MapLocalizer> localizer;
-  if (map) localizer.emplace(*map, mp::Pose2{}, cfg.localizer);
-  else slam.emplace(cfg.slam);
+/// A route to walk and the plan that holds it.
+struct TourRoute {
+  hm::FloorPlan plan;  ///< the home, with the route among its routes
+  std::string name;    ///< the route's name in it
+};
 
-  TourOutcome out;
-  const bool trace = std::getenv("APPRENTICE_TOUR_TRACE") != nullptr;
-  mp::Pose2 estimate, odom_at_scan;
-  double walked_before = 0;
-  double done_at_s = -1;
-  for (long tick = 0;; ++tick) {
-    const double t = tick * cfg.dt_s;
-    if (t > cfg.max_time_s) break;
-    if (person->done()) {
-      // The last lap ends once the robot has caught up and stopped (or after 15 s).
-      if (cfg.duration_s <= 0 || t >= cfg.duration_s) {
-        if (done_at_s < 0) done_at_s = t;
-        if ((t - done_at_s > 1.0 && base.speed_mps() == 0) || t - done_at_s > 15) {
-          out.finished = true;
-          break;
-        }
-      } else {
-      walked_before += person->walked_m();
-      ++out.laps;
-      // The next lap: a closed route (ending within a metre of its start) again from where the
-      // last lap ended; an open one walked back the way it came. Never a leg the route lacks.
-      apprentice::home::Route lap = route;
-      const auto& first = route.waypoints(0).position();
-      const bool closed = std::hypot(person->position_m().x() - first.x_m(),
-                                     person->position_m().y() - first.y_m()) < 1.0;
-      if (!closed && out.laps % 2 == 1)
-        std::reverse(lap.mutable_waypoints()->begin(), lap.mutable_waypoints()->end());
-      lap.mutable_waypoints(0)->mutable_position()->set_x_m(person->position_m().x());
-      lap.mutable_waypoints(0)->mutable_position()->set_y_m(person->position_m().y());
-      person.emplace(lap, hm::PersonParams{});
-      }
-    } else if (cfg.duration_s > 0 && t >= cfg.duration_s) {
-      out.finished = true;
-      break;
-    }
-    odometry.update(base.encoders().left_ticks, base.encoders().right_ticks);
-    const auto seen = tracker.sight(base.truePose(), person->position_m());
-    const mp::PersonSighting sighting{seen.seen, seen.range_m, seen.bearing_rad};
-    // The estimate between scans: the last scan's estimate moved on by odometry.
-    const mp::Pose2 now = mp::compose(estimate, mp::between(odom_at_scan, odometry.pose()));
-    recorder.saw(now, sighting);
-    for (const auto& u : person->step(cfg.dt_s, base.truePose().position_m()))
-      {
-        recorder.heard(u.door, u.room, now, sighting);
-        if (trace)
-          std::fprintf(stderr, "heard t %.1f door %d room '%s' person %.2f %.2f seen %d anchor(home) %.2f %.2f\n", t, u.door,
-                       u.room.c_str(), u.position_m.x(), u.position_m.y(), sighting.seen,
-                       mp::transformPoint(toMapping(start), recorder.lastAnchor_m()).x(),
-                       mp::transformPoint(toMapping(start), recorder.lastAnchor_m()).y());
-      }
-    if (tick % cfg.ticks_per_scan == 0) {
-      std::vector<hm::LaserTarget> legs;
-      if (cfg.person_in_laser) legs.push_back({person->position_m(), person->params().leg_radius_m});
-      const auto s = laser.scan(base.truePose(), legs);
-      mp::LaserScan scan{s.angle_min_rad, s.angle_increment_rad, s.max_range_m,
-                         s.mount_forward_m, s.ranges_m};
-      // The person is no part of the map: drop the beams that end on them.
-      if (sighting.seen && cfg.mask_person)
-        mp::maskAround(scan, {sighting.range_m * std::cos(sighting.bearing_rad),
-                              sighting.range_m * std::sin(sighting.bearing_rad)}, 0.45);
-      estimate = slam ? slam->addScan(odometry.pose(), scan) : localizer->update(odometry.pose(), scan);
-      odom_at_scan = odometry.pose();
-      recorder.addPose(estimate);
-      out.estimate.push_back(estimate);
-      out.truth.push_back(mp::between(toMapping(start), toMapping(base.truePose())));
-    }
-    // The follower steers on odometry: smooth and consistent over the few metres of path it keeps,
-    // where a corrected estimate may jump.
-    const mp::BaseCommand cmd = follower.update(odometry.pose(), sighting, cfg.dt_s);
-    if (trace && tick % 50 == 0)
-      std::fprintf(stderr, "t %6.1f truth %6.2f %6.2f %6.2f est(home) %6.2f %6.2f person %6.2f %6.2f seen %d path %5.2f cmd %5.2f %5.2f bumps %d target %5.2f %5.2f crumbs %zu front %5.2f %5.2f\n",
-                   t, base.truePose().x_m, base.truePose().y_m, base.truePose().theta_rad,
-                   toHome(start, estimate).x(), toHome(start, estimate).y(), person->position_m().x(),
-                   person->position_m().y(), sighting.seen, follower.pathLength_m(), cmd.speed_mps,
-                   cmd.turn_rate_radps, base.bumpCount(), follower.target_m().x(), follower.target_m().y(),
-                   follower.path().size(), follower.path().empty() ? 0.0 : follower.path().front().x(),
-                   follower.path().empty() ? 0.0 : follower.path().front().y());
-    base.step(cfg.dt_s, cmd.speed_mps, cmd.turn_rate_radps);
-    out.time_s = t;
-  }
-  out.walked_m = walked_before + person->walked_m();
-  out.bumps = base.bumpCount();
-  out.samples = recorder.samples();
-  if (slam) {
-    if (cfg.refine_passes > 0) out.refined = slam->refine(cfg.refine_passes, &cfg.localizer);
-    out.grid = slam->grid().cropped();
-    out.rejected_matches = slam->rejectedMatches();
-  } else {
-    out.rejected_matches = localizer->rejectedMatches();
-  }
-  return out;
-}
+/// The route `name_or_file` of the home: one of its routes by name, or else a route file (an
+/// apprentice.home.Route as protobuf JSON), checked against the home as the home's own routes
+/// are (waypoints in the rooms they name, doors where they say "door", no leg through a wall).
+/// A file's route replaces the home's route of the same name; without a name it is named after
+/// the file. Throws Error for a name that is neither a route nor a file ("home 'h': unknown
+/// route 'x' (the home's routes: a, b) and no route file of that name"), an unreadable route
+/// file, or one the home refuses (prefixed "route file PATH: ").
+TourRoute resolveRoute(const hm::FloorPlan& plan, const std::string& name_or_file);
+
+/// The map a mapping tour taught (6.2): the navigation graph from the estimated trajectory with
+/// the person's door marks and room names, the SLAM grid, the home's id and name. Throws Error
+/// when the tour made no grid (a localization tour) or the person's remarks contradict the
+/// graph (NavigationGraph::partitionRooms).
+mp::HomeMap mapOfTour(const hm::FloorPlan& plan, const TourOutcome& tour,
+                      const mp::GraphBuildParams& params = {});
+
+/// Summary figures of a set of errors.
+struct ErrorStats {
+  double mean = 0, rms = 0, p95 = 0, max = 0;
+};
+/// Mean, RMS, 95th percentile and maximum of the values (zeros when there are none).
+ErrorStats errorStats(std::vector<double> values);
+
+/// The graph's rooms scored against the simulator's plan (truth: for scoring only). The map
+/// frame is the robot's start pose, so a node's home position is robotStart composed with it.
+struct RoomScore {
+  int room_nodes = 0;            ///< nodes that are not door nodes
+  int in_labelled_room = 0;      ///< of them, in the plan's room of the label their room has
+  int away_from_doors = 0;       ///< room nodes more than 0.3 m from every door's centre
+  int away_and_in_labelled_room = 0;  ///< of those, in the room their label names
+  std::vector<std::string> misplaced;  ///< "node 3 at (1.20, 4.00) is labelled 'a' but lies in 'b'"
+};
+/// Scores a partitioned graph's rooms against the plan.
+RoomScore scoreRooms(const hm::FloorPlan& plan, const mp::NavigationGraph& graph);
 
 }  // namespace apprentice::tour

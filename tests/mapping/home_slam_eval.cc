@@ -17,56 +17,23 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "host/cli/home_tour.h"
 #include "host/mapping/map_file.h"
-#include "tests/mapping/tour_run.h"
+#include "host/mapping/map_plot.h"
 
 namespace {
-struct Stats {
-  double mean = 0, rms = 0, p95 = 0, max = 0;
-};
-Stats stats(std::vector<double> v) {
-  Stats s;
-  if (v.empty()) return s;
-  for (double x : v) s.mean += x, s.rms += x * x, s.max = std::max(s.max, x);
-  s.mean /= v.size();
-  s.rms = std::sqrt(s.rms / v.size());
-  std::sort(v.begin(), v.end());
-  s.p95 = v[static_cast<size_t>(0.95 * (v.size() - 1))];
-  return s;
-}
-void plot(const std::string& path, const apprentice::mapping::OccupancyGrid& grid,
-          const apprentice::mapping::NavigationGraph& graph, const apprentice::tour::TourOutcome& tour) {
-  const int k = 4;  // pixels per cell
-  cv::Mat img(grid.height() * k, grid.width() * k, CV_8UC3);
-  for (int j = 0; j < grid.height(); ++j)
-    for (int i = 0; i < grid.width(); ++i) {
-      const uint8_t v = grid.occupied(i, j) ? 0 : grid.free(i, j) ? 255 : 190;
-      cv::rectangle(img, cv::Rect(i * k, (grid.height() - 1 - j) * k, k, k), cv::Scalar(v, v, v), cv::FILLED);
-    }
-  auto px = [&](const Eigen::Vector2d& p) {
-    const Eigen::Vector2d c = (p - grid.origin_m()) / grid.resolution_m() * k;
-    return cv::Point(static_cast<int>(c.x()), static_cast<int>(grid.height() * k - c.y()));
-  };
+
+// The map drawn as `apprentice map show --plot` draws it, with the mapping tour's true (green)
+// and estimated (blue) paths on top.
+void plot(const std::string& path, const apprentice::mapping::HomeMap& map, const apprentice::tour::TourOutcome& tour) {
+  auto canvas = apprentice::mapping::drawMap(map);
   for (size_t i = 1; i < tour.truth.size(); ++i) {
-    cv::line(img, px(tour.truth[i - 1].position_m()), px(tour.truth[i].position_m()), cv::Scalar(0, 170, 0), 1);
-    cv::line(img, px(tour.estimate[i - 1].position_m()), px(tour.estimate[i].position_m()), cv::Scalar(220, 80, 0), 1);
+    cv::line(canvas.image, canvas.pixel(tour.truth[i - 1].position_m()), canvas.pixel(tour.truth[i].position_m()),
+             cv::Scalar(0, 170, 0), 1);
+    cv::line(canvas.image, canvas.pixel(tour.estimate[i - 1].position_m()),
+             canvas.pixel(tour.estimate[i].position_m()), cv::Scalar(220, 80, 0), 1);
   }
-  for (const auto& e : graph.edges())
-    cv::line(img, px(graph.node(e.a).pose.position_m()), px(graph.node(e.b).pose.position_m()), cv::Scalar(60, 60, 60), 2);
-  const cv::Scalar palette[] = {{200, 120, 0}, {0, 140, 255}, {160, 0, 160}, {0, 160, 160}, {120, 80, 40}, {80, 0, 200}};
-  for (int n = 0; n < graph.nodeCount(); ++n) {
-    const auto& node = graph.node(n);
-    const int room = graph.roomOf(n);
-    cv::circle(img, px(node.pose.position_m()), node.door ? 8 : 6,
-               node.door ? cv::Scalar(0, 0, 230) : palette[room % 6], cv::FILLED);
-  }
-  for (const auto& r : graph.rooms()) {
-    Eigen::Vector2d c = Eigen::Vector2d::Zero();
-    for (int n : r.nodes) c += graph.node(n).pose.position_m();
-    c /= static_cast<double>(r.nodes.size());
-    cv::putText(img, r.label, px(c) + cv::Point(-30, -12), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 2);
-  }
-  if (!cv::imwrite(path, img)) throw apprentice::Error("cannot write the plot " + path);
+  if (!cv::imwrite(path, canvas.image)) throw apprentice::Error("cannot write the plot " + path);
 }
 
 }  // namespace
@@ -107,39 +74,16 @@ int main(int argc, char** argv) {
     cfg.seed = seed;
     const auto mapped = tour::runTour(plan, cfg);
     if (!mapped.finished) throw Error("the mapping tour did not finish (base stuck?)");
-    const auto graph = mapping::NavigationGraph::fromTrajectory(mapped.samples);
-    if (!map_out.empty()) {
-      mapping::HomeMap map;
-      map.home_id = plan.id();
-      map.home_name = plan.description().name();
-      map.graph = graph;
-      map.grid = mapped.grid;
-      mapping::saveMap(map_out, map);
-    }
-    if (!plot_out.empty()) plot(plot_out, *mapped.grid, graph, mapped);
-    // Scoring the rooms against the truth: the home position of each node (the map frame is the
-    // robot's start pose) and the plan's room there.
-    int right = 0, room_nodes = 0, right_away = 0;
+    const mapping::HomeMap map = tour::mapOfTour(plan, mapped);
+    const auto& graph = map.graph;
+    if (!map_out.empty()) mapping::saveMap(map_out, map);
+    if (!plot_out.empty()) plot(plot_out, map, mapped);
+    // Scoring the rooms against the truth.
+    const tour::RoomScore score = tour::scoreRooms(plan, graph);
+    const int right = score.in_labelled_room, room_nodes = score.room_nodes,
+              right_away = score.away_and_in_labelled_room;
     std::string mismatches;
-    const auto& st = plan.description().robot_start();
-    const sim::home::Pose2 start{st.x_m(), st.y_m(), st.theta_rad()};
-    for (int n = 0; n < graph.nodeCount(); ++n) {
-      if (graph.node(n).door) continue;
-      ++room_nodes;
-      const Eigen::Vector2d home_p = tour::toHome(start, graph.node(n).pose);
-      if (graph.rooms()[graph.roomOf(n)].label != plan.roomAt(home_p)) {
-        char line[256];
-        std::snprintf(line, sizeof line, "graph: node %d at (%.2f, %.2f) is labelled '%s' but lies in '%s'\n", n,
-                      home_p.x(), home_p.y(), graph.rooms()[graph.roomOf(n)].label.c_str(), plan.roomAt(home_p).c_str());
-        mismatches += line;
-        continue;
-      }
-      ++right;
-      double to_door = 1e9;
-      for (const auto& d : plan.description().doors())
-        to_door = std::min(to_door, (home_p - Eigen::Vector2d(d.center().x_m(), d.center().y_m())).norm());
-      if (to_door > 0.3) ++right_away;
-    }
+    for (const auto& m : score.misplaced) mismatches += "graph: " + m + "\n";
     tour::TourConfig loc = cfg;
     loc.seed = seed + 1000;
     loc.duration_s = minutes * 60;
@@ -149,7 +93,8 @@ int main(int argc, char** argv) {
       ep.push_back(run.positionError_m(i)), eh.push_back(run.headingError_rad(i) * 180 / M_PI);
     for (size_t i = 0; i < mapped.truth.size(); ++i)
       sp.push_back(mapped.positionError_m(i)), sh.push_back(mapped.headingError_rad(i) * 180 / M_PI);
-    const Stats lp = stats(ep), lh = stats(eh), mpos = stats(sp), mh = stats(sh);
+    const tour::ErrorStats lp = tour::errorStats(ep), lh = tour::errorStats(eh), mpos = tour::errorStats(sp),
+                           mh = tour::errorStats(sh);
     if (json) {
       std::printf(
           "{\"home\": \"%s\", \"route\": \"%s\", \"seed\": %llu, \"mapping\": {\"time_s\": %.1f, "
@@ -177,7 +122,7 @@ int main(int argc, char** argv) {
           rp.push_back(std::hypot(mapped.refined[i].x_m - mapped.truth[i].x_m, mapped.refined[i].y_m - mapped.truth[i].y_m));
           rh.push_back(std::abs(mapping::wrapToPi_rad(mapped.refined[i].theta_rad - mapped.truth[i].theta_rad)) * 180 / M_PI);
         }
-        const Stats a = stats(rp), b = stats(rh);
+        const tour::ErrorStats a = tour::errorStats(rp), b = tour::errorStats(rh);
         std::printf("%-14s %8.1f %7zu %9.4f %9.4f %9.4f %9.4f %9.3f %9.3f %6s\n", "map refined", mapped.time_s,
                     mapped.refined.size(), a.mean, a.rms, a.p95, a.max, b.mean, b.max, "");
       }

@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "host/cli/home_tour.h"
 #include "host/mapping/map_file.h"
-#include "tests/mapping/tour_run.h"
 
 namespace apprentice::mapping {
 namespace {
