@@ -164,7 +164,7 @@ MapCanvas drawMap(const HomeMap& map, const MapPlotParams& params) {
   for (const auto& o : map.objects)
     for (const auto& d : o.detections) {
       cv::line(img, canvas.pixel(d.robot_pose.position_m()), canvas.pixel(rayEnd(o, d, params.ray_length_m)),
-               cv::Scalar(0, 170, 230), 1, cv::LINE_AA);
+               cv::Scalar(0, 170, 230), 2, cv::LINE_8);
       cv::circle(img, canvas.pixel(d.robot_pose.position_m()), 3, cv::Scalar(0, 170, 230), cv::FILLED, cv::LINE_AA);
     }
   for (const auto& e : g.edges())
@@ -209,8 +209,11 @@ MapCanvas drawMap(const HomeMap& map, const MapPlotParams& params) {
   std::ostringstream title;
   title << "home '" << map.home_id << "'";
   if (!map.home_name.empty()) title << " (" << map.home_name << ")";
-  title << ": " << g.nodeCount() << " nodes, " << doors << " doors, "
-        << (g.partitioned() ? g.rooms().size() : 0) << " rooms, " << map.objects.size() << " objects";
+  auto count = [](size_t n, const char* one, const char* many) { return std::to_string(n) + " " + (n == 1 ? one : many); };
+  title << ": " << count(static_cast<size_t>(g.nodeCount()), "node", "nodes") << ", "
+        << count(static_cast<size_t>(doors), "door", "doors") << ", "
+        << count(g.partitioned() ? g.rooms().size() : 0, "room", "rooms") << ", "
+        << count(map.objects.size(), "object", "objects");
   double scale = 0.55;  // smaller until the title fits
   int base = 0;
   while (scale > 0.3 && cv::getTextSize(title.str(), cv::FONT_HERSHEY_SIMPLEX, scale, 1, &base).width > width - 16)
