@@ -18,3 +18,9 @@ add_dependencies(camera_cli_tests apprentice apprentice-firmware)
 apprentice_test(grasp_quality_cli_tests SOURCES grasp_quality_cli_test.cc LIBS apprentice_common apprentice_proto_host)
 target_compile_definitions(grasp_quality_cli_tests PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
 add_dependencies(grasp_quality_cli_tests apprentice)
+
+# map follow (the simulated tour, seconds of CPU) and map show with its plot (ctest names MapCli.*).
+apprentice_test(map_cli_tests SOURCES map_cli_test.cc LIBS apprentice_common apprentice_proto_host
+  opencv_core opencv_imgcodecs)
+target_compile_definitions(map_cli_tests PRIVATE APPRENTICE_SOURCE_DIR="${APPRENTICE_ROOT}")
+add_dependencies(map_cli_tests apprentice)

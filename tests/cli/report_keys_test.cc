@@ -11,6 +11,7 @@
 #include "host/cli/report_output.h"
 #include "proto/fixture_report.pb.h"
 #include "proto/grasp_report.pb.h"
+#include "proto/map_report.pb.h"
 #include "proto/robot_report.pb.h"
 #include "proto/task_report.pb.h"
 #include "proto/task_robot_report.pb.h"
@@ -98,6 +99,7 @@ TEST(CliReportOutput, NoReportHasA64BitInteger) {
   const google::protobuf::FileDescriptor* files[] = {
       apprentice::fixture::FixtureEvalReport::descriptor()->file(),
       apprentice::grasp::GraspEvalReport::descriptor()->file(),
+      apprentice::map::MapFollowReport::descriptor()->file(),
       apprentice::robot::StatusReport::descriptor()->file(),
       apprentice::task::PlannerBenchReport::descriptor()->file(),
       apprentice::task_robot::ImitationReport::descriptor()->file(),
