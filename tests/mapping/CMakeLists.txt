@@ -1,6 +1,6 @@
 apprentice_test(mapping_tests
   SOURCES navigation_graph_test.cc route_planner_test.cc zoom_cover_test.cc
-          triangulation_test.cc map_file_test.cc
+          triangulation_test.cc map_file_test.cc map_plot_test.cc
   LIBS apprentice_mapping)
 
 # SLAM, localization and following on the simulated home: the tests join host/mapping and
