@@ -1,5 +1,7 @@
 // apprentice: the host command line. Subcommands come from host/cli/*_commands.cc.
 #include <cstdio>
+#include <sstream>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -21,6 +23,25 @@ CLI::App* subcommandGroup(CLI::App& parent, const std::string& name, const std::
   return sub;
 }
 
+namespace {
+
+// An error as the one line the command prints: a message that spans lines (a JSON parser's
+// with a caret under the fault, OpenCV's) has its lines joined, and lines of only a caret go.
+std::string oneLine(const std::string& message) {
+  std::istringstream in(message);
+  std::string out;
+  for (std::string line; std::getline(in, line);) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos) continue;
+    const auto last = line.find_last_not_of(" \t\r");
+    line = line.substr(first, last - first + 1);
+    if (line == "^") continue;
+    out += (out.empty() ? "" : " ") + line;
+  }
+  return out;
+}
+
+}  // namespace
 }  // namespace apprentice::cli
 
 int main(int argc, char** argv) {
@@ -32,10 +53,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const apprentice::Error& e) {
-    std::fprintf(stderr, "apprentice: error: %s\n", e.what());
+    std::fprintf(stderr, "apprentice: error: %s\n", apprentice::cli::oneLine(e.what()).c_str());
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "apprentice: error: %s\n", e.what());
+    std::fprintf(stderr, "apprentice: error: %s\n", apprentice::cli::oneLine(e.what()).c_str());
     return 1;
   }
   return 0;

@@ -239,6 +239,7 @@ TEST(MapCli, BadInputIsOneClearLine) {
   std::ofstream(dir + "/wall_route.json") << R"({"name": "through", "waypoints": [
       {"position": {"x_m": 3.0, "y_m": 3.4}}, {"position": {"x_m": 3.0, "y_m": 6.3}}]})";
   std::ofstream(dir + "/garbage.pb") << "not a map";
+  std::ofstream(dir + "/broken_route.json") << R"({"name": 3)";
   const std::string out = " --out " + dir + "/x.pb";
 
   expectRefusedInOneLine("map follow --route nowhere" + out, "unknown route 'nowhere'");
@@ -246,6 +247,7 @@ TEST(MapCli, BadInputIsOneClearLine) {
   expectRefusedInOneLine("map follow --home " + bad_home + out, "walls[0].thickness_m is 0");
   expectRefusedInOneLine("map follow --home " + dir + "/none.json" + out, "none.json");
   expectRefusedInOneLine("map follow --route " + dir + "/wall_route.json" + out, "passes through wall");
+  expectRefusedInOneLine("map follow --route " + dir + "/broken_route.json" + out, "broken_route.json");
   expectRefusedInOneLine("map follow --out /nonexistent/dir/x.pb", "/nonexistent/dir does not exist");
   EXPECT_FALSE(std::filesystem::exists(dir + "/x.pb"));
 
