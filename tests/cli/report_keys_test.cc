@@ -12,6 +12,7 @@
 #include "proto/fixture_report.pb.h"
 #include "proto/grasp_map.pb.h"
 #include "proto/grasp_report.pb.h"
+#include "proto/map_report.pb.h"
 #include "proto/robot_report.pb.h"
 #include "proto/task_report.pb.h"
 #include "proto/task_robot_report.pb.h"
@@ -100,6 +101,7 @@ TEST(CliReportOutput, NoReportHasA64BitInteger) {
       apprentice::fixture::FixtureEvalReport::descriptor()->file(),
       apprentice::grasp::GraspEvalReport::descriptor()->file(),
       apprentice::grasp::GraspMapEvalReport::descriptor()->file(),
+      apprentice::map::MapFollowReport::descriptor()->file(),
       apprentice::robot::StatusReport::descriptor()->file(),
       apprentice::task::PlannerBenchReport::descriptor()->file(),
       apprentice::task_robot::ImitationReport::descriptor()->file(),

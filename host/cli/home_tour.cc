@@ -1,104 +1,27 @@
-// Runs a tour in the simulated home: the person walks a route, the base follows, the host's
-// SLAM (or localizer against a given grid) estimates the pose from the encoders and the laser
-// only, and the recorder collects the samples of the navigation graph. The simulator's truth is
-// kept beside the estimate for scoring. Used by the mapping tests and home_slam_eval; it joins
-// sim/ and host/, so it lives with the tests, never in either library.
-#pragma once
-#include <algorithm>
-#include <cmath>
-#include <cstdint>
+// The tour of the simulated home joined to the host's estimate: see home_tour.h.
+#include "host/cli/home_tour.h"
+
 #include <cstdio>
 #include <cstdlib>
-#include <optional>
-#include <string>
-#include <vector>
+#include <filesystem>
 
-#include "host/mapping/laser_scan.h"
-#include "host/mapping/laser_slam.h"
-#include "host/mapping/navigation_graph.h"
-#include "host/mapping/occupancy_grid.h"
-#include "host/mapping/person_following.h"
-#include "sim/home/diff_drive_base.h"
-#include "sim/home/floor_plan.h"
-#include "sim/home/laser_scanner.h"
-#include "sim/home/walking_person.h"
+#include "common/error.h"
+#include "common/files.h"
 
 namespace apprentice::tour {
 
-namespace hm = apprentice::sim::home;
-namespace mp = apprentice::mapping;
-
-struct TourConfig {
-  std::string route = "patrol";
-  double duration_s = 0;        ///< 0: walk the route once; else walk it over and over this long
-                                ///< (a closed route from where the last lap ended, an open one
-                                ///< back and forth)
-  uint64_t seed = 1;            ///< seeds the encoders, the laser and the person detector
-  double dt_s = 0.02;           ///< control period (50 Hz)
-  int ticks_per_scan = 5;       ///< laser at 10 Hz
-  bool person_in_laser = true;  ///< the person's legs show in the scans
-  bool mask_person = true;      ///< the host drops the beams ending near the detected person
-  int refine_passes = 0;        ///< LaserSlam::refine after a mapping tour (off: see docs/mapping.md)
-  hm::BaseParams base;
-  hm::LaserParams laser;
-  mp::SlamParams slam;
-  mp::LocalizerParams localizer;
-  double max_time_s = 1800;     ///< gives up a tour the base cannot finish (stuck)
-};
-
-struct TourOutcome {
-  std::vector<mp::TrajectorySample> samples;  ///< the estimated trajectory with remarks, map frame
-  std::vector<mp::Pose2> estimate;            ///< per scan, map frame
-  std::vector<mp::Pose2> truth;               ///< per scan, the true pose in the map frame
-  std::optional<mp::OccupancyGrid> grid;      ///< the SLAM map (mapping runs only)
-  std::vector<mp::Pose2> refined;             ///< the trajectory after LaserSlam::refine
-  double time_s = 0;
-  double walked_m = 0;   ///< by the person
-  int bumps = 0;
-  int laps = 0;
-  bool finished = false;
-  int rejected_matches = 0;
-
-  double positionError_m(size_t i) const {
-    return std::hypot(estimate[i].x_m - truth[i].x_m, estimate[i].y_m - truth[i].y_m);
-  }
-  double headingError_rad(size_t i) const {
-    return std::abs(mp::wrapToPi_rad(estimate[i].theta_rad - truth[i].theta_rad));
-  }
-  double maxPositionError_m() const {
-    double m = 0;
-    for (size_t i = 0; i < truth.size(); ++i) m = std::max(m, positionError_m(i));
-    return m;
-  }
-  double maxHeadingError_rad() const {
-    double m = 0;
-    for (size_t i = 0; i < truth.size(); ++i) m = std::max(m, headingError_rad(i));
-    return m;
-  }
-  double maxRefinedError_m() const {
-    double m = 0;
-    for (size_t i = 0; i < refined.size(); ++i)
-      m = std::max(m, std::hypot(refined[i].x_m - truth[i].x_m, refined[i].y_m - truth[i].y_m));
-    return m;
-  }
-  double rmsPositionError_m() const {
-    double s = 0;
-    for (size_t i = 0; i < truth.size(); ++i) s += positionError_m(i) * positionError_m(i);
-    return truth.empty() ? 0 : std::sqrt(s / truth.size());
-  }
-};
-
-inline mp::Pose2 toMapping(const hm::Pose2& p) { return {p.x_m, p.y_m, p.theta_rad}; }
-
-/// Home-frame pose of a map-frame pose: the map frame is the robot's start pose.
-inline Eigen::Vector2d toHome(const hm::Pose2& start, const mp::Pose2& p) {
-  return mp::transformPoint(toMapping(start), p.position_m());
+hm::Pose2 robotStart(const hm::FloorPlan& plan) {
+  const auto& s = plan.description().robot_start();
+  return {s.x_m(), s.y_m(), s.theta_rad()};
 }
 
-/// Walks a tour. With `map` the robot localizes against it (MapLocalizer, starting at the map
-/// frame's origin, i.e. the home's robot_start); without, it maps (LaserSlam).
-inline TourOutcome runTour(const hm::FloorPlan& plan, const TourConfig& cfg,
-                           const mp::OccupancyGrid* map = nullptr) {
+double pathLength_m(const std::vector<mp::Pose2>& poses) {
+  double length = 0;
+  for (size_t i = 1; i < poses.size(); ++i) length += mp::distance_m(poses[i - 1], poses[i]);
+  return length;
+}
+
+TourOutcome runTour(const hm::FloorPlan& plan, const TourConfig& cfg, const mp::OccupancyGrid* map) {
   const auto& d = plan.description();
   const hm::Pose2 start{d.robot_start().x_m(), d.robot_start().y_m(), d.robot_start().theta_rad()};
   hm::DiffDriveBase base(plan, start, cfg.base, cfg.seed * 3 + 1);
@@ -206,6 +129,82 @@ inline TourOutcome runTour(const hm::FloorPlan& plan, const TourConfig& cfg,
     out.rejected_matches = localizer->rejectedMatches();
   }
   return out;
+}
+
+
+TourRoute resolveRoute(const hm::FloorPlan& plan, const std::string& name_or_file) {
+  const auto& routes = plan.description().routes();
+  for (const auto& r : routes)
+    if (r.name() == name_or_file) return {plan, name_or_file};
+  if (!std::filesystem::is_regular_file(name_or_file)) {
+    std::string list;
+    for (const auto& r : routes) list += (list.empty() ? "'" : ", '") + r.name() + "'";
+    throw Error("home '" + plan.id() + "': unknown route '" + name_or_file + "' (the home's routes: " +
+                (list.empty() ? "none" : list) + ") and no route file of that name");
+  }
+  apprentice::home::Route route;
+  readJsonFile(name_or_file, route);
+  if (route.name().empty()) route.set_name(std::filesystem::path(name_or_file).stem().string());
+  // The home with this route in it is validated as a whole: the route is checked exactly as the
+  // home's own routes are.
+  apprentice::home::Home home = plan.description();
+  bool replaced = false;
+  for (auto& r : *home.mutable_routes())
+    if (r.name() == route.name()) r = route, replaced = true;
+  if (!replaced) *home.add_routes() = route;
+  try {
+    return {hm::FloorPlan(home), route.name()};
+  } catch (const Error& e) {
+    throw Error("route file " + name_or_file + ": " + e.what());
+  }
+}
+
+mp::HomeMap mapOfTour(const hm::FloorPlan& plan, const TourOutcome& tour, const mp::GraphBuildParams& params) {
+  if (!tour.grid) throw Error("the tour made no map (it localized against one)");
+  mp::HomeMap map;
+  map.home_id = plan.id();
+  map.home_name = plan.description().name();
+  map.graph = mp::NavigationGraph::fromTrajectory(tour.samples, params);
+  map.grid = tour.grid;
+  return map;
+}
+
+ErrorStats errorStats(std::vector<double> v) {
+  ErrorStats s;
+  if (v.empty()) return s;
+  for (double x : v) s.mean += x, s.rms += x * x, s.max = std::max(s.max, x);
+  s.mean /= static_cast<double>(v.size());
+  s.rms = std::sqrt(s.rms / static_cast<double>(v.size()));
+  std::sort(v.begin(), v.end());
+  s.p95 = v[static_cast<size_t>(0.95 * static_cast<double>(v.size() - 1))];
+  return s;
+}
+
+RoomScore scoreRooms(const hm::FloorPlan& plan, const mp::NavigationGraph& graph) {
+  RoomScore score;
+  const hm::Pose2 start = robotStart(plan);
+  for (int n = 0; n < graph.nodeCount(); ++n) {
+    if (graph.node(n).door) continue;
+    ++score.room_nodes;
+    const Eigen::Vector2d home_p = toHome(start, graph.node(n).pose);
+    double to_door = 1e9;
+    for (const auto& d : plan.description().doors())
+      to_door = std::min(to_door, (home_p - Eigen::Vector2d(d.center().x_m(), d.center().y_m())).norm());
+    const bool away = to_door > 0.3;  // a node in a doorway may fall either side of the door mark
+    if (away) ++score.away_from_doors;
+    const std::string& label = graph.rooms()[graph.roomOf(n)].label;
+    const std::string truth = plan.roomAt(home_p);
+    if (label == truth) {
+      ++score.in_labelled_room;
+      if (away) ++score.away_and_in_labelled_room;
+      continue;
+    }
+    char line[256];
+    std::snprintf(line, sizeof line, "node %d at (%.2f, %.2f) is labelled '%s' but lies in '%s'", n,
+                  home_p.x(), home_p.y(), label.c_str(), truth.c_str());
+    score.misplaced.push_back(line);
+  }
+  return score;
 }
 
 }  // namespace apprentice::tour
