@@ -12,6 +12,9 @@ command -v ccache >/dev/null 2>&1 && launcher="-DCMAKE_CXX_COMPILER_LAUNCHER=cca
 cmake --preset asan $launcher >/dev/null
 cmake --build build-asan --parallel "$(nproc)"
 cd build-asan
-ASAN_OPTIONS=halt_on_error=1:detect_leaks=0:strict_string_checks=1 \
+# intercept_strndup=0: Debian's libxkbcommon-x11 (under Qt, under OpenCV's highgui window of
+# `apprentice teleop`) calls strndup on a buffer shorter than the length it gives, which ASan's
+# strndup check reports; that library is not ours and is not instrumented.
+ASAN_OPTIONS=halt_on_error=1:detect_leaks=0:strict_string_checks=1:intercept_strndup=0 \
 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   ctest --output-on-failure --parallel "$(nproc)" --timeout 1800 "$@"

@@ -15,11 +15,11 @@ add_test(NAME hil_glove_circle_example
 add_test(NAME hil_viewer_under_xvfb
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.sh $<TARGET_FILE:apprentice-firmware>
           ${APPRENTICE_ROOT}/sim/robot/scenes/tabletop.json ${CMAKE_CURRENT_BINARY_DIR}/viewer.png)
-set_tests_properties(hil_viewer_under_xvfb PROPERTIES TIMEOUT 300)
+set_tests_properties(hil_viewer_under_xvfb PROPERTIES TIMEOUT ${APPRENTICE_TIMEOUT_300})
 
 # The authenticated link end to end: firmware, `apprentice status` and the Python peer of
 # docs/link.md, with wrong, missing and unexpected keys.
 add_test(NAME hil_link_authenticated
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_auth_test.sh $<TARGET_FILE:apprentice-firmware>
           $<TARGET_FILE:apprentice> ${APPRENTICE_ROOT}/scripts/link_auth_peer.py)
-set_tests_properties(hil_link_authenticated PROPERTIES TIMEOUT 300)
+set_tests_properties(hil_link_authenticated PROPERTIES TIMEOUT ${APPRENTICE_TIMEOUT_300})

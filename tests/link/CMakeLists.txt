@@ -29,26 +29,26 @@ link_tool(link_faults_session)
 add_test(NAME link_faults_one_percent_loss
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_faults_test.sh $<TARGET_FILE:apprentice-firmware>
           $<TARGET_FILE:link_faults_session>)
-set_tests_properties(link_faults_one_percent_loss PROPERTIES TIMEOUT 300)
+set_tests_properties(link_faults_one_percent_loss PROPERTIES TIMEOUT ${APPRENTICE_TIMEOUT_300})
 # The same session on a serial line: the firmware's end a new pty, the host opens its device.
 add_test(NAME link_faults_one_percent_loss_pty
   COMMAND ${CMAKE_COMMAND} -E env LINK_SPEC=serial:pty
           ${CMAKE_CURRENT_SOURCE_DIR}/link_faults_test.sh $<TARGET_FILE:apprentice-firmware>
           $<TARGET_FILE:link_faults_session>)
-set_tests_properties(link_faults_one_percent_loss_pty PROPERTIES TIMEOUT 300)
+set_tests_properties(link_faults_one_percent_loss_pty PROPERTIES TIMEOUT ${APPRENTICE_TIMEOUT_300})
 # Every kind of fault at once: loss, bit flips, duplicated bytes, bursts of 20 lost bytes and
 # 20 ms of delay each way.
 add_test(NAME link_faults_mixed
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_faults_test.sh $<TARGET_FILE:apprentice-firmware>
           $<TARGET_FILE:link_faults_session>
           loss=0.002,flip=0.002,dup=0.002,burst=0.0005,burst_bytes=20,delay_s=0.02,seed=3)
-set_tests_properties(link_faults_mixed PROPERTIES TIMEOUT 300)
+set_tests_properties(link_faults_mixed PROPERTIES TIMEOUT ${APPRENTICE_TIMEOUT_300})
 # The arm's stop when its link stalls (link_stall_test.sh runs it against --link-faults stall).
 link_tool(link_stall_report)
 add_test(NAME link_stall_stops_the_arm
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_stall_test.sh $<TARGET_FILE:apprentice-firmware>
           $<TARGET_FILE:link_stall_report>)
-set_tests_properties(link_stall_stops_the_arm PROPERTIES TIMEOUT 300)
+set_tests_properties(link_stall_stops_the_arm PROPERTIES TIMEOUT ${APPRENTICE_TIMEOUT_300})
 # The soak: mixed work for a long time, checked for drift (link_mixed_soak_test.sh: a few
 # minutes in ctest; an hour for the README's figure). The watchdog is 1 s there: at 5x its
 # 250 ms would be 50 ms of wall time on a machine running other tests.
@@ -56,4 +56,4 @@ link_tool(link_mixed_soak)
 add_test(NAME link_mixed_soak_three_minutes
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link_mixed_soak_test.sh $<TARGET_FILE:apprentice-firmware>
           $<TARGET_FILE:link_mixed_soak> 180 30 5 --watchdog-ms 1000)
-set_tests_properties(link_mixed_soak_three_minutes PROPERTIES TIMEOUT 600)
+set_tests_properties(link_mixed_soak_three_minutes PROPERTIES TIMEOUT ${APPRENTICE_TIMEOUT_600})

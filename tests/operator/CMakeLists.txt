@@ -23,7 +23,7 @@ target_link_libraries(operator_closed_loop_test PRIVATE ${OPERATOR_CLOSED_LOOP_L
 target_include_directories(operator_closed_loop_test PRIVATE ${APPRENTICE_ROOT})
 apprentice_warnings(operator_closed_loop_test)
 add_test(NAME operator_closed_loop_test COMMAND operator_closed_loop_test)
-set_tests_properties(operator_closed_loop_test PROPERTIES TIMEOUT 600
+set_tests_properties(operator_closed_loop_test PROPERTIES TIMEOUT ${APPRENTICE_TIMEOUT_600}
   ENVIRONMENT "APPRENTICE_BUILD_DIR=${CMAKE_BINARY_DIR}")
 
 # Measurement tool for docs/operator.md (not a test, not registered with ctest).

@@ -30,7 +30,7 @@ if(APPRENTICE_TARGET_M7)
       COMMAND ${APPRENTICE_QEMU_ARM} -M mps2-an500 -cpu cortex-m7 -nographic -monitor none
         -serial none -icount shift=0 -semihosting-config enable=on,target=native
         -kernel $<TARGET_FILE:firmware_target_tests>)
-    set_tests_properties(firmware_target_qemu PROPERTIES TIMEOUT 600)
+    set_tests_properties(firmware_target_qemu PROPERTIES TIMEOUT ${APPRENTICE_TIMEOUT_600})
     # The firmware image itself: a Hello on its UART is answered.
     find_package(Python3 COMPONENTS Interpreter)
     if(Python3_Interpreter_FOUND)
@@ -49,6 +49,6 @@ else()
     add_test(NAME firmware_target_m7
       COMMAND ${CMAKE_COMMAND} -DSOURCE=${APPRENTICE_ROOT} -DBINARY=${CMAKE_BINARY_DIR}/target-m7
         -DNANOPB=${APPRENTICE_NANOPB_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_target_tests.cmake)
-    set_tests_properties(firmware_target_m7 PROPERTIES TIMEOUT 1200 LABELS target)
+    set_tests_properties(firmware_target_m7 PROPERTIES TIMEOUT ${APPRENTICE_TIMEOUT_1200} LABELS target)
   endif()
 endif()

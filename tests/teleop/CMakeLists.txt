@@ -13,4 +13,4 @@ apprentice_warnings(teleop_run_summary)
 add_test(NAME teleop_under_xvfb
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/teleop_xvfb_test.sh $<TARGET_FILE:apprentice> $<TARGET_FILE:teleop_run_summary>
           ${CMAKE_CURRENT_BINARY_DIR}/xvfb)
-set_tests_properties(teleop_under_xvfb PROPERTIES TIMEOUT 600 RESOURCE_LOCK robot_with_camera LABELS sim)
+set_tests_properties(teleop_under_xvfb PROPERTIES TIMEOUT ${APPRENTICE_TIMEOUT_600} RESOURCE_LOCK robot_with_camera LABELS sim)
