@@ -10,6 +10,19 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
+# Set by the asan preset (scripts/sanitize.sh): the instrumented objects are larger than the
+# footprint budget, so that check is left to the plain build.
+option(APPRENTICE_SANITIZERS "built with -fsanitize (the asan preset)" OFF)
+# The long tests' own time limits (APPRENTICE_TIMEOUT_<seconds>): five times as long under the
+# sanitizers, whose build runs several times slower.
+set(APPRENTICE_TIMEOUT_SCALE 1)
+if(APPRENTICE_SANITIZERS)
+  set(APPRENTICE_TIMEOUT_SCALE 5)
+endif()
+foreach(seconds 300 600 1200)
+  math(EXPR APPRENTICE_TIMEOUT_${seconds} "${seconds} * ${APPRENTICE_TIMEOUT_SCALE}")
+endforeach()
+
 # The Cortex-M7 configuration (docs/target.md): the same tree cross-compiled with
 # cmake/arm-none-eabi.cmake, only the firmware's libraries, the board image and the tests that
 # run on the emulated board.
@@ -31,18 +44,6 @@ endif()
 
 option(APPRENTICE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(APPRENTICE_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
-# Set by the asan preset (scripts/sanitize.sh): the instrumented objects are larger than the
-# footprint budget, so that check is left to the plain build.
-option(APPRENTICE_SANITIZERS "built with -fsanitize (the asan preset)" OFF)
-# The long tests' own time limits (APPRENTICE_TIMEOUT_<seconds>): five times as long under the
-# sanitizers, whose build runs several times slower.
-set(APPRENTICE_TIMEOUT_SCALE 1)
-if(APPRENTICE_SANITIZERS)
-  set(APPRENTICE_TIMEOUT_SCALE 5)
-endif()
-foreach(seconds 300 600 1200)
-  math(EXPR APPRENTICE_TIMEOUT_${seconds} "${seconds} * ${APPRENTICE_TIMEOUT_SCALE}")
-endforeach()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Protobuf 3.21 REQUIRED)
