@@ -46,17 +46,28 @@ DetectionRateReport finish(const std::string& method, const Tally& t, double tot
   return r;
 }
 
-// One cluster scheme shared by all objects (3.3.2): the image is quantized once per image.
-DetectionRateReport runShared(const std::string& method, const std::vector<BenchObject>& objects,
-                   const std::vector<BenchScene>& scenes, uint64_t seed, int window) {
-  const DescriptorSpec spec = parseDescriptorSpec("6d");
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+/// The objects learned over one 6d scheme (trainObjectsShared) with `seed`; clusters 0 is the
+/// spec's default N.
+std::vector<LearnedObject> learnShared6d(const std::vector<BenchObject>& objects, uint64_t seed, int clusters = 0) {
   std::vector<cv::Mat> imgs, masks;
   std::vector<std::string> names;
   for (const auto& o : objects) { imgs.push_back(o.bgr); masks.push_back(o.mask); names.push_back(o.name); }
   TrainOptions opt;
   opt.seed = seed;
   opt.with_sift = false;
-  auto learned = trainObjectsShared(imgs, masks, names, spec, opt);
+  opt.clusters = clusters;
+  return trainObjectsShared(imgs, masks, names, parseDescriptorSpec("6d"), opt);
+}
+
+// One cluster scheme shared by all objects (3.3.2): the image is quantized once per image.
+DetectionRateReport runShared(const std::string& method, const std::vector<BenchObject>& objects,
+                   const std::vector<BenchScene>& scenes, uint64_t seed, int window) {
+  auto learned = learnShared6d(objects, seed);
   DetectionParams p;
   p.window_px = window;
   p.stride_px = window / 2;
@@ -227,7 +238,6 @@ SearchSpeedReport measureSearchSpeed(const BenchObject& object, const cv::Mat& s
     cv::minMaxLoc(out, nullptr, &mx, nullptr, &loc);
     base.push_back(msSince(t0));
   }
-  auto median = [](std::vector<double> v) { std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end()); return v[v.size() / 2]; };
   SearchSpeedReport s;
   s.set_rfch_ms(median(full));
   s.set_quantize_ms(median(quant));
@@ -244,20 +254,10 @@ FrameSpeedReport measureFrameSpeed(const std::vector<BenchObject>& objects, cons
                                    int window, uint64_t seed) {
   if (reps < 1) throw Error("frame speed: repetitions must be >= 1");
   if (objects.empty()) throw Error("frame speed: no objects");
-  std::vector<cv::Mat> imgs, masks;
-  std::vector<std::string> names;
-  for (const auto& o : objects) {
+  for (const auto& o : objects)
     if (o.bgr.cols > frame.cols || o.bgr.rows > frame.rows)
       throw Error("frame speed: object '" + o.name + "' is larger than the frame");
-    imgs.push_back(o.bgr);
-    masks.push_back(o.mask);
-    names.push_back(o.name);
-  }
-  TrainOptions opt;
-  opt.seed = seed;
-  opt.with_sift = false;
-  opt.clusters = 80;
-  const std::vector<LearnedObject> learned = trainObjectsShared(imgs, masks, names, parseDescriptorSpec("6d"), opt);
+  const std::vector<LearnedObject> learned = learnShared6d(objects, seed, 80);
   DetectionParams p;
   p.window_px = window;
   p.stride_px = window / 2;
@@ -279,7 +279,6 @@ FrameSpeedReport measureFrameSpeed(const std::vector<BenchObject>& objects, cons
     }
     if (i > 0) base.push_back(msSinceWall(t0));
   }
-  auto median = [](std::vector<double> v) { std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end()); return v[v.size() / 2]; };
   FrameSpeedReport f;
   f.set_width(static_cast<uint32_t>(frame.cols));
   f.set_height(static_cast<uint32_t>(frame.rows));
