@@ -7,15 +7,8 @@ set -eu
 fw=$1
 script=$2
 out=$(mktemp -d)
-"$fw" --link tcp://127.0.0.1:0 --sim tcp://127.0.0.1:0 >"$out/stdout" 2>"$out/stderr" &
-pid=$!
-trap 'kill "$pid" 2>/dev/null || true; rm -rf "$out"' EXIT
-i=0
-until grep -q "^link " "$out/stdout"; do
-  i=$((i + 1))
-  if [ "$i" -gt 300 ]; then echo "apprentice-firmware did not start:"; cat "$out/stderr"; exit 1; fi
-  sleep 0.1
-done
+. "$(dirname "$0")/../link/start_firmware.sh"
+start_firmware "$fw" --sim tcp://127.0.0.1:0
 sim=$(sed -n 's/^sim //p' "$out/stderr")
 /usr/bin/python3 "$script" --sim "$sim" --seconds 2 --rate 25 >"$out/status.json"
 cat "$out/status.json"
