@@ -8,7 +8,7 @@
 #     link_auth firmware_link fixture_model model_upload scenario_json) and the file loaders' (task_observations
 #     task_scene task_document glove_recording grasp_contacts grasp_mapping grasp_recognizer
 #     fixture_model_file fixture_run teaching_script camera_calibration vision_object image
-#     table_object sim_scene operator_options) and the sim endpoint's (sim_requests); all by default
+#     table_object sim_scene operator_options grasp_map_network) and the sim endpoint's (sim_requests); all by default
 set -eu
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -16,7 +16,7 @@ seconds=${1:-60}
 link_targets="frame_decoder link_envelope firmware_link link_auth fixture_model model_upload scenario_json"
 file_targets="task_observations task_scene task_document glove_recording grasp_contacts grasp_mapping
   grasp_recognizer fixture_model_file fixture_run teaching_script camera_calibration vision_object image
-  table_object sim_scene operator_options sim_requests"
+  table_object sim_scene operator_options grasp_map_network sim_requests"
 targets=${*:-$link_targets $file_targets}
 command -v clang++-14 >/dev/null && [ -f /usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a ] ||
   apt-get install -y clang-14 libfuzzer-14-dev >/dev/null
